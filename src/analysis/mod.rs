@@ -1,0 +1,180 @@
+//! Signal analysis of simulated runs: spectra, steady-state records, speed sweeps (waterfalls),
+//! free vibration, envelope spectra and run-ups. Knows nothing of rendering or UI.
+
+pub mod envelope;
+pub mod runup;
+pub mod spectrum;
+pub mod sweep;
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use thiserror::Error;
+
+use crate::physics::modal::{self, Xy};
+use crate::physics::{BearingModel, PhysicsError, Simulation};
+use spectrum::{SpectrumAnalyzer, Window};
+
+/// Errors of the analysis layer.
+#[derive(Debug, Clone, Error, PartialEq)]
+pub enum AnalysisError {
+    /// The simulation failed.
+    #[error(transparent)]
+    Physics(#[from] PhysicsError),
+    /// The caller cancelled the run.
+    #[error("cancelled")]
+    Cancelled,
+    /// An argument is out of range (names the argument and its limit).
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// Steps between checks of the cancel flag: 10 000 steps are 0.1 s of simulated time at
+/// dt = 1e-5 s and about 1.5 ms of computing, so a cancel is felt at once.
+const CANCEL_CHECK_STEPS: usize = 10_000;
+
+/// A recorded trajectory at constant speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Record {
+    /// Shaft speed, rpm.
+    pub rpm: f64,
+    /// Sample interval (the RK4 step), s.
+    pub dt_s: f64,
+    /// x(t), m.
+    pub x_m: Vec<f64>,
+    /// y(t), m.
+    pub y_m: Vec<f64>,
+    /// ẋ(t), m/s (kept for acceleration-based analyses).
+    pub vx_m_s: Vec<f64>,
+    /// ẏ(t), m/s.
+    pub vy_m_s: Vec<f64>,
+}
+
+fn check_cancel(cancel: Option<&AtomicBool>) -> Result<(), AnalysisError> {
+    match cancel {
+        Some(c) if c.load(Ordering::Relaxed) => Err(AnalysisError::Cancelled),
+        _ => Ok(()),
+    }
+}
+
+/// Number of RK4 steps covering `duration_s`.
+pub fn steps_for(duration_s: f64, dt_s: f64) -> usize {
+    (duration_s / dt_s).round().max(0.0) as usize
+}
+
+/// A simulation started at the static equilibrium with a ball at the bottom (so that the
+/// settling transient is only the ball-pass excitation's), at `rpm`.
+pub fn start_at_equilibrium(
+    model: &Arc<BearingModel>,
+    rpm: f64,
+) -> Result<Simulation, AnalysisError> {
+    let ([x, y], _) = modal::static_equilibrium(model, 0.0)?;
+    let mut sim = Simulation::with_displacement(Arc::clone(model), x, y);
+    sim.set_shaft_speed_rpm(rpm);
+    Ok(sim)
+}
+
+/// Settles for `settle_s` at `rpm` from the static equilibrium, then records `record_s`.
+pub fn steady_record(
+    model: &Arc<BearingModel>,
+    rpm: f64,
+    settle_s: f64,
+    record_s: f64,
+    cancel: Option<&AtomicBool>,
+) -> Result<Record, AnalysisError> {
+    let mut sim = start_at_equilibrium(model, rpm)?;
+    let dt = model.time_step_s;
+    let mut left = steps_for(settle_s, dt);
+    while left > 0 {
+        check_cancel(cancel)?;
+        let n = left.min(CANCEL_CHECK_STEPS);
+        sim.run(n, |_| {})?;
+        left -= n;
+    }
+    let n = steps_for(record_s, dt);
+    let mut rec = Record {
+        rpm,
+        dt_s: dt,
+        x_m: Vec::with_capacity(n),
+        y_m: Vec::with_capacity(n),
+        vx_m_s: Vec::with_capacity(n),
+        vy_m_s: Vec::with_capacity(n),
+    };
+    let mut left = n;
+    while left > 0 {
+        check_cancel(cancel)?;
+        let k = left.min(CANCEL_CHECK_STEPS);
+        sim.run(k, |s| {
+            let [x, y, vx, vy] = s.state();
+            rec.x_m.push(x);
+            rec.y_m.push(y);
+            rec.vx_m_s.push(vx);
+            rec.vy_m_s.push(vy);
+        })?;
+        left -= k;
+    }
+    Ok(rec)
+}
+
+/// Natural frequencies "the paper's way" (Section 3.2: "the system was solved with only the
+/// initial conditions"): a free, undamped vibration at zero speed (a ball at the bottom) from the
+/// static equilibrium offset by 1 % of the static deflection in x and in y, recorded for
+/// `record_s`, with the frequency of each axis read off the strongest line of its Hann spectrum
+/// (refined between bins). Returns Hz.
+pub fn free_vibration_hz(model: &BearingModel, record_s: f64) -> Result<Xy, AnalysisError> {
+    let mut m = model.clone();
+    m.damping_n_s_per_m = 0.0;
+    m.shaft_speed_rad_s = 0.0;
+    m.outer_speed_rad_s = 0.0;
+    let m = Arc::new(m);
+    let ([x0, y0], _) = modal::static_equilibrium(&m, 0.0)?;
+    let r = (x0 * x0 + y0 * y0).sqrt().max(1e-9);
+    let mut sim = Simulation::with_displacement(Arc::clone(&m), x0 + 0.01 * r, y0 + 0.01 * r);
+    let mut xs = Vec::new();
+    let mut ys = Vec::new();
+    sim.record(steps_for(record_s, m.time_step_s), &mut xs, &mut ys)?;
+    let mut an = SpectrumAnalyzer::new();
+    let fmax = 5000.0;
+    let sx = an.amplitude_spectrum(&xs, m.time_step_s, Window::Hann, true, Some(fmax));
+    let sy = an.amplitude_spectrum(&ys, m.time_step_s, Window::Hann, true, Some(fmax));
+    let lo = 2.0 * sx.resolution_hz();
+    Ok(Xy {
+        x: sx.peak_in(lo, fmax).map(|p| p.0).unwrap_or(0.0),
+        y: sy.peak_in(lo, fmax).map(|p| p.0).unwrap_or(0.0),
+    })
+}
+
+/// The shaft mass (kg) that puts the linearised x natural frequency (ball at the bottom) at
+/// `target_hz`, all else as in `scenario`. For zero clearance and a gravity-only load,
+/// f ∝ (K/M)^{1/3} (physics.md §1), so M ← M (f/f_target)³ converges in one step; loads and
+/// clearance break the exact scaling, and the iteration continues until f is within 1e-9.
+pub fn calibrate_mass_kg(
+    scenario: &crate::scenario::Scenario,
+    target_hz: f64,
+) -> Result<f64, AnalysisError> {
+    if !(target_hz > 0.0 && target_hz.is_finite()) {
+        return Err(AnalysisError::Invalid(format!(
+            "--fx-hz = {target_hz}: must be a positive frequency in Hz"
+        )));
+    }
+    let mut mass = scenario.mass_kg;
+    for _ in 0..100 {
+        let mut s = scenario.clone();
+        s.mass_kg = mass;
+        let model = BearingModel::new(&s)?;
+        let f = modal::analyse_at(&model, 0.0)?.natural_frequencies_hz.x;
+        if !(f > 0.0) {
+            return Err(AnalysisError::Invalid(
+                "the x natural frequency is zero (no static load along x): a mass cannot set it"
+                    .into(),
+            ));
+        }
+        if (f / target_hz - 1.0).abs() < 1e-9 {
+            return Ok(mass);
+        }
+        mass *= (f / target_hz).powi(3);
+    }
+    Err(AnalysisError::Invalid(format!(
+        "the mass iteration for f_x = {target_hz} Hz did not converge"
+    )))
+}

@@ -1,0 +1,204 @@
+//! Benchmarks of the numeric core, shared by `ballpass bench` and `cargo bench --bench core`
+//! (which also builds and times the C reference in `benches/reference/rk4_step.c`).
+//!
+//! Timings are wall-clock, best of several repetitions, on whatever the machine is doing: they
+//! are reported, never asserted by tests.
+
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+use anyhow::Result;
+use serde::Serialize;
+use serde_json::json;
+
+use crate::analysis::start_at_equilibrium;
+use crate::analysis::sweep::{SweepConfig, default_threads, run_sweep};
+use crate::physics::BearingModel;
+use crate::scenario::{DEFAULT_PRESET, Scenario};
+
+/// Reference figures quoted in the issue for this kind of machine (steps per second on one
+/// core): a tight scalar C step, a vectorised NumPy RK4 over all speeds, SciPy's solve_ivp.
+pub mod reference {
+    /// Scalar C, one core.
+    pub const C_STEPS_PER_S: f64 = 7.0e6;
+    /// NumPy, vectorised over speeds.
+    pub const NUMPY_STEPS_PER_S: f64 = 0.3e6;
+    /// SciPy solve_ivp, equivalent steps.
+    pub const SCIPY_STEPS_PER_S: f64 = 0.08e6;
+}
+
+/// One step-rate measurement.
+#[derive(Debug, Clone, Serialize)]
+pub struct StepRate {
+    /// What was measured.
+    pub case: String,
+    /// RK4 steps per second on one thread.
+    pub steps_per_s: f64,
+    /// Nanoseconds per step.
+    pub ns_per_step: f64,
+}
+
+/// Steps per second of one trajectory of `scenario` at its speed: the best of `repeats` runs of
+/// `steps` steps, started from the static equilibrium.
+pub fn step_rate(
+    case: &str,
+    scenario: &Scenario,
+    steps: usize,
+    repeats: usize,
+) -> Result<StepRate> {
+    let model = Arc::new(BearingModel::new(scenario)?);
+    let mut best = f64::INFINITY;
+    for _ in 0..repeats.max(1) {
+        let mut sim = start_at_equilibrium(&model, scenario.shaft_speed_rpm)?;
+        let t0 = Instant::now();
+        sim.run(steps, |_| {})?;
+        let dt = t0.elapsed().as_secs_f64();
+        std::hint::black_box(sim.state());
+        best = best.min(dt);
+    }
+    let rate = steps as f64 / best;
+    Ok(StepRate {
+        case: case.to_string(),
+        steps_per_s: rate,
+        ns_per_step: 1e9 / rate,
+    })
+}
+
+/// The cases compared. The first is the reference (healthy Hertz on the default preset); each
+/// defect and contact-law case changes one thing. "100 N" adds P_x = 100 N, which takes the most
+/// loaded balls past the Jackson–Green elastic limit (δ/δc ≈ 2.8), so the tabulated law is
+/// evaluated in the step; it is compared with Hertz under the same load.
+pub fn step_cases() -> Result<Vec<(String, Scenario)>> {
+    let d = |set: &[&str]| {
+        Scenario::from_preset(
+            DEFAULT_PRESET,
+            &set.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
+        )
+    };
+    let outer = [
+        "defect.0.kind=outer",
+        "defect.0.width_deg=2",
+        "defect.0.depth_m=20e-6",
+    ];
+    let inner = [
+        "defect.0.kind=inner",
+        "defect.0.width_deg=2",
+        "defect.0.depth_m=20e-6",
+    ];
+    let ball = [
+        "defect.0.kind=ball",
+        "defect.0.width_deg=10",
+        "defect.0.depth_m=20e-6",
+    ];
+    let jg = ["contact.model=jackson-green"];
+    let ke = ["contact.model=kogut-etsion"];
+    let load = ["shaft.load_x_n=100"];
+    fn cat<'a>(parts: &[&[&'a str]]) -> Vec<&'a str> {
+        parts.concat()
+    }
+    Ok(vec![
+        ("healthy, Hertz".into(), d(&[])?),
+        ("outer-race defect, Hertz".into(), d(&outer)?),
+        ("inner-race defect, Hertz".into(), d(&inner)?),
+        ("ball defect, Hertz".into(), d(&ball)?),
+        ("healthy, Jackson-Green (elastic range)".into(), d(&jg)?),
+        ("100 N, Hertz".into(), d(&load)?),
+        ("100 N, Jackson-Green".into(), d(&cat(&[&load, &jg]))?),
+        ("100 N, Kogut-Etsion".into(), d(&cat(&[&load, &ke]))?),
+        (
+            "100 N, Jackson-Green, outer-race defect".into(),
+            d(&cat(&[&load, &jg, &outer]))?,
+        ),
+    ])
+}
+
+/// The paper sweep (500–5000 rpm in 50 rpm steps, 0.5 s settle + 1 s record each at
+/// dt = 1e-5 s) on `threads` threads: (seconds, total RK4 steps).
+pub fn paper_sweep(
+    threads: usize,
+    step_rpm: f64,
+) -> Result<(f64, usize, crate::physics::modal::Xy)> {
+    let s = Scenario::from_preset(DEFAULT_PRESET, &[])?;
+    let model = Arc::new(BearingModel::new(&s)?);
+    let cfg = SweepConfig {
+        speeds_rpm: SweepConfig::speeds(500.0, 5000.0, step_rpm)?,
+        settle_s: 0.5,
+        record_s: 1.0,
+        max_freq_hz: 1000.0,
+        threads,
+    };
+    let steps = cfg.speeds_rpm.len() * 150_000;
+    let t0 = Instant::now();
+    let r = run_sweep(&model, &cfg, &|_, _| {}, &AtomicBool::new(false))?;
+    Ok((t0.elapsed().as_secs_f64(), steps, r.resonance_rpm))
+}
+
+/// `ballpass bench`.
+pub fn run(json_out: bool, quick: bool) -> Result<ExitCode> {
+    let steps = if quick { 200_000 } else { 3_000_000 };
+    let repeats = if quick { 1 } else { 5 };
+    let mut rates = Vec::new();
+    for (name, s) in step_cases()? {
+        rates.push(step_rate(&name, &s, steps, repeats)?);
+    }
+    let threads = default_threads();
+    let (sweep_s, sweep_steps, res) = paper_sweep(threads, if quick { 450.0 } else { 50.0 })?;
+    let base = rates[0].steps_per_s;
+    if json_out {
+        let v = json!({
+            "step": rates,
+            "slowdown_vs_healthy_hertz": rates.iter().map(|r| base / r.steps_per_s - 1.0).collect::<Vec<_>>(),
+            "ratio_to_c_reference": base / reference::C_STEPS_PER_S,
+            "paper_sweep": {
+                "seconds": sweep_s,
+                "threads": threads,
+                "rk4_steps": sweep_steps,
+                "steps_per_s": sweep_steps as f64 / sweep_s,
+                "resonance_rpm": res,
+                "quick": quick,
+            },
+            "reference_steps_per_s": {
+                "c_scalar_one_core": reference::C_STEPS_PER_S,
+                "numpy_vectorised": reference::NUMPY_STEPS_PER_S,
+                "scipy_solve_ivp": reference::SCIPY_STEPS_PER_S,
+            },
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!("RK4 step, one trajectory, one thread (best of {repeats} × {steps} steps):");
+    for r in &rates {
+        println!(
+            "  {:<40} {:>7.2} M steps/s  {:>6.1} ns/step  {:+.1} % vs healthy Hertz",
+            r.case,
+            r.steps_per_s / 1e6,
+            r.ns_per_step,
+            100.0 * (base / r.steps_per_s - 1.0)
+        );
+    }
+    println!(
+        "  reference points (issue): scalar C {:.1} M/s, NumPy {:.2} M/s, SciPy {:.2} M/s; healthy Hertz here = {:.2} × the C figure",
+        reference::C_STEPS_PER_S / 1e6,
+        reference::NUMPY_STEPS_PER_S / 1e6,
+        reference::SCIPY_STEPS_PER_S / 1e6,
+        base / reference::C_STEPS_PER_S
+    );
+    println!(
+        "  (`cargo bench --bench core` builds the C reference step and times it in the same run)"
+    );
+    println!(
+        "Paper sweep{}: {} RK4 steps in {sweep_s:.2} s on {threads} threads ({:.2} M steps/s); resonance x {:.0} rpm, y {:.0} rpm",
+        if quick {
+            " (quick: 450 rpm steps)"
+        } else {
+            " (500–5000 rpm, 50 rpm steps, 0.5 + 1 s)"
+        },
+        sweep_steps,
+        sweep_steps as f64 / sweep_s / 1e6,
+        res.x,
+        res.y
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,679 @@
+//! The 2-DOF shaft on massless balls (the seed's Eq. 11–12), integrated by fixed-step RK4.
+//!
+//! Sign convention: x points down (along gravity), y horizontal; ball j sits at
+//! θ_j = θ_cage + 2πj/Z measured from +x, so ball 0 starts at the bottom. With
+//! δ_j = x cos θ_j + y sin θ_j − c_r − β_j and Q_j = Q(δ_j) (zero when δ_j ≤ 0):
+//!
+//! M ẍ + c ẋ + Σ Q_j cos θ_j = M g + P_x
+//! M ÿ + c ẏ + Σ Q_j sin θ_j = P_y
+//!
+//! so P_x and P_y are external forces on the shaft along +x and +y (the seed writes them on the
+//! other side of the equation; physics.md §1).
+//!
+//! The cage angle is integrated, θ_cage += ω_cage dt, not computed as ω_cage t, so a speed change
+//! during a run moves no ball. The ball directions are handled in the cage frame: the shaft
+//! displacement is rotated into it once per force evaluation, so each ball costs a dot product
+//! with its fixed direction (cos φ_j, sin φ_j) and no trigonometry.
+
+use std::f64::consts::TAU;
+use std::sync::Arc;
+
+use super::PhysicsError;
+use super::defect::Angles;
+use super::law::{HertzLaw, RadialLoad};
+use super::model::{BallContact, BearingModel};
+
+/// Default rate at which the shaft speed follows a new target, rad/s² (2000 rpm per second):
+/// fast enough to feel immediate on the slider, slow enough to show the sweep through a
+/// resonance.
+pub const DEFAULT_RAMP_RAD_S2: f64 = 2000.0 * TAU / 60.0;
+
+/// Steps between exact recomputations of the cage direction from the integrated angle.
+const RESYNC_STEPS: u32 = 4096;
+
+/// The integrated state and the bearing's rotation.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    model: Arc<BearingModel>,
+    /// (x, y, ẋ, ẏ) in m and m/s.
+    state: [f64; 4],
+    time_s: f64,
+    angles: Angles,
+    shaft_speed_rad_s: f64,
+    outer_speed_rad_s: f64,
+    target_shaft_speed_rad_s: f64,
+    ramp_rad_s2: f64,
+    /// (sin, cos) of the cage angle at the start of the next step.
+    cage_sin_cos: (f64, f64),
+    /// The cage speed for which `rotation_half` holds, rad/s (NaN: none yet).
+    rotation_speed_rad_s: f64,
+    /// (sin, cos) of ω_c dt/2.
+    rotation_half: (f64, f64),
+    /// Steps since the cage direction was last computed from the angle.
+    steps_since_resync: u32,
+    /// Extra clearance per ball at t, t + dt/2, t + dt (defects only).
+    beta: Vec<f64>,
+    /// φ_j = 2πj/Z.
+    ball_offsets: Vec<f64>,
+    /// (δ_max + c_r)², m².
+    limit_sq_m2: f64,
+}
+
+impl Simulation {
+    /// Starts at rest at the origin (centred shaft) with the model's speeds, cage angle 0 (a ball
+    /// at the bottom).
+    pub fn new(model: Arc<BearingModel>) -> Self {
+        let z = model.ball_count;
+        let lim = model.max_deflection_m + model.clearance_m;
+        Self {
+            state: [0.0; 4],
+            time_s: 0.0,
+            angles: Angles::default(),
+            shaft_speed_rad_s: model.shaft_speed_rad_s,
+            outer_speed_rad_s: model.outer_speed_rad_s,
+            target_shaft_speed_rad_s: model.shaft_speed_rad_s,
+            ramp_rad_s2: DEFAULT_RAMP_RAD_S2,
+            cage_sin_cos: (0.0, 1.0),
+            rotation_speed_rad_s: f64::NAN,
+            rotation_half: (0.0, 1.0),
+            steps_since_resync: 0,
+            beta: vec![0.0; 3 * z],
+            ball_offsets: (0..z).map(|j| TAU * j as f64 / z as f64).collect(),
+            limit_sq_m2: lim * lim,
+            model,
+        }
+    }
+
+    /// Starts at a given displacement (m), at rest.
+    pub fn with_displacement(model: Arc<BearingModel>, x_m: f64, y_m: f64) -> Self {
+        let mut s = Self::new(model);
+        s.state = [x_m, y_m, 0.0, 0.0];
+        s
+    }
+
+    /// The model.
+    pub fn model(&self) -> &Arc<BearingModel> {
+        &self.model
+    }
+
+    /// (x, y, ẋ, ẏ), m and m/s.
+    pub fn state(&self) -> [f64; 4] {
+        self.state
+    }
+
+    /// Sets (x, y, ẋ, ẏ).
+    pub fn set_state(&mut self, state: [f64; 4]) {
+        self.state = state;
+    }
+
+    /// Simulated time, s.
+    pub fn time_s(&self) -> f64 {
+        self.time_s
+    }
+
+    /// Rotation angles now, rad.
+    pub fn angles(&self) -> Angles {
+        self.angles
+    }
+
+    /// Sets the cage angle (rad), e.g. to start with a given ball position.
+    pub fn set_cage_angle_rad(&mut self, a: f64) {
+        self.angles.cage_rad = a.rem_euclid(TAU);
+        self.cage_sin_cos = self.angles.cage_rad.sin_cos();
+        self.rotation_speed_rad_s = f64::NAN;
+    }
+
+    /// Current shaft speed, rpm.
+    pub fn shaft_speed_rpm(&self) -> f64 {
+        self.shaft_speed_rad_s * 60.0 / TAU
+    }
+
+    /// Target shaft speed, rpm.
+    pub fn target_shaft_speed_rpm(&self) -> f64 {
+        self.target_shaft_speed_rad_s * 60.0 / TAU
+    }
+
+    /// Sets the speed at once (the balls do not jump: only their speed changes).
+    pub fn set_shaft_speed_rpm(&mut self, rpm: f64) {
+        self.shaft_speed_rad_s = rpm * TAU / 60.0;
+        self.target_shaft_speed_rad_s = self.shaft_speed_rad_s;
+    }
+
+    /// Sets a target speed that the shaft reaches at the ramp rate.
+    pub fn set_target_shaft_speed_rpm(&mut self, rpm: f64) {
+        self.target_shaft_speed_rad_s = rpm * TAU / 60.0;
+    }
+
+    /// Sets the ramp rate for target changes, rpm per second (> 0).
+    pub fn set_ramp_rpm_per_s(&mut self, rpm_per_s: f64) {
+        if rpm_per_s > 0.0 {
+            self.ramp_rad_s2 = rpm_per_s * TAU / 60.0;
+        }
+    }
+
+    /// Outer race speed, rpm.
+    pub fn set_outer_speed_rpm(&mut self, rpm: f64) {
+        self.outer_speed_rad_s = rpm * TAU / 60.0;
+    }
+
+    /// Cage speed now, rad/s.
+    pub fn cage_speed_rad_s(&self) -> f64 {
+        self.model
+            .kinematics
+            .cage_speed(self.shaft_speed_rad_s, self.outer_speed_rad_s)
+    }
+
+    /// Advances one RK4 step.
+    #[inline]
+    pub fn step(&mut self) -> Result<(), PhysicsError> {
+        let model = Arc::clone(&self.model);
+        if model.defects.is_empty() {
+            match model.law.hertz() {
+                Some(law) => self.step_with::<_, false>(&law),
+                None => {
+                    let law = model
+                        .law
+                        .tabulated()
+                        .ok_or_else(|| PhysicsError::Model("contact law has no table".into()))?;
+                    self.step_with::<_, false>(&law)
+                }
+            }
+        } else {
+            match model.law.hertz() {
+                Some(law) => self.step_with::<_, true>(&law),
+                None => {
+                    let law = model
+                        .law
+                        .tabulated()
+                        .ok_or_else(|| PhysicsError::Model("contact law has no table".into()))?;
+                    self.step_with::<_, true>(&law)
+                }
+            }
+        }
+    }
+
+    /// Advances `n` steps, calling `each` after every step.
+    pub fn run<F: FnMut(&Simulation)>(
+        &mut self,
+        n: usize,
+        mut each: F,
+    ) -> Result<(), PhysicsError> {
+        let model = Arc::clone(&self.model);
+        macro_rules! go {
+            ($law:expr, $def:literal) => {{
+                let law = $law;
+                for _ in 0..n {
+                    self.step_with::<_, $def>(&law)?;
+                    each(self);
+                }
+                Ok(())
+            }};
+        }
+        let tab = model.law.tabulated();
+        match (model.law.hertz(), model.defects.is_empty()) {
+            (Some(h), true) => go!(h, false),
+            (Some(h), false) => go!(h, true),
+            (None, empty) => {
+                let t =
+                    tab.ok_or_else(|| PhysicsError::Model("contact law has no table".into()))?;
+                if empty { go!(t, false) } else { go!(t, true) }
+            }
+        }
+    }
+
+    /// Advances `n` steps, recording x and y (m) after each into the given vectors.
+    pub fn record(
+        &mut self,
+        n: usize,
+        x: &mut Vec<f64>,
+        y: &mut Vec<f64>,
+    ) -> Result<(), PhysicsError> {
+        x.reserve(n);
+        y.reserve(n);
+        self.run(n, |s| {
+            x.push(s.state[0]);
+            y.push(s.state[1]);
+        })
+    }
+
+    #[inline(always)]
+    fn step_with<L: RadialLoad, const DEFECTS: bool>(
+        &mut self,
+        law: &L,
+    ) -> Result<(), PhysicsError> {
+        let m = &*self.model;
+        let dt = m.time_step_s;
+        // Speed ramp: piecewise constant within a step.
+        if self.shaft_speed_rad_s != self.target_shaft_speed_rad_s {
+            let dw = self.target_shaft_speed_rad_s - self.shaft_speed_rad_s;
+            let max = self.ramp_rad_s2 * dt;
+            self.shaft_speed_rad_s += dw.clamp(-max, max);
+        }
+        let wc = m
+            .kinematics
+            .cage_speed(self.shaft_speed_rad_s, self.outer_speed_rad_s);
+        let half = 0.5 * dt;
+        let a0 = self.angles.cage_rad;
+        let a2 = a0 + wc * dt;
+        // Cage direction at t, t + dt/2, t + dt. At constant speed it is advanced by a cached
+        // rotation of ω_c dt/2 (two complex multiplies instead of two sin/cos), renormalised each
+        // step and re-synchronised with the integrated angle every RESYNC_STEPS steps, so the
+        // two never differ by more than about 1e-13 rad.
+        let (s0, c0) = self.cage_sin_cos;
+        let (s1, c1, s2, c2) =
+            if wc == self.rotation_speed_rad_s && self.steps_since_resync < RESYNC_STEPS {
+                self.steps_since_resync += 1;
+                let (sh, ch) = self.rotation_half;
+                let (s1, c1) = (s0 * ch + c0 * sh, c0 * ch - s0 * sh);
+                let (s2, c2) = (s1 * ch + c1 * sh, c1 * ch - s1 * sh);
+                let n = 1.5 - 0.5 * (s2 * s2 + c2 * c2);
+                (s1, c1, s2 * n, c2 * n)
+            } else {
+                self.rotation_speed_rad_s = wc;
+                self.rotation_half = (wc * half).sin_cos();
+                self.steps_since_resync = 0;
+                let (s1, c1) = (a0 + wc * half).sin_cos();
+                let (s2, c2) = a2.sin_cos();
+                (s1, c1, s2, c2)
+            };
+
+        let z = m.ball_count;
+        let ws = self.shaft_speed_rad_s;
+        let wo = self.outer_speed_rad_s;
+        let wb = m.kinematics.ball_spin_speed(ws, wo);
+        let y0 = self.state;
+        // With defects: only when a ball can be inside one during this step are the extra
+        // clearances computed (at the three RK4 times) and used; otherwise the healthy
+        // equations apply unchanged.
+        let active = DEFECTS && {
+            let speeds = Angles {
+                cage_rad: wc,
+                shaft_rad: ws,
+                outer_rad: wo,
+                spin_rad: wb,
+            };
+            m.defects
+                .iter()
+                .any(|d| d.may_touch(&self.angles, &speeds, dt))
+        };
+        if active {
+            self.beta.iter_mut().for_each(|b| *b = 0.0);
+            for (k, tau) in [0.0, half, dt].into_iter().enumerate() {
+                let a = Angles {
+                    cage_rad: a0 + wc * tau,
+                    shaft_rad: self.angles.shaft_rad + ws * tau,
+                    outer_rad: self.angles.outer_rad + wo * tau,
+                    spin_rad: self.angles.spin_rad + wb * tau,
+                };
+                let slot = &mut self.beta[k * z..(k + 1) * z];
+                for d in &m.defects {
+                    d.add_clearance(&a, slot);
+                }
+            }
+            let (b0, b1, b2) = (&self.beta[..z], &self.beta[z..2 * z], &self.beta[2 * z..]);
+            self.state = rk4_step(&y0, dt, |stage, y| match stage {
+                0 => rhs::<L, true>(m, law, y, c0, s0, b0),
+                1 | 2 => rhs::<L, true>(m, law, y, c1, s1, b1),
+                _ => rhs::<L, true>(m, law, y, c2, s2, b2),
+            });
+        } else {
+            self.state = rk4_step(&y0, dt, |stage, y| match stage {
+                0 => rhs::<L, false>(m, law, y, c0, s0, &[]),
+                1 | 2 => rhs::<L, false>(m, law, y, c1, s1, &[]),
+                _ => rhs::<L, false>(m, law, y, c2, s2, &[]),
+            });
+        }
+
+        self.time_s += dt;
+        self.angles.cage_rad = wrap_tau(a2);
+        self.cage_sin_cos = (s2, c2);
+        self.angles.shaft_rad = wrap_tau(self.angles.shaft_rad + ws * dt);
+        self.angles.outer_rad = wrap_tau(self.angles.outer_rad + wo * dt);
+        self.angles.spin_rad = wrap_tau(self.angles.spin_rad + wb * dt);
+
+        let [x, y, _, _] = self.state;
+        // Also false for NaN: one comparison catches both kinds of divergence.
+        if x * x + y * y <= self.limit_sq_m2 {
+            Ok(())
+        } else {
+            Err(self.divergence())
+        }
+    }
+
+    #[cold]
+    fn divergence(&self) -> PhysicsError {
+        let [x, y, vx, vy] = self.state;
+        let reason = if !(x.is_finite() && y.is_finite() && vx.is_finite() && vy.is_finite()) {
+            format!(
+                "the state is no longer finite (x = {x:e} m, y = {y:e} m); the time step {} s may \
+                 be too coarse for the contact stiffness",
+                self.model.time_step_s
+            )
+        } else {
+            let r = (x * x + y * y).sqrt();
+            format!(
+                "the shaft moved {:.2} µm from the centre, which puts {:.2} µm on a ball, beyond the \
+                 contact model's limit of {:.2} µm ({} % of the ball diameter): the load is too \
+                 large for this bearing, or the run is unstable",
+                r * 1e6,
+                (r - self.model.clearance_m) * 1e6,
+                self.model.max_deflection_m * 1e6,
+                super::model::MAX_DEFLECTION_FRACTION_OF_BALL * 100.0
+            )
+        };
+        PhysicsError::Diverged {
+            time_s: self.time_s,
+            reason,
+        }
+    }
+
+    /// Extra clearance per ball now, m.
+    pub fn defect_clearance_m(&self) -> Vec<f64> {
+        let mut beta = vec![0.0; self.model.ball_count];
+        for d in &self.model.defects {
+            d.add_clearance(&self.angles, &mut beta);
+        }
+        beta
+    }
+
+    /// Contact state of every ball now.
+    pub fn ball_contacts(&self) -> Vec<BallContact> {
+        let m = &*self.model;
+        let beta = self.defect_clearance_m();
+        let [x, y, _, _] = self.state;
+        (0..m.ball_count)
+            .map(|j| {
+                let th = self.angles.cage_rad + self.ball_offsets[j];
+                let (s, c) = th.sin_cos();
+                let d = x * c + y * s - m.clearance_m - beta[j];
+                m.ball_contact(th, d, beta[j])
+            })
+            .collect()
+    }
+
+    /// The net contact force on the shaft now, (F_x, F_y), N.
+    pub fn contact_force_n(&self) -> [f64; 2] {
+        let m = &*self.model;
+        let beta = self.defect_clearance_m();
+        let [x, y, _, _] = self.state;
+        let mut f = [0.0; 2];
+        for (&phi, &b) in self.ball_offsets.iter().zip(&beta) {
+            let (s, c) = (self.angles.cage_rad + phi).sin_cos();
+            let q = m.law.load_n(x * c + y * s - m.clearance_m - b);
+            f[0] += q * c;
+            f[1] += q * s;
+        }
+        f
+    }
+}
+
+/// One classical fourth-order Runge–Kutta step of ẏ = f(y) from `y0` over `dt`. `f` receives the
+/// stage (0 at t, 1 and 2 at t + dt/2, 3 at t + dt) so that time-dependent terms (the cage
+/// angle) are evaluated where RK4 needs them. Every trajectory in ballpass goes through this
+/// function; the tests check its order on a linear oscillator.
+#[inline(always)]
+pub fn rk4_step<const N: usize, F: FnMut(usize, &[f64; N]) -> [f64; N]>(
+    y0: &[f64; N],
+    dt: f64,
+    mut f: F,
+) -> [f64; N] {
+    let half = 0.5 * dt;
+    let axpy = |h: f64, k: &[f64; N]| -> [f64; N] { std::array::from_fn(|i| y0[i] + h * k[i]) };
+    let k1 = f(0, y0);
+    let k2 = f(1, &axpy(half, &k1));
+    let k3 = f(2, &axpy(half, &k2));
+    let k4 = f(3, &axpy(dt, &k3));
+    let sixth = dt / 6.0;
+    std::array::from_fn(|i| y0[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]))
+}
+
+/// Right-hand side of the equations of motion with the cage at (cos, sin) = (c, s).
+#[inline(always)]
+fn rhs<L: RadialLoad, const DEFECTS: bool>(
+    m: &BearingModel,
+    law: &L,
+    st: &[f64; 4],
+    c: f64,
+    s: f64,
+    beta: &[f64],
+) -> [f64; 4] {
+    let [x, y, vx, vy] = *st;
+    // Displacement in the cage frame.
+    let xr = x * c + y * s;
+    let yr = y * c - x * s;
+    // No ball deflects more than |(x, y)| − c_r: when that is within the law's elastic limit
+    // (always, for Hertz), every ball follows Hertz and the elasto-plastic law is not evaluated.
+    let lim = law.elastic_limit_m() + m.clearance_m;
+    let (fx, fy) = if x * x + y * y <= lim * lim {
+        ball_forces::<_, DEFECTS>(
+            m,
+            &HertzLaw {
+                stiffness: law.stiffness(),
+            },
+            xr,
+            yr,
+            beta,
+        )
+    } else {
+        ball_forces::<_, DEFECTS>(m, law, xr, yr, beta)
+    };
+    // Back to the fixed frame.
+    let fxw = c * fx - s * fy;
+    let fyw = s * fx + c * fy;
+    let inv_m = 1.0 / m.mass_kg;
+    [
+        vx,
+        vy,
+        (m.force_x_n - m.damping_n_s_per_m * vx - fxw) * inv_m,
+        (m.force_y_n - m.damping_n_s_per_m * vy - fyw) * inv_m,
+    ]
+}
+
+/// Σ Q_j (cos φ_j, sin φ_j) in the cage frame for a cage-frame displacement (xr, yr).
+#[inline(always)]
+fn ball_forces<L: RadialLoad, const DEFECTS: bool>(
+    m: &BearingModel,
+    law: &L,
+    xr: f64,
+    yr: f64,
+    beta: &[f64],
+) -> (f64, f64) {
+    let cr = m.clearance_m;
+    let mut fx = 0.0;
+    let mut fy = 0.0;
+    if DEFECTS {
+        for ((&cj, &sj), &bj) in m.ball_cos.iter().zip(&m.ball_sin).zip(beta) {
+            let q = law.load_n(xr * cj + yr * sj - cr - bj);
+            fx += q * cj;
+            fy += q * sj;
+        }
+    } else {
+        for (&cj, &sj) in m.ball_cos.iter().zip(&m.ball_sin) {
+            let q = law.load_n(xr * cj + yr * sj - cr);
+            fx += q * cj;
+            fy += q * sj;
+        }
+    }
+    (fx, fy)
+}
+
+/// Wraps an angle that has just left [0, 2π) by less than a turn back into it (the step's
+/// angles advance by a small fraction of a turn); anything else goes through rem_euclid.
+#[inline(always)]
+fn wrap_tau(a: f64) -> f64 {
+    if (0.0..TAU).contains(&a) {
+        a
+    } else if (TAU..2.0 * TAU).contains(&a) {
+        a - TAU
+    } else if (-TAU..0.0).contains(&a) {
+        a + TAU
+    } else {
+        a.rem_euclid(TAU)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::modal::static_equilibrium;
+    use crate::scenario::Scenario;
+
+    fn default_model(overrides: &[&str]) -> Arc<BearingModel> {
+        let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+        let s = Scenario::from_preset("6203-polymer-hybrid", &o).expect("preset");
+        Arc::new(BearingModel::new(&s).expect("model"))
+    }
+
+    /// The error of x(n dt) of ẍ = −ω² x, x(0) = 1, by `rk4_step`, against cos(ω n dt).
+    fn oscillator_error(omega: f64, dt: f64, n: usize) -> f64 {
+        let mut y = [1.0, 0.0];
+        for _ in 0..n {
+            y = rk4_step(&y, dt, |_, s| [s[1], -omega * omega * s[0]]);
+        }
+        (y[0] - (omega * dt * n as f64).cos()).abs()
+    }
+
+    /// Classical RK4 is fourth order: halving dt divides the global error by 2⁴ = 16. On
+    /// ẍ = −ω²x its phase error grows as (ω dt)⁴ ω t / 120 and its amplitude error as
+    /// (ω dt)⁵ ω t / 144, so the runs end where cos crosses zero (the phase error alone shows)
+    /// with ω dt = 0.1, 0.05, 0.025, where the next term is below 1 %: ratio 16 ± 1.
+    #[test]
+    fn rk4_is_fourth_order_on_a_linear_oscillator() {
+        let omega = std::f64::consts::TAU * 50.0;
+        let h = 0.1 / omega;
+        // About ten periods, ending at ω t = 20.5 π to rounding of n.
+        let n = (20.5 * std::f64::consts::PI / 0.1).round() as usize;
+        let e1 = oscillator_error(omega, h, n);
+        let e2 = oscillator_error(omega, h / 2.0, 2 * n);
+        let e3 = oscillator_error(omega, h / 4.0, 4 * n);
+        for (a, b) in [(e1, e2), (e2, e3)] {
+            let r = a / b;
+            assert!((15.0..17.0).contains(&r), "error ratio {r} ({a:e} / {b:e})");
+        }
+    }
+
+    /// The bearing model itself converges at fourth order: at zero speed from an offset, no
+    /// ball crosses δ = 0 (the loaded balls stay loaded, the others stay free), so the
+    /// right-hand side is smooth and Richardson's ratio (x_dt − x_dt/2)/(x_dt/2 − x_dt/4) is 16.
+    /// Steps of 4e-5 to 1e-5 s (60 to 240 a period) keep it in the asymptotic range: 16 ± 2.
+    #[test]
+    fn bearing_step_is_fourth_order() {
+        let run = |dt: f64| {
+            let s = Scenario::from_preset(
+                "6203-polymer-hybrid",
+                &[
+                    format!("solver.time_step_s={dt}"),
+                    "operation.shaft_speed_rpm=0".into(),
+                    "shaft.damping_n_s_per_m=0".into(),
+                ],
+            )
+            .expect("preset");
+            let m = Arc::new(BearingModel::new(&s).expect("model"));
+            let ([x0, y0], _) = static_equilibrium(&m, 0.0).expect("eq");
+            let mut sim = Simulation::with_displacement(m, x0 * 1.05, y0 + 0.05 * x0);
+            sim.run((0.02 / dt).round() as usize, |_| {}).expect("run");
+            sim.state()[0]
+        };
+        let (a, b, c) = (run(4e-5), run(2e-5), run(1e-5));
+        let ratio = (a - b) / (b - c);
+        assert!((14.0..18.0).contains(&ratio), "Richardson ratio {ratio}");
+    }
+
+    /// Started at the static equilibrium at zero speed, the shaft stays there: the contact
+    /// forces balance M g to the Newton solver's 1e-11 relative tolerance, so the drift after
+    /// 0.1 s is far below a nanometre (1e-6 of the 8.3 µm deflection is allowed).
+    #[test]
+    fn equilibrium_is_an_equilibrium() {
+        let m = default_model(&["operation.shaft_speed_rpm=0"]);
+        let ([x0, y0], _) = static_equilibrium(&m, 0.0).expect("eq");
+        let mut sim = Simulation::with_displacement(Arc::clone(&m), x0, y0);
+        sim.run(10_000, |_| {}).expect("run");
+        let [x, y, _, _] = sim.state();
+        assert!((x - x0).abs() < 1e-6 * x0 && y.abs() < 1e-6 * x0, "{x} {y}");
+    }
+
+    /// Undamped at zero speed the system is conservative: ½M|v|² + Σ(2/5)K δ_j^{5/2} − F·r is
+    /// constant. RK4's energy error per period is O((ω dt)⁴) ≈ 3e-7 here; over 0.1 s (21
+    /// periods) the drift must stay below 1e-6 of the oscillation energy.
+    #[test]
+    fn energy_is_conserved_without_damping() {
+        let m = default_model(&["operation.shaft_speed_rpm=0", "shaft.damping_n_s_per_m=0"]);
+        let ([x0, _], _) = static_equilibrium(&m, 0.0).expect("eq");
+        let energy = |s: &Simulation| {
+            let [x, y, vx, vy] = s.state();
+            let k = m.law.radial_stiffness;
+            let mut u = 0.0;
+            for j in 0..m.ball_count {
+                let d = x * m.ball_cos[j] + y * m.ball_sin[j];
+                if d > 0.0 {
+                    u += 0.4 * k * d.powf(2.5);
+                }
+            }
+            0.5 * m.mass_kg * (vx * vx + vy * vy) + u - m.force_x_n * x - m.force_y_n * y
+        };
+        let mut sim = Simulation::with_displacement(Arc::clone(&m), 1.2 * x0, 0.1 * x0);
+        let e0 = energy(&sim);
+        let mut rest = Simulation::with_displacement(Arc::clone(&m), x0, 0.0);
+        let e_min = energy(&rest);
+        rest.run(1, |_| {}).expect("run");
+        sim.run(10_000, |_| {}).expect("run");
+        let drift = (energy(&sim) - e0).abs() / (e0 - e_min).abs();
+        assert!(drift < 1e-6, "relative energy drift {drift}");
+    }
+
+    /// Changing the speed mid-run moves no ball: the cage angle advances by at most ω_c dt per
+    /// step across the change (it is integrated, not recomputed as ω t).
+    #[test]
+    fn speed_change_moves_no_ball() {
+        let m = default_model(&[]);
+        let mut sim = Simulation::new(Arc::clone(&m));
+        sim.run(1000, |_| {}).expect("run");
+        let before = sim.angles().cage_rad;
+        sim.set_shaft_speed_rpm(6000.0);
+        sim.step().expect("step");
+        let after = sim.angles().cage_rad;
+        let max = sim.cage_speed_rad_s() * m.time_step_s;
+        assert!((after - before - max).abs() < 1e-12, "{before} -> {after}");
+        // And the ramped target approaches at the ramp rate.
+        sim.set_ramp_rpm_per_s(1000.0);
+        sim.set_target_shaft_speed_rpm(5000.0);
+        sim.run(100, |_| {}).expect("run");
+        let rpm = sim.shaft_speed_rpm();
+        assert!(
+            (rpm - (6000.0 - 1000.0 * 100.0 * m.time_step_s)).abs() < 1e-6,
+            "{rpm}"
+        );
+    }
+
+    /// The cage direction advanced by the cached rotation stays on the integrated angle: after
+    /// 100 000 steps (0.4 turn per 1000 steps at 3050 rpm) the two agree to 1e-12 rad.
+    #[test]
+    fn cached_rotation_tracks_the_angle() {
+        let m = default_model(&[]);
+        let mut sim = Simulation::new(m);
+        sim.run(100_003, |_| {}).expect("run");
+        let (s, c) = sim.cage_sin_cos;
+        let (s_ref, c_ref) = sim.angles().cage_rad.sin_cos();
+        assert!((s - s_ref).abs() < 1e-12 && (c - c_ref).abs() < 1e-12);
+    }
+
+    /// An impossible load is reported as divergence, naming the limit, not as a panic or NaN.
+    #[test]
+    fn overload_diverges_with_a_message() {
+        let mut model = (*default_model(&[])).clone();
+        model.force_x_n = 1e6;
+        let mut sim = Simulation::new(Arc::new(model));
+        let err = sim.run(100_000, |_| {}).expect_err("must diverge");
+        let msg = err.to_string();
+        assert!(msg.contains("diverged") && msg.contains("limit"), "{msg}");
+    }
+
+    /// A non-finite state stops the run at once.
+    #[test]
+    fn nan_state_diverges() {
+        let mut sim = Simulation::new(default_model(&[]));
+        sim.set_state([f64::NAN, 0.0, 0.0, 0.0]);
+        let err = sim.step().expect_err("must diverge");
+        assert!(err.to_string().contains("no longer finite"), "{err}");
+    }
+}

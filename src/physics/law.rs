@@ -1,0 +1,409 @@
+//! The radial load–deflection law of one ball (its inner and outer contacts in series), as used in
+//! the equations of motion.
+//!
+//! * Hertz: Q = K δ^{3/2}, K the series stiffness of the two Harris contacts, scaled to the radial
+//!   direction by cos^{5/2} α (Harris: Q_r = Q cos α at δ_n = δ_r cos α).
+//! * Jackson–Green and Kogut–Etsion: each contact follows its own elasto-plastic law
+//!   ([`super::plastic`]); the two carry the same load, so δ = δ_i(Q) + δ_o(Q). That relation has
+//!   no closed form, so it is solved once when the model is built and tabulated as
+//!   g(δ) = Q(δ) / (K δ^{3/2}) on a uniform grid of δ. In the RK4 step the law costs one
+//!   multiply-add and two table reads more than Hertz's. g = 1 wherever both contacts are elastic,
+//!   so the laws agree with Hertz there.
+
+use super::hertz::HertzContact;
+use super::plastic::{JacksonGreen, KogutEtsion, YieldOnset, jackson_green_c, kogut_etsion_k};
+use crate::scenario::ContactModelKind;
+
+/// Grid points of the tabulated laws. 4096 points over the deflection limit put the first
+/// yield (δ ≈ 20 µm for the 6203 in POM, limit 106 µm) about 800 points in: interpolation error
+/// of g is below 1e-5 where g is smooth.
+pub const TABLE_POINTS: usize = 4096;
+
+/// A law evaluated in the inner loop: radial load (N) at radial deflection (m, any sign).
+pub trait RadialLoad {
+    /// Q(δ), zero for δ ≤ 0.
+    fn load_n(&self, deflection_m: f64) -> f64;
+    /// Below this radial deflection the law is exactly Hertz's, Q = K δ^{3/2}, m (infinite for
+    /// Hertz itself). The step uses it to skip the elasto-plastic evaluation when no ball can
+    /// exceed it.
+    fn elastic_limit_m(&self) -> f64;
+    /// K of the Hertz part, N/m^{3/2}.
+    fn stiffness(&self) -> f64;
+    /// Whether the law departs from Hertz above its elastic limit.
+    const TABULATED: bool;
+    /// g(δ) − 1 for δ above the elastic limit (the fractional departure from Hertz).
+    fn excess_ratio(&self, deflection_m: f64) -> f64;
+}
+
+/// Hertz law, Q = K δ^{3/2}.
+#[derive(Debug, Clone, Copy)]
+pub struct HertzLaw {
+    /// Radial stiffness K_r, N/m^{3/2}.
+    pub stiffness: f64,
+}
+
+impl RadialLoad for HertzLaw {
+    #[inline(always)]
+    fn load_n(&self, deflection_m: f64) -> f64 {
+        let d = deflection_m.max(0.0);
+        self.stiffness * d * d.sqrt()
+    }
+    #[inline(always)]
+    fn elastic_limit_m(&self) -> f64 {
+        f64::INFINITY
+    }
+    const TABULATED: bool = false;
+    #[inline(always)]
+    fn excess_ratio(&self, _deflection_m: f64) -> f64 {
+        0.0
+    }
+    #[inline(always)]
+    fn stiffness(&self) -> f64 {
+        self.stiffness
+    }
+}
+
+/// Tabulated law Q = K δ^{3/2} g(δ) (borrowed view used inside the step); g = 1 below the
+/// elastic limit, where the table is not read.
+#[derive(Debug, Clone, Copy)]
+pub struct TableLaw<'a> {
+    stiffness: f64,
+    inv_step: f64,
+    max_index: f64,
+    elastic_limit_m: f64,
+    /// (g_k, g_{k+1} − g_k).
+    ratio: &'a [[f64; 2]; TABLE_POINTS],
+}
+
+impl RadialLoad for TableLaw<'_> {
+    #[inline(always)]
+    fn load_n(&self, deflection_m: f64) -> f64 {
+        let d = deflection_m.max(0.0);
+        let q = self.stiffness * d * d.sqrt();
+        if d <= self.elastic_limit_m {
+            return q;
+        }
+        table_lookup(self.ratio, (d * self.inv_step).min(self.max_index)) * q
+    }
+    #[inline(always)]
+    fn elastic_limit_m(&self) -> f64 {
+        self.elastic_limit_m
+    }
+    const TABULATED: bool = true;
+    #[inline(always)]
+    fn excess_ratio(&self, deflection_m: f64) -> f64 {
+        table_lookup(
+            self.ratio,
+            (deflection_m * self.inv_step).min(self.max_index),
+        ) - 1.0
+    }
+    #[inline(always)]
+    fn stiffness(&self) -> f64 {
+        self.stiffness
+    }
+}
+
+/// Linear interpolation in the table at grid coordinate u ∈ [0, TABLE_POINTS − 2].
+///
+/// floor(u) is taken with the 1.5·2^52 trick (adding it leaves the integer part in the low
+/// mantissa bits, rounded to nearest, so u − 0.5 is added to get the floor) instead of a
+/// float-to-integer conversion and back, which costs about twice as much in the step.
+#[inline(always)]
+fn table_lookup(ratio: &[[f64; 2]; TABLE_POINTS], u: f64) -> f64 {
+    const MAGIC: f64 = 6_755_399_441_055_744.0; // 1.5 · 2^52
+    let t = (u - 0.5) + MAGIC;
+    let i = ((t.to_bits() & 0xFFFF_FFFF) as usize).min(TABLE_POINTS - 1);
+    let f = u - (t - MAGIC);
+    let [g, dg] = ratio[i];
+    g + f * dg
+}
+
+/// The law of one ball, with what is needed to report per-contact deflections.
+#[derive(Debug, Clone)]
+pub struct BallLaw {
+    /// Which law.
+    pub kind: ContactModelKind,
+    /// Radial Hertz stiffness K_r = K cos^{5/2} α, N/m^{3/2}.
+    pub radial_stiffness: f64,
+    /// cos α.
+    cos_alpha: f64,
+    /// Inner and outer Hertz stiffnesses (normal direction), N/m^{3/2}.
+    k_inner: f64,
+    k_outer: f64,
+    /// Tabulated g(δ) and the inner contact's share of the normal deflection, for the
+    /// elasto-plastic laws.
+    table: Option<Table>,
+}
+
+#[derive(Debug, Clone)]
+struct Table {
+    step_m: f64,
+    /// (g_k, g_{k+1} − g_k) on the grid δ_k = k · step.
+    ratio: Box<[[f64; 2]; TABLE_POINTS]>,
+    inner_share: Vec<f64>,
+    /// Radial deflection below which both contacts are elastic (g = 1), m.
+    elastic_limit_m: f64,
+}
+
+/// One contact's elasto-plastic law, Q(δ) in normal coordinates.
+#[derive(Clone, Copy)]
+enum ContactLawFn {
+    JacksonGreen {
+        law: JacksonGreen,
+        p_c: f64,
+        d_c: f64,
+    },
+    KogutEtsion {
+        law: KogutEtsion,
+        p_c: f64,
+        d_c: f64,
+    },
+}
+
+impl ContactLawFn {
+    fn new(kind: ContactModelKind, y: &YieldOnset) -> Option<Self> {
+        match kind {
+            ContactModelKind::Hertz => None,
+            ContactModelKind::JacksonGreen => Some(Self::JacksonGreen {
+                law: JacksonGreen {
+                    c_factor: jackson_green_c(y.poisson_ratio),
+                    yield_strain: y.yield_strain,
+                },
+                p_c: y.critical_load_n,
+                d_c: y.critical_interference_m,
+            }),
+            ContactModelKind::KogutEtsion => Some(Self::KogutEtsion {
+                law: KogutEtsion {
+                    k_factor: kogut_etsion_k(y.poisson_ratio),
+                },
+                p_c: y.kogut_etsion_critical_load_n,
+                d_c: y.kogut_etsion_critical_interference_m,
+            }),
+        }
+    }
+
+    /// The load up to which the law is Hertz's, N.
+    fn elastic_load_n(&self) -> f64 {
+        match *self {
+            Self::JacksonGreen { p_c, .. } => {
+                p_c * super::plastic::JACKSON_GREEN_ELASTIC_LIMIT.powf(1.5)
+            }
+            Self::KogutEtsion { p_c, .. } => p_c,
+        }
+    }
+
+    fn load_n(&self, d: f64) -> f64 {
+        match *self {
+            Self::JacksonGreen { law, p_c, d_c } => p_c * law.load_ratio(d / d_c),
+            Self::KogutEtsion { law, p_c, d_c } => p_c * law.load_ratio(d / d_c),
+        }
+    }
+
+    /// The smallest deflection carrying at least `q` (the laws are monotonic except for
+    /// Jackson–Green's published −0.7 % step at 1.9 δ_c, which this definition steps over).
+    fn deflection_m(&self, q: f64) -> f64 {
+        if q <= 0.0 {
+            return 0.0;
+        }
+        let d_c = match *self {
+            Self::JacksonGreen { d_c, .. } | Self::KogutEtsion { d_c, .. } => d_c,
+        };
+        let mut hi = d_c;
+        while self.load_n(hi) < q {
+            hi *= 2.0;
+            if hi > 1.0 {
+                return hi;
+            }
+        }
+        let mut lo = 0.0;
+        for _ in 0..80 {
+            let mid = 0.5 * (lo + hi);
+            if self.load_n(mid) < q {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        hi
+    }
+}
+
+impl BallLaw {
+    /// Builds the law of the chosen kind for contacts `inner`/`outer` with yield data
+    /// `inner_yield`/`outer_yield`, contact angle `alpha_rad`, tabulated up to a radial
+    /// deflection of `max_deflection_m`.
+    pub fn new(
+        kind: ContactModelKind,
+        inner: &HertzContact,
+        outer: &HertzContact,
+        inner_yield: &YieldOnset,
+        outer_yield: &YieldOnset,
+        alpha_rad: f64,
+        max_deflection_m: f64,
+    ) -> Self {
+        let k_inner = inner.stiffness_n_per_m1_5;
+        let k_outer = outer.stiffness_n_per_m1_5;
+        let k_normal = super::hertz::series_stiffness(k_inner, k_outer);
+        let cos_alpha = alpha_rad.cos();
+        let radial_stiffness = k_normal * cos_alpha.powf(2.5);
+        let table = match (
+            ContactLawFn::new(kind, inner_yield),
+            ContactLawFn::new(kind, outer_yield),
+        ) {
+            (Some(li), Some(lo)) => Some(Self::tabulate(
+                li,
+                lo,
+                k_normal,
+                cos_alpha,
+                max_deflection_m,
+            )),
+            _ => None,
+        };
+        Self {
+            kind,
+            radial_stiffness,
+            cos_alpha,
+            k_inner,
+            k_outer,
+            table,
+        }
+    }
+
+    fn tabulate(
+        li: ContactLawFn,
+        lo: ContactLawFn,
+        k_normal: f64,
+        cos_alpha: f64,
+        max_radial_m: f64,
+    ) -> Table {
+        // 1. Sample the load on a log grid and add the two contacts' deflections.
+        let max_normal = max_radial_m * cos_alpha;
+        let q_ref = li.load_n(max_normal * 0.5).max(lo.load_n(max_normal * 0.5));
+        let mut q_hi = q_ref.max(1e-9);
+        while li.deflection_m(q_hi) + lo.deflection_m(q_hi) < max_normal {
+            q_hi *= 2.0;
+        }
+        let q_lo = q_hi * 1e-12;
+        const SAMPLES: usize = 2400;
+        let mut pts: Vec<(f64, f64, f64)> = Vec::with_capacity(SAMPLES + 1);
+        pts.push((0.0, 0.0, 0.0));
+        for s in 0..SAMPLES {
+            let q = q_lo * (q_hi / q_lo).powf(s as f64 / (SAMPLES - 1) as f64);
+            let di = li.deflection_m(q);
+            let d = di + lo.deflection_m(q);
+            pts.push((d, q, di));
+        }
+        // 2. Resample on the uniform radial grid: Q_r(δ_r) = cos α · Q_n(δ_r cos α).
+        //    Both contacts are elastic up to the smaller of their elastic loads; there g = 1.
+        let q_el = li.elastic_load_n().min(lo.elastic_load_n());
+        let elastic_limit_m = (q_el / k_normal).powf(2.0 / 3.0) / cos_alpha;
+        let step_m = max_radial_m / (TABLE_POINTS - 2) as f64;
+        let mut g = Vec::with_capacity(TABLE_POINTS);
+        let mut inner_share = Vec::with_capacity(TABLE_POINTS);
+        let mut j = 0;
+        let inner_share_elastic = 1.0 / (1.0 + k_outer_over_inner(li, lo));
+        for k in 0..TABLE_POINTS {
+            let dr = k as f64 * step_m;
+            let dn = dr * cos_alpha;
+            if k == 0 || dr <= elastic_limit_m {
+                g.push(1.0);
+                inner_share.push(inner_share_elastic);
+                continue;
+            }
+            while j + 2 < pts.len() && pts[j + 1].0 < dn {
+                j += 1;
+            }
+            let (d0, q0, i0) = pts[j];
+            let (d1, q1, i1) = pts[j + 1];
+            let f = if d1 > d0 {
+                ((dn - d0) / (d1 - d0)).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
+            let q = q0 + f * (q1 - q0);
+            let di = i0 + f * (i1 - i0);
+            g.push(q / (k_normal * dn * dn.sqrt()));
+            inner_share.push(di / dn);
+        }
+        let mut ratio = Box::new([[1.0, 0.0]; TABLE_POINTS]);
+        for (k, r) in ratio.iter_mut().enumerate() {
+            *r = [g[k], g.get(k + 1).map_or(0.0, |n| n - g[k])];
+        }
+        Table {
+            step_m,
+            ratio,
+            inner_share,
+            elastic_limit_m,
+        }
+    }
+
+    /// The monomorphised Hertz law for the inner loop, when this is a Hertz law.
+    pub fn hertz(&self) -> Option<HertzLaw> {
+        self.table.is_none().then_some(HertzLaw {
+            stiffness: self.radial_stiffness,
+        })
+    }
+
+    /// The tabulated law for the inner loop, when this is an elasto-plastic law.
+    pub fn tabulated(&self) -> Option<TableLaw<'_>> {
+        self.table.as_ref().map(|t| TableLaw {
+            stiffness: self.radial_stiffness,
+            inv_step: 1.0 / t.step_m,
+            max_index: (t.ratio.len() - 2) as f64,
+            elastic_limit_m: t.elastic_limit_m,
+            ratio: &t.ratio,
+        })
+    }
+
+    /// Radial load at radial deflection δ, N.
+    pub fn load_n(&self, deflection_m: f64) -> f64 {
+        match self.tabulated() {
+            Some(t) => t.load_n(deflection_m),
+            None => HertzLaw {
+                stiffness: self.radial_stiffness,
+            }
+            .load_n(deflection_m),
+        }
+    }
+
+    /// dQ/dδ at δ, N/m (analytic for Hertz, central difference on the table otherwise).
+    pub fn slope_n_per_m(&self, deflection_m: f64) -> f64 {
+        if deflection_m <= 0.0 {
+            return 0.0;
+        }
+        match &self.table {
+            None => 1.5 * self.radial_stiffness * deflection_m.sqrt(),
+            Some(t) => {
+                let h = t.step_m;
+                let lo = (deflection_m - h).max(0.0);
+                (self.load_n(deflection_m + h) - self.load_n(lo)) / (deflection_m + h - lo)
+            }
+        }
+    }
+
+    /// Splits a radial ball deflection into the inner and outer contacts' normal deflections, m.
+    pub fn split_m(&self, radial_deflection_m: f64) -> (f64, f64) {
+        let dn = radial_deflection_m.max(0.0) * self.cos_alpha;
+        let share = match &self.table {
+            None => {
+                // Common load: δ_i = (Q/K_i)^{2/3}, so δ_i/δ_o = (K_o/K_i)^{2/3}.
+                let r = (self.k_outer / self.k_inner).powf(2.0 / 3.0);
+                r / (1.0 + r)
+            }
+            Some(t) => {
+                let u =
+                    (radial_deflection_m.max(0.0) / t.step_m).min((t.inner_share.len() - 2) as f64);
+                let i = u as usize;
+                let f = u - i as f64;
+                t.inner_share[i] + f * (t.inner_share[i + 1] - t.inner_share[i])
+            }
+        };
+        (dn * share, dn * (1.0 - share))
+    }
+}
+
+/// (K_o/K_i)^{-2/3}-style ratio δ_o/δ_i in the elastic range, from the two laws at a small load.
+fn k_outer_over_inner(li: ContactLawFn, lo: ContactLawFn) -> f64 {
+    let q = 1e-6;
+    lo.deflection_m(q) / li.deflection_m(q).max(f64::MIN_POSITIVE)
+}

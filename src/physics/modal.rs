@@ -1,0 +1,214 @@
+//! Static equilibrium and linearised natural frequencies.
+//!
+//! The equilibrium solves Σ Q_j n_j = (M g + P_x, P_y) by Newton's method on the contact
+//! forces (defects ignored: nominal geometry), at a fixed cage angle. The 2×2 tangent stiffness
+//! there, K_t = Σ Q'(δ_j) n_j n_jᵀ, gives the undamped natural frequencies
+//! f = √(λ(K_t)/M)/2π (nalgebra's symmetric eigen-solver). The mode whose eigenvector leans
+//! towards x is reported as "x". Because the balls move, K_t varies with the cage angle; the
+//! frequencies are given with a ball at the bottom (cage angle 0, the position of the seed's
+//! figures) and as their range over one ball-pass period.
+
+use nalgebra::{Matrix2, SymmetricEigen, Vector2};
+use serde::Serialize;
+
+use super::PhysicsError;
+use super::model::{BallContact, BearingModel};
+
+/// A pair of values along x and y.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+pub struct Xy {
+    /// Along x (down, gravity).
+    pub x: f64,
+    /// Along y.
+    pub y: f64,
+}
+
+/// Equilibrium and linearised dynamics at one cage angle.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModalPoint {
+    /// Cage angle, rad (0: ball 0 at the bottom).
+    pub cage_angle_rad: f64,
+    /// Static displacement of the shaft centre, m.
+    pub static_deflection_m: Xy,
+    /// Undamped natural frequencies, Hz.
+    pub natural_frequencies_hz: Xy,
+    /// Tangent stiffness matrix [[k_xx, k_xy], [k_yx, k_yy]], N/m.
+    pub stiffness_n_per_m: [[f64; 2]; 2],
+    /// Damping ratios ζ = c / (2 √(k M)) of the two modes.
+    pub damping_ratio: Xy,
+    /// The most loaded ball.
+    pub most_loaded_ball: Option<BallContact>,
+    /// Newton iterations used.
+    pub iterations: usize,
+}
+
+/// Static equilibrium (x, y), m, at cage angle `cage_rad`, and the iterations taken.
+pub fn static_equilibrium(
+    model: &BearingModel,
+    cage_rad: f64,
+) -> Result<([f64; 2], usize), PhysicsError> {
+    let target = Vector2::new(model.force_x_n, model.force_y_n);
+    let f_norm = target.norm();
+    if f_norm == 0.0 {
+        return Ok(([0.0, 0.0], 0));
+    }
+    let u = target / f_norm;
+    // Initial guess: the deflection along the load direction under a cos^{5/2} distribution.
+    let (s, c) = cage_rad.sin_cos();
+    let mut sum = 0.0;
+    for j in 0..model.ball_count {
+        let cj = c * model.ball_cos[j] - s * model.ball_sin[j];
+        let sj = s * model.ball_cos[j] + c * model.ball_sin[j];
+        let p = u.x * cj + u.y * sj;
+        if p > 0.0 {
+            sum += p.powf(2.5);
+        }
+    }
+    let k = model.law.radial_stiffness;
+    let r0 = model.clearance_m + (f_norm / (k * sum.max(1e-3))).powf(2.0 / 3.0);
+    let mut p = u * r0;
+    let residual = |p: &Vector2<f64>| {
+        let (f, _) = model.contact_force_and_stiffness(p.x, p.y, cage_rad);
+        Vector2::new(f[0], f[1]) - target
+    };
+    let mut r = residual(&p);
+    for it in 0..200 {
+        if r.norm() <= 1e-11 * f_norm {
+            return Ok(([p.x, p.y], it));
+        }
+        let (_, kt) = model.contact_force_and_stiffness(p.x, p.y, cage_rad);
+        let j = Matrix2::new(kt[0][0], kt[0][1], kt[1][0], kt[1][1]);
+        let step = match j.try_inverse() {
+            Some(inv) if j.determinant().abs() > 1e-30 => -(inv * r),
+            // No ball in contact (inside the clearance), or one ball only: move along the load.
+            _ => u * (0.5 * r0.max(1e-9)),
+        };
+        // Backtracking: halve the step until the residual decreases.
+        let mut t = 1.0;
+        let mut accepted = false;
+        for _ in 0..40 {
+            let cand = p + step * t;
+            let rc = residual(&cand);
+            if rc.norm() < r.norm() {
+                p = cand;
+                r = rc;
+                accepted = true;
+                break;
+            }
+            t *= 0.5;
+        }
+        if !accepted {
+            break;
+        }
+        if (step * t).norm() < 1e-16 {
+            break;
+        }
+    }
+    if r.norm() <= 1e-8 * f_norm {
+        return Ok(([p.x, p.y], 200));
+    }
+    Err(PhysicsError::NoEquilibrium(format!(
+        "Newton's method on the contact forces did not converge at cage angle {:.3} rad \
+         (residual {:.3e} N of {:.3e} N)",
+        cage_rad,
+        r.norm(),
+        f_norm
+    )))
+}
+
+/// Equilibrium, stiffness and natural frequencies at cage angle `cage_rad`.
+pub fn analyse_at(model: &BearingModel, cage_rad: f64) -> Result<ModalPoint, PhysicsError> {
+    let ([x, y], iterations) = static_equilibrium(model, cage_rad)?;
+    let limit = model.max_deflection_m + model.clearance_m;
+    if (x * x + y * y).sqrt() > limit {
+        let r = (x * x + y * y).sqrt();
+        // Hertz scaling at zero clearance: F ∝ δ^{3/2}.
+        let f = model.force_x_n.hypot(model.force_y_n);
+        let f_max = f * ((limit - model.clearance_m) / (r - model.clearance_m)).powf(1.5);
+        return Err(PhysicsError::Overload(format!(
+            "the static load (M g + P_x = {:.1} N, P_y = {:.1} N) displaces the shaft {:.1} µm, \
+             beyond the contact model's limit of {:.1} µm of ball deflection (2 % of the ball \
+             diameter; about {:.0} N of total load); reduce the load or choose stiffer materials",
+            model.force_x_n,
+            model.force_y_n,
+            r * 1e6,
+            model.max_deflection_m * 1e6,
+            f_max
+        )));
+    }
+    let (_, kt) = model.contact_force_and_stiffness(x, y, cage_rad);
+    let k = Matrix2::new(kt[0][0], kt[0][1], kt[1][0], kt[1][1]);
+    let eig = SymmetricEigen::new(k);
+    let (mut fx, mut fy) = (0.0, 0.0);
+    let (mut kx, mut ky) = (0.0, 0.0);
+    let v0 = eig.eigenvectors.column(0);
+    let (ix, iy) = if v0[0].abs() >= v0[1].abs() {
+        (0, 1)
+    } else {
+        (1, 0)
+    };
+    let to_hz = |lam: f64| (lam.max(0.0) / model.mass_kg).sqrt() / std::f64::consts::TAU;
+    if eig.eigenvalues.len() == 2 {
+        kx = eig.eigenvalues[ix];
+        ky = eig.eigenvalues[iy];
+        fx = to_hz(kx);
+        fy = to_hz(ky);
+    }
+    let zeta = |k: f64| {
+        if k > 0.0 {
+            model.damping_n_s_per_m / (2.0 * (k * model.mass_kg).sqrt())
+        } else {
+            0.0
+        }
+    };
+    // Most loaded ball at the equilibrium.
+    let (s, c) = cage_rad.sin_cos();
+    let mut most: Option<BallContact> = None;
+    for j in 0..model.ball_count {
+        let cj = c * model.ball_cos[j] - s * model.ball_sin[j];
+        let sj = s * model.ball_cos[j] + c * model.ball_sin[j];
+        let d = x * cj + y * sj - model.clearance_m;
+        let b = model.ball_contact(sj.atan2(cj), d, 0.0);
+        if most.is_none_or(|m| b.load_n > m.load_n) {
+            most = Some(b);
+        }
+    }
+    Ok(ModalPoint {
+        cage_angle_rad: cage_rad,
+        static_deflection_m: Xy { x, y },
+        natural_frequencies_hz: Xy { x: fx, y: fy },
+        stiffness_n_per_m: kt,
+        damping_ratio: Xy {
+            x: zeta(kx),
+            y: zeta(ky),
+        },
+        most_loaded_ball: most,
+        iterations,
+    })
+}
+
+/// The natural frequencies' range over one ball-pass period (cage angle 0 to 2π/Z), sampled at
+/// `samples` cage angles: (min, max) per axis, Hz.
+pub fn range_over_ball_pass(
+    model: &BearingModel,
+    samples: usize,
+) -> Result<(Xy, Xy), PhysicsError> {
+    let period = std::f64::consts::TAU / model.ball_count as f64;
+    let mut lo = Xy {
+        x: f64::INFINITY,
+        y: f64::INFINITY,
+    };
+    let mut hi = Xy {
+        x: f64::NEG_INFINITY,
+        y: f64::NEG_INFINITY,
+    };
+    for i in 0..samples.max(1) {
+        let p = analyse_at(model, period * i as f64 / samples.max(1) as f64)?;
+        let f = p.natural_frequencies_hz;
+        lo.x = lo.x.min(f.x);
+        lo.y = lo.y.min(f.y);
+        hi.x = hi.x.max(f.x);
+        hi.y = hi.y.max(f.y);
+    }
+    Ok((lo, hi))
+}

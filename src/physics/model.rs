@@ -1,0 +1,280 @@
+//! The bearing model: every constant the equations of motion need, derived once from a
+//! validated [`Scenario`].
+
+use serde::Serialize;
+
+use super::PhysicsError;
+use super::defect::DefectModel;
+use super::hertz::{Curvature, HertzContact, Race, series_stiffness};
+use super::kinematics::Kinematics;
+use super::law::BallLaw;
+use super::plastic::{Regime, YieldOnset};
+use crate::scenario::{ContactModelKind, Scenario};
+
+/// The largest radial ball deflection the contact model is trusted with, as a fraction of the
+/// ball diameter. At 2 % of D the Hertz contact's semi-axis is about a fifth of the ball radius,
+/// where the small-strain, half-space assumptions of Hertz theory are stretched to their limit; a
+/// run that goes further stops with [`PhysicsError::Diverged`].
+pub const MAX_DEFLECTION_FRACTION_OF_BALL: f64 = 0.02;
+
+/// The two contacts of a ball and their yield data.
+#[derive(Debug, Clone, Serialize)]
+pub struct BearingContacts {
+    /// Ball–inner race Hertz contact.
+    #[serde(skip)]
+    pub inner: HertzContact,
+    /// Ball–outer race Hertz contact.
+    #[serde(skip)]
+    pub outer: HertzContact,
+    /// Yield onset of the inner contact.
+    pub inner_yield: YieldOnset,
+    /// Yield onset of the outer contact.
+    pub outer_yield: YieldOnset,
+    /// Series stiffness K (normal direction), N/m^{3/2}.
+    pub stiffness_n_per_m1_5: f64,
+}
+
+impl BearingContacts {
+    /// Hertz contacts and yield onsets of a scenario's geometry and materials.
+    pub fn new(s: &Scenario) -> Self {
+        let g = &s.geometry;
+        let m = &s.materials;
+        let inner = HertzContact::new(
+            Curvature::ball_on_race(
+                g.ball_diameter_m,
+                g.inner_raceway_diameter_m(),
+                g.inner_groove_radius_m,
+                Race::Inner,
+            ),
+            &m.ball,
+            &m.inner_race,
+        );
+        let outer = HertzContact::new(
+            Curvature::ball_on_race(
+                g.ball_diameter_m,
+                g.outer_raceway_diameter_m(),
+                g.outer_groove_radius_m,
+                Race::Outer,
+            ),
+            &m.ball,
+            &m.outer_race,
+        );
+        let inner_yield = YieldOnset::new(&inner, &m.ball, &m.inner_race);
+        let outer_yield = YieldOnset::new(&outer, &m.ball, &m.outer_race);
+        Self {
+            stiffness_n_per_m1_5: series_stiffness(
+                inner.stiffness_n_per_m1_5,
+                outer.stiffness_n_per_m1_5,
+            ),
+            inner,
+            outer,
+            inner_yield,
+            outer_yield,
+        }
+    }
+
+    /// The contact that yields first (the smaller critical load) and its yield data.
+    pub fn governing(&self) -> (Race, &YieldOnset) {
+        if self.inner_yield.critical_load_n <= self.outer_yield.critical_load_n {
+            (Race::Inner, &self.inner_yield)
+        } else {
+            (Race::Outer, &self.outer_yield)
+        }
+    }
+}
+
+/// Everything constant during a run.
+#[derive(Debug, Clone)]
+pub struct BearingModel {
+    /// Z.
+    pub ball_count: usize,
+    /// cos φ_j, φ_j = 2π j / Z: ball j's angle relative to the cage.
+    pub ball_cos: Vec<f64>,
+    /// sin φ_j.
+    pub ball_sin: Vec<f64>,
+    /// Radial clearance c_r, m.
+    pub clearance_m: f64,
+    /// Shaft mass, kg.
+    pub mass_kg: f64,
+    /// Viscous damping, N·s/m.
+    pub damping_n_s_per_m: f64,
+    /// Static force on the shaft along +x, M g + P_x, N.
+    pub force_x_n: f64,
+    /// Static force along +y, P_y, N.
+    pub force_y_n: f64,
+    /// The ball's radial load law.
+    pub law: BallLaw,
+    /// Contacts and yield data.
+    pub contacts: BearingContacts,
+    /// Kinematic constants.
+    pub kinematics: Kinematics,
+    /// Localised defects.
+    pub defects: Vec<DefectModel>,
+    /// Largest radial ball deflection allowed, m.
+    pub max_deflection_m: f64,
+    /// RK4 step, s.
+    pub time_step_s: f64,
+    /// Initial shaft speed, rad/s.
+    pub shaft_speed_rad_s: f64,
+    /// Outer race speed, rad/s.
+    pub outer_speed_rad_s: f64,
+}
+
+/// Per-ball contact state at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BallContact {
+    /// Ball angle from +x (down), rad, in [0, 2π).
+    pub angle_rad: f64,
+    /// Radial deflection δ_j (positive when loaded), m.
+    pub deflection_m: f64,
+    /// Radial load Q_j, N.
+    pub load_n: f64,
+    /// Normal deflection of the inner contact, m.
+    pub inner_deflection_m: f64,
+    /// Normal deflection of the outer contact, m.
+    pub outer_deflection_m: f64,
+    /// δ_i / δ_c,i.
+    pub inner_ratio: f64,
+    /// δ_o / δ_c,o.
+    pub outer_ratio: f64,
+    /// The larger of the two: the ball's δ/δ_c.
+    pub ratio: f64,
+    /// Regime of the ball (by `ratio`).
+    pub regime: Regime,
+    /// Extra clearance from defects at this instant, m.
+    pub defect_depth_m: f64,
+}
+
+impl BearingModel {
+    /// Builds the model of a validated scenario.
+    pub fn new(s: &Scenario) -> Result<Self, PhysicsError> {
+        let g = &s.geometry;
+        let z = g.ball_count;
+        let contacts = BearingContacts::new(s);
+        let max_deflection_m = MAX_DEFLECTION_FRACTION_OF_BALL * g.ball_diameter_m;
+        let law = BallLaw::new(
+            s.contact_model,
+            &contacts.inner,
+            &contacts.outer,
+            &contacts.inner_yield,
+            &contacts.outer_yield,
+            g.contact_angle_rad,
+            1.25 * max_deflection_m,
+        );
+        if !(law.radial_stiffness.is_finite() && law.radial_stiffness > 0.0) {
+            return Err(PhysicsError::Model(format!(
+                "the contact stiffness is {} N/m^1.5; check the geometry and materials",
+                law.radial_stiffness
+            )));
+        }
+        let (ball_sin, ball_cos): (Vec<f64>, Vec<f64>) = (0..z)
+            .map(|j| (std::f64::consts::TAU * j as f64 / z as f64).sin_cos())
+            .unzip();
+        let defects = s
+            .defects
+            .iter()
+            .map(|d| DefectModel::new(d, &contacts, g))
+            .collect();
+        Ok(Self {
+            ball_count: z,
+            ball_cos,
+            ball_sin,
+            clearance_m: g.radial_clearance_m,
+            mass_kg: s.mass_kg,
+            damping_n_s_per_m: s.damping_n_s_per_m,
+            force_x_n: s.force_x_n(),
+            force_y_n: s.load_y_n,
+            law,
+            contacts,
+            kinematics: Kinematics::new(g),
+            defects,
+            max_deflection_m,
+            time_step_s: s.time_step_s,
+            shaft_speed_rad_s: super::kinematics::rpm_to_rad_s(s.shaft_speed_rpm),
+            outer_speed_rad_s: super::kinematics::rpm_to_rad_s(s.outer_race_speed_rpm),
+        })
+    }
+
+    /// The contact law in use.
+    pub fn contact_model(&self) -> ContactModelKind {
+        self.law.kind
+    }
+
+    /// Critical interferences (inner, outer) in the normalisation of the active law: Kogut–Etsion's
+    /// own for `kogut-etsion`, Jackson–Green's (the seed's Eq. 1) otherwise, m.
+    pub fn critical_interferences_m(&self) -> (f64, f64) {
+        let c = &self.contacts;
+        match self.law.kind {
+            ContactModelKind::KogutEtsion => (
+                c.inner_yield.kogut_etsion_critical_interference_m,
+                c.outer_yield.kogut_etsion_critical_interference_m,
+            ),
+            _ => (
+                c.inner_yield.critical_interference_m,
+                c.outer_yield.critical_interference_m,
+            ),
+        }
+    }
+
+    /// The contact state of a ball at angle `angle_rad` with radial deflection `deflection_m`
+    /// (after clearance and defects) and defect depth `defect_depth_m`.
+    pub fn ball_contact(
+        &self,
+        angle_rad: f64,
+        deflection_m: f64,
+        defect_depth_m: f64,
+    ) -> BallContact {
+        let (di, do_) = self.law.split_m(deflection_m);
+        let (ci, co) = self.critical_interferences_m();
+        let inner_ratio = di / ci;
+        let outer_ratio = do_ / co;
+        let ratio = if deflection_m > 0.0 {
+            inner_ratio.max(outer_ratio)
+        } else {
+            0.0
+        };
+        BallContact {
+            angle_rad: angle_rad.rem_euclid(std::f64::consts::TAU),
+            deflection_m,
+            load_n: self.law.load_n(deflection_m),
+            inner_deflection_m: di,
+            outer_deflection_m: do_,
+            inner_ratio,
+            outer_ratio,
+            ratio,
+            regime: Regime::of_ratio(ratio),
+            defect_depth_m,
+        }
+    }
+
+    /// Net contact force on the shaft (F_x, F_y), N, and its Jacobian ∂F/∂(x, y), N/m, at
+    /// displacement (x, y) and cage angle `cage_rad`, defects ignored (nominal geometry). The
+    /// force is the sum Σ Q_j (cos θ_j, sin θ_j) that the contacts push back with.
+    pub fn contact_force_and_stiffness(
+        &self,
+        x_m: f64,
+        y_m: f64,
+        cage_rad: f64,
+    ) -> ([f64; 2], [[f64; 2]; 2]) {
+        let (s, c) = cage_rad.sin_cos();
+        let mut f = [0.0; 2];
+        let mut k = [[0.0; 2]; 2];
+        for j in 0..self.ball_count {
+            let cj = c * self.ball_cos[j] - s * self.ball_sin[j];
+            let sj = s * self.ball_cos[j] + c * self.ball_sin[j];
+            let d = x_m * cj + y_m * sj - self.clearance_m;
+            if d <= 0.0 {
+                continue;
+            }
+            let q = self.law.load_n(d);
+            let kq = self.law.slope_n_per_m(d);
+            f[0] += q * cj;
+            f[1] += q * sj;
+            k[0][0] += kq * cj * cj;
+            k[0][1] += kq * cj * sj;
+            k[1][1] += kq * sj * sj;
+        }
+        k[1][0] = k[0][1];
+        (f, k)
+    }
+}

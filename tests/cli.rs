@@ -1,0 +1,367 @@
+//! The binary's handling of bad input (issue #2, item 2): every class of invalid value is
+//! rejected before anything runs, with a message naming the key, the value and the allowed
+//! range, exit code 2, and no panic or backtrace. Also the happy paths' output shape.
+
+use std::process::{Command, Output};
+
+fn ballpass(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ballpass"))
+        .args(args)
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .expect("run ballpass")
+}
+
+/// Runs `modal` with the overrides and checks the failure: exit code 2, every expected piece
+/// in stderr, no panic.
+fn rejects(sets: &[&str], expected: &[&str]) {
+    let mut args = vec!["modal"];
+    for s in sets {
+        args.push("--set");
+        args.push(s);
+    }
+    let out = ballpass(&args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{sets:?}: exit {:?}, stderr:\n{err}",
+        out.status
+    );
+    for e in expected {
+        assert!(err.contains(e), "{sets:?}: stderr lacks {e:?}:\n{err}");
+    }
+    assert!(
+        !err.contains("panicked") && !err.contains("backtrace"),
+        "{err}"
+    );
+    assert!(
+        out.stdout.is_empty(),
+        "nothing runs: {}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+}
+
+#[test]
+fn unknown_key() {
+    rejects(
+        &["geometry.ballz=1"],
+        &["geometry.ballz", "unknown field", "ball_diameter_m"],
+    );
+    rejects(&["shaft.mas_kg=1"], &["shaft.mas_kg", "unknown field"]);
+}
+
+#[test]
+fn unknown_material() {
+    rejects(
+        &["materials.ball=unobtainium"],
+        &["materials.ball", "unobtainium", "Si3N4"],
+    );
+}
+
+#[test]
+fn non_finite_numbers() {
+    rejects(
+        &["shaft.mass_kg=nan"],
+        &["shaft.mass_kg = nan", "finite", "(0, 10000] kg"],
+    );
+    rejects(&["shaft.load_x_n=inf"], &["shaft.load_x_n = inf", "finite"]);
+    rejects(
+        &["geometry.ball_diameter_m=-inf"],
+        &["geometry.ball_diameter_m = -inf"],
+    );
+}
+
+#[test]
+fn too_few_balls() {
+    rejects(
+        &["geometry.ball_count=2"],
+        &["geometry.ball_count = 2", "at least 3"],
+    );
+}
+
+#[test]
+fn overlapping_balls() {
+    rejects(
+        &["geometry.ball_count=25"],
+        &["geometry.ball_count = 25", "overlap", "at most 19"],
+    );
+}
+
+#[test]
+fn non_positive_sizes() {
+    rejects(
+        &["geometry.ball_diameter_m=0"],
+        &["geometry.ball_diameter_m = 0", "(0, 1] m"],
+    );
+    rejects(
+        &["geometry.pitch_diameter_m=-0.02"],
+        &["geometry.pitch_diameter_m = -0.02"],
+    );
+    rejects(&["geometry.width_m=0"], &["geometry.width_m = 0"]);
+}
+
+#[test]
+fn groove_not_larger_than_ball() {
+    rejects(
+        &["geometry.outer_groove_radius_m=0.00213"],
+        &[
+            "geometry.outer_groove_radius_m = 0.00213",
+            "larger than the ball radius 0.00213 m",
+        ],
+    );
+}
+
+#[test]
+fn poisson_ratio_out_of_range() {
+    let inline = "materials.ball={ youngs_modulus_pa = 2.1e11, poisson_ratio = 0.5, \
+                  yield_strength_pa = 2.0e9, density_kg_m3 = 7810 }";
+    rejects(
+        &[inline],
+        &["materials.ball.poisson_ratio = 0.5", "(-1, 0.5)"],
+    );
+    let inline = "materials.inner_race={ youngs_modulus_pa = 3e9, poisson_ratio = -1, \
+                  yield_strength_pa = 7e7, density_kg_m3 = 1410 }";
+    rejects(&[inline], &["materials.inner_race.poisson_ratio = -1"]);
+}
+
+#[test]
+fn non_positive_modulus() {
+    let inline = "materials.outer_race={ youngs_modulus_pa = 0, poisson_ratio = 0.35, \
+                  yield_strength_pa = 7e7, density_kg_m3 = 1410 }";
+    rejects(
+        &[inline],
+        &["materials.outer_race.youngs_modulus_pa = 0", "(0, 1e13] Pa"],
+    );
+}
+
+#[test]
+fn bad_time_step() {
+    rejects(
+        &["solver.time_step_s=0"],
+        &["solver.time_step_s = 0", "(0, 0.001] s"],
+    );
+    rejects(
+        &["solver.time_step_s=-1e-5"],
+        &["solver.time_step_s = -1e-5"],
+    );
+    // Within the field's range but too coarse for the 212.4 Hz natural period (4.7 ms / 20).
+    rejects(
+        &["solver.time_step_s=5e-4"],
+        &[
+            "solver.time_step_s = 5e-4",
+            "too coarse",
+            "212.4 Hz",
+            "at most 2.35405e-4 s",
+        ],
+    );
+}
+
+#[test]
+fn negative_mass() {
+    rejects(
+        &["shaft.mass_kg=-1"],
+        &["shaft.mass_kg = -1", "(0, 10000] kg"],
+    );
+}
+
+#[test]
+fn wrong_type() {
+    rejects(
+        &["shaft.mass_kg=abc"],
+        &["shaft.mass_kg", "invalid type", "expected f64"],
+    );
+}
+
+/// The literal Table 1 raceway diameters (physics.md §2) are caught as inconsistent.
+#[test]
+fn literal_table_1_is_caught() {
+    rejects(
+        &[
+            "geometry.inner_raceway_diameter_m=0.02358",
+            "geometry.outer_raceway_diameter_m=0.02841",
+        ],
+        &[
+            "geometry.outer_raceway_diameter_m = 0.02841",
+            "4.830 mm",
+            "8.520 mm",
+            "Table 1",
+        ],
+    );
+    // Consistent raceways are accepted.
+    let out = ballpass(&[
+        "modal",
+        "--set",
+        "geometry.inner_raceway_diameter_m=0.021735",
+        "--set",
+        "geometry.outer_raceway_diameter_m=0.030255",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn static_overload_names_the_load() {
+    rejects(
+        &["shaft.load_x_n=1000"],
+        &["shaft.load_x_n = 1000", "limit", "about 200 N"],
+    );
+}
+
+#[test]
+fn all_problems_reported_at_once() {
+    rejects(
+        &[
+            "geometry.ball_count=2",
+            "shaft.mass_kg=-3",
+            "materials.ball=wood",
+        ],
+        &[
+            "geometry.ball_count = 2",
+            "shaft.mass_kg = -3",
+            "materials.ball = \"wood\"",
+        ],
+    );
+}
+
+#[test]
+fn unknown_preset_and_missing_file() {
+    let out = ballpass(&["--preset", "nope", "modal"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("6203-polymer-hybrid"));
+    let out = ballpass(&["--scenario", "/nonexistent/x.toml", "modal"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/x.toml"));
+}
+
+#[test]
+fn bad_command_line_values() {
+    for (args, want) in [
+        (vec!["spectrum", "--rpm=-5"], "--rpm = -5"),
+        (
+            vec!["spectrum", "--rpm", "3000", "--record", "0"],
+            "--record = 0",
+        ),
+        (vec!["sweep", "--from", "100", "--to", "50"], "--to = 50"),
+        (vec!["sweep", "--step", "0"], "--step = 0"),
+        (vec!["contact", "--load-n=-1"], "--load-n = -1"),
+        (
+            vec!["simulate", "--duration", "nan", "--out", "/tmp/x.csv"],
+            "--duration = NaN",
+        ),
+    ] {
+        let out = ballpass(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}
+
+#[test]
+fn modal_json_has_the_documented_fields() {
+    let out = ballpass(&["modal", "--json"]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let fx = v["natural_frequencies_hz"]["x"].as_f64().expect("x");
+    assert!((fx - 212.40).abs() < 0.05, "{fx}");
+    assert!(v["natural_frequencies_hz"]["y"].as_f64().is_some());
+    let dx = v["static_deflection_m"]["x"].as_f64().expect("dx");
+    assert!((dx - 8.262e-6).abs() < 0.01e-6, "{dx}");
+}
+
+#[test]
+fn contact_json_has_the_documented_fields() {
+    let out = ballpass(&["contact", "--load-n", "5", "--json"]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    for side in ["inner", "outer"] {
+        for k in [
+            "kappa",
+            "delta_star",
+            "a_star",
+            "b_star",
+            "stiffness_n_per_m1_5",
+        ] {
+            assert!(v[side][k].as_f64().is_some(), "{side}.{k}");
+        }
+    }
+    for k in [
+        "stiffness_n_per_m1_5",
+        "critical_interference_m",
+        "critical_load_n",
+    ] {
+        assert!(v[k].as_f64().is_some(), "{k}");
+    }
+    // Q = 5 N is below both critical loads (10.1 and 14.0 N): elastic.
+    assert_eq!(v["inner"]["regime"], "elastic");
+    assert_eq!(v["inner"]["plastic_model"], "indentation");
+}
+
+#[test]
+fn spectrum_json_peaks_at_the_bpf() {
+    let out = ballpass(&[
+        "spectrum", "--rpm", "3050", "--settle", "0.3", "--record", "0.5", "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let bpf = v["bpf_hz"].as_f64().expect("bpf");
+    assert!((bpf - 212.507).abs() < 0.01);
+    let f = v["freq_hz"].as_array().expect("freq");
+    let x = v["amplitude_m"]["x"].as_array().expect("x");
+    assert_eq!(f.len(), x.len());
+    let (imax, _) = x
+        .iter()
+        .enumerate()
+        .skip(2)
+        .max_by(|a, b| {
+            a.1.as_f64()
+                .unwrap_or(0.0)
+                .total_cmp(&b.1.as_f64().unwrap_or(0.0))
+        })
+        .expect("max");
+    let fpeak = f[imax].as_f64().expect("f");
+    assert!(
+        (fpeak - bpf).abs() <= 2.0,
+        "strongest x line at {fpeak} Hz, BPF {bpf}"
+    );
+}
+
+/// A failed export leaves no file behind (write, then rename).
+#[test]
+fn failed_export_leaves_no_file() {
+    let dir = std::env::temp_dir().join(format!("ballpass-cli-export-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("dir");
+    let out_path = dir.join("run.csv");
+    // A huge load diverges after the file was opened: nothing must remain.
+    let out = ballpass(&[
+        "simulate",
+        "--duration",
+        "0.05",
+        "--set",
+        "shaft.load_x_n=150",
+        "--set",
+        "shaft.damping_n_s_per_m=0",
+        "--out",
+        out_path.to_str().expect("utf8"),
+    ]);
+    let entries: Vec<_> = std::fs::read_dir(&dir).expect("dir").collect();
+    // From the centre, undamped, 150 N overshoots the 85 µm deflection limit within 1 ms.
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("diverged"));
+    assert!(entries.is_empty(), "left behind: {entries:?}");
+}
