@@ -1,0 +1,37 @@
+// Copies the resolved 3D view into egui's render pass (the viewport is the 3D panel's rect).
+// The 3D view is an sRGB texture sampled through a non-sRGB view, so the texels arrive still
+// gamma-encoded.
+
+@group(0) @binding(0) var scene_texture: texture_2d<f32>;
+@group(0) @binding(1) var scene_sampler: sampler;
+
+struct VsOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) uv: vec2<f32>,
+};
+
+// One triangle covering the viewport.
+@vertex
+fn vs_main(@builtin(vertex_index) i: u32) -> VsOut {
+    let x = f32((i << 1u) & 2u);
+    let y = f32(i & 2u);
+    var out: VsOut;
+    out.clip = vec4<f32>(x * 2.0 - 1.0, 1.0 - y * 2.0, 0.0, 1.0);
+    out.uv = vec2<f32>(x, y);
+    return out;
+}
+
+// Target in gamma space (Rgba8Unorm, Bgra8Unorm: what egui prefers): copy the encoded values.
+@fragment
+fn fs_gamma(in: VsOut) -> @location(0) vec4<f32> {
+    return textureSample(scene_texture, scene_sampler, in.uv);
+}
+
+// Target with sRGB encoding in hardware: decode first so the hardware re-encodes to the same.
+@fragment
+fn fs_linear(in: VsOut) -> @location(0) vec4<f32> {
+    let c = textureSample(scene_texture, scene_sampler, in.uv);
+    let lo = c.rgb / 12.92;
+    let hi = pow((c.rgb + vec3<f32>(0.055)) / 1.055, vec3<f32>(2.4));
+    return vec4<f32>(select(hi, lo, c.rgb <= vec3<f32>(0.04045)), c.a);
+}

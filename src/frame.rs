@@ -1,0 +1,187 @@
+//! One frame of the whole program (3D view and panels) drawn into a texture view: the path the
+//! window and the headless renderer share. The window feeds it winit's input and a surface
+//! texture; the headless renderer feeds it a fixed-size input and an offscreen texture.
+
+use egui_wgpu::wgpu;
+
+use crate::live::{Derived, LiveSim, Waterfall};
+use crate::render::bridge;
+use crate::scenario::MaterialTable;
+use crate::ui::{self, PanelData, PlotCache, UiAction, UiState};
+
+/// egui and its wgpu renderer, with the scene renderer installed as a paint callback resource.
+pub struct FrameRenderer {
+    /// The egui context.
+    pub ctx: egui::Context,
+    renderer: egui_wgpu::Renderer,
+    cache: PlotCache,
+    format: wgpu::TextureFormat,
+    /// Frames drawn so far (the first is laid out twice: egui measures text on the first pass).
+    frames: u64,
+    /// Texture changes of the discarded measuring pass, uploaded with the next paint.
+    pending: egui::TexturesDelta,
+}
+
+impl FrameRenderer {
+    /// For a target of `format` on `device`; `msaa_4x` for the 3D view.
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, msaa_4x: bool) -> Self {
+        let ctx = egui::Context::default();
+        ctx.set_visuals(egui::Visuals::dark());
+        let mut renderer = egui_wgpu::Renderer::new(
+            device,
+            format,
+            egui_wgpu::RendererOptions {
+                dithering: false,
+                ..Default::default()
+            },
+        );
+        bridge::install(&mut renderer, device, format, msaa_4x);
+        Self {
+            ctx,
+            renderer,
+            cache: PlotCache::default(),
+            format,
+            frames: 0,
+            pending: egui::TexturesDelta::default(),
+        }
+    }
+
+    /// The target format.
+    pub fn format(&self) -> wgpu::TextureFormat {
+        self.format
+    }
+
+    /// Lays out the UI for `input` and returns egui's output and the user's actions.
+    pub fn layout(
+        &mut self,
+        input: egui::RawInput,
+        state: &mut UiState,
+        data: &PanelData,
+    ) -> (egui::FullOutput, Vec<UiAction>) {
+        self.ctx.set_zoom_factor(state.ui_scale.clamp(0.5, 3.0));
+        if self.frames == 0 {
+            // First frame: a measuring pass, discarded (its textures are kept).
+            let mut first = self.ctx.run_ui(input.clone(), |ui| {
+                let _ = ui::draw(ui, &mut state.clone(), data, &mut self.cache);
+            });
+            self.upload_textures_later(&mut first);
+        }
+        self.frames += 1;
+        let mut actions = Vec::new();
+        let out = self.ctx.run_ui(input, |ui| {
+            actions = ui::draw(ui, state, data, &mut self.cache);
+        });
+        (out, actions)
+    }
+
+    fn upload_textures_later(&mut self, out: &mut egui::FullOutput) {
+        self.pending.append(std::mem::take(&mut out.textures_delta));
+    }
+
+    /// Paints `out` into `view` (`size_px` pixels) and submits.
+    pub fn paint(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        view: &wgpu::TextureView,
+        size_px: [u32; 2],
+        mut out: egui::FullOutput,
+        extra: Option<&mut dyn FnMut(&mut wgpu::CommandEncoder)>,
+    ) -> wgpu::SubmissionIndex {
+        let mut delta = std::mem::take(&mut self.pending);
+        delta.append(std::mem::take(&mut out.textures_delta));
+        for (id, images) in &delta.set {
+            for image in images {
+                self.renderer.update_texture(device, queue, *id, image);
+            }
+        }
+        let ppp = out.pixels_per_point;
+        let jobs = self.ctx.tessellate(std::mem::take(&mut out.shapes), ppp);
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: size_px,
+            pixels_per_point: ppp,
+        };
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("ballpass frame"),
+        });
+        let user = self
+            .renderer
+            .update_buffers(device, queue, &mut encoder, &jobs, &screen);
+        {
+            let bg = crate::render::scene::palette::BACKGROUND;
+            let mut pass = encoder
+                .begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some("ballpass egui"),
+                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                        view,
+                        resolve_target: None,
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(wgpu::Color {
+                                r: f64::from(bg[0]),
+                                g: f64::from(bg[1]),
+                                b: f64::from(bg[2]),
+                                a: 1.0,
+                            }),
+                            store: wgpu::StoreOp::Store,
+                        },
+                        depth_slice: None,
+                    })],
+                    depth_stencil_attachment: None,
+                    timestamp_writes: None,
+                    occlusion_query_set: None,
+                    multiview_mask: None,
+                })
+                .forget_lifetime();
+            self.renderer.render(&mut pass, &jobs, &screen);
+        }
+        if let Some(f) = extra {
+            f(&mut encoder);
+        }
+        let index = queue.submit(user.into_iter().chain(std::iter::once(encoder.finish())));
+        for id in &delta.free {
+            self.renderer.free_texture(id);
+        }
+        index
+    }
+}
+
+impl PanelData {
+    /// The panels' data from a running simulation (the analysis and the animation are the same
+    /// simulation here; the app uses two).
+    pub fn from_live(
+        live: &mut LiveSim,
+        state: &UiState,
+        derived: Option<Derived>,
+        waterfall: &Waterfall,
+    ) -> Self {
+        let materials = MaterialTable::builtin()
+            .map(|t| t.all().iter().map(|m| m.name.clone()).collect())
+            .unwrap_or_default();
+        let spectrum = live.spectrum();
+        let scene = live.scene_snapshot(&state.view_options);
+        Self {
+            scenario_name: live.scenario().name.clone(),
+            rpm_now: live.sim().shaft_speed_rpm(),
+            sim_time_s: live.sim().time_s(),
+            spectrum: Some(spectrum),
+            healthy_spectrum: None,
+            waterfall: waterfall.clone(),
+            signal: live.recent(0.1),
+            contacts: live.contacts(),
+            derived,
+            scene: Some(scene),
+            sweep_progress: None,
+            fps: None,
+            force_scale_n: live.force_scale_n(),
+            materials,
+            presets: crate::scenario::PRESETS
+                .iter()
+                .map(|(n, _)| (*n).to_string())
+                .collect(),
+            has_defects: !state.scenario.defects.is_empty(),
+            contact_model: live.scenario().contact_model.as_str().to_string(),
+            error: None,
+            status: None,
+        }
+    }
+}
