@@ -135,6 +135,39 @@ pub fn paper_sweep(
     Ok((t0.elapsed().as_secs_f64(), steps, r.resonance_rpm))
 }
 
+/// `ballpass bench --render`: headless frame times.
+pub fn run_render(json_out: bool, quick: bool) -> Result<ExitCode> {
+    use crate::render::renderer::Msaa;
+    let n = if quick { 5 } else { 40 };
+    let size = [1280, 720];
+    let mut t = Vec::new();
+    for (case, panels, msaa) in [
+        ("1280x720, 3D and panels", true, Msaa::Off),
+        ("1280x720, 3D and panels", true, Msaa::X4),
+        ("1280x720, 3D only", false, Msaa::Off),
+        ("1280x720, 3D only", false, Msaa::X4),
+    ] {
+        t.push(frame_timing(case, size, panels, msaa, n)?);
+    }
+    if json_out {
+        println!("{}", serde_json::to_string_pretty(&json!({ "frames": t }))?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!(
+        "Headless frames of the default preset, read back to the CPU (no PNG encoding), {n} frames each:"
+    );
+    for f in &t {
+        println!(
+            "  {:<40} first {:>6.1} ms   steady {:>6.1} ms ({:.1} frames/s)",
+            f.case,
+            f.first_ms,
+            f.steady_ms,
+            1e3 / f.steady_ms
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 /// `ballpass bench`.
 pub fn run(json_out: bool, quick: bool) -> Result<ExitCode> {
     let steps = if quick { 200_000 } else { 3_000_000 };
@@ -201,4 +234,54 @@ pub fn run(json_out: bool, quick: bool) -> Result<ExitCode> {
         res.y
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// One rendering measurement.
+#[derive(Debug, Clone, Serialize)]
+pub struct FrameTiming {
+    /// What was rendered.
+    pub case: String,
+    /// The first frame (pipeline and shader compilation included), ms.
+    pub first_ms: f64,
+    /// Mean of the following frames, ms.
+    pub steady_ms: f64,
+}
+
+/// Times `frames` headless frames of the default preset at `size` (physics advanced 1/30 s
+/// between frames, frames read back to the CPU as `render` does, PNG encoding not included).
+pub fn frame_timing(
+    case: &str,
+    size: [u32; 2],
+    panels: bool,
+    msaa: crate::render::renderer::Msaa,
+    frames: usize,
+) -> Result<FrameTiming> {
+    use crate::headless::{Headless, ui_state_for};
+    use crate::live::{BallColoring, Derived, LiveSettings, LiveSim};
+    let s = Scenario::from_preset(DEFAULT_PRESET, &[])?;
+    let mut live = LiveSim::new(s.clone(), LiveSettings::default())?;
+    live.advance(0.6)?;
+    let derived = Derived::compute(live.model(), s.shaft_speed_rpm, 0.0).ok();
+    let mut state = ui_state_for(&s, crate::render::View::Front, BallColoring::Regime, 40.0);
+    let waterfall = Arc::default();
+    let mut hl = Headless::new(size, panels, msaa)?;
+    let mut first_ms = 0.0;
+    let mut total = 0.0;
+    for i in 0..frames.max(2) {
+        live.advance(1.0 / 30.0)?;
+        let data = crate::ui::PanelData::from_live(&mut live, &state, derived.clone(), &waterfall);
+        let t0 = Instant::now();
+        std::hint::black_box(hl.render(&mut state, &data)?);
+        let ms = t0.elapsed().as_secs_f64() * 1e3;
+        if i == 0 {
+            first_ms = ms;
+        } else {
+            total += ms;
+        }
+    }
+    Ok(FrameTiming {
+        case: format!("{case}, MSAA {}×", hl.msaa_samples()),
+        first_ms,
+        steady_ms: total / (frames.max(2) - 1) as f64,
+    })
 }

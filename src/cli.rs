@@ -174,6 +174,9 @@ pub enum Command {
         /// A shorter run (for a smoke test).
         #[arg(long)]
         quick: bool,
+        /// Time headless rendering instead of the numeric core.
+        #[arg(long)]
+        render: bool,
     },
 }
 
@@ -352,7 +355,16 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             out.as_deref(),
         ),
         Some(Command::Render(a)) => crate::headless::run(&cli.scenario, &a),
-        Some(Command::Bench { json, quick }) => crate::bench::run(json, quick),
+        Some(Command::Bench {
+            json,
+            quick,
+            render: false,
+        }) => crate::bench::run(json, quick),
+        Some(Command::Bench {
+            json,
+            quick,
+            render: true,
+        }) => crate::bench::run_render(json, quick),
     }
 }
 

@@ -152,7 +152,7 @@ impl PanelData {
         live: &mut LiveSim,
         state: &UiState,
         derived: Option<Derived>,
-        waterfall: &Waterfall,
+        waterfall: &std::sync::Arc<Waterfall>,
     ) -> Self {
         let materials = MaterialTable::builtin()
             .map(|t| t.all().iter().map(|m| m.name.clone()).collect())
@@ -165,7 +165,7 @@ impl PanelData {
             sim_time_s: live.sim().time_s(),
             spectrum: Some(spectrum),
             healthy_spectrum: None,
-            waterfall: waterfall.clone(),
+            waterfall: std::sync::Arc::clone(waterfall),
             signal: live.recent(0.1),
             contacts: live.contacts(),
             derived,

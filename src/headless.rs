@@ -347,6 +347,7 @@ pub fn run(sargs: &ScenarioArgs, a: &RenderArgs) -> Result<ExitCode> {
     {
         waterfall.insert(&f, row);
     }
+    let waterfall = Arc::new(waterfall);
     let derived = Derived::compute(
         live.model(),
         scenario.shaft_speed_rpm,

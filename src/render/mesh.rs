@@ -187,12 +187,12 @@ pub fn outer_ring(d: &RingDims, slices: usize) -> Mesh {
     let a_edge = (dz).atan2(d.land_radius - rc);
     lathe(
         &[
-            line((d.back_radius, -hw), (d.back_radius, hw), 2),
-            line((d.back_radius, hw), (d.land_radius, hw), 2),
-            line((d.land_radius, hw), (d.land_radius, dz), 2),
-            arc(rc, 0.0, d.groove_radius, a_edge, -a_edge, 24, false),
-            line((d.land_radius, -dz), (d.land_radius, -hw), 2),
-            line((d.land_radius, -hw), (d.back_radius, -hw), 2),
+            line((d.back_radius, -hw), (d.back_radius, hw), 1),
+            line((d.back_radius, hw), (d.land_radius, hw), 1),
+            line((d.land_radius, hw), (d.land_radius, dz), 1),
+            arc(rc, 0.0, d.groove_radius, a_edge, -a_edge, 10, false),
+            line((d.land_radius, -dz), (d.land_radius, -hw), 1),
+            line((d.land_radius, -hw), (d.back_radius, -hw), 1),
         ],
         slices,
     )
@@ -208,20 +208,20 @@ pub fn inner_ring(d: &RingDims, slices: usize) -> Mesh {
     let a_edge = std::f32::consts::PI - dz.atan2(rc - d.land_radius);
     lathe(
         &[
-            line((d.back_radius, hw), (d.back_radius, -hw), 2),
-            line((d.back_radius, -hw), (d.land_radius, -hw), 2),
-            line((d.land_radius, -hw), (d.land_radius, -dz), 2),
+            line((d.back_radius, hw), (d.back_radius, -hw), 1),
+            line((d.back_radius, -hw), (d.land_radius, -hw), 1),
+            line((d.land_radius, -hw), (d.land_radius, -dz), 1),
             arc(
                 rc,
                 0.0,
                 d.groove_radius,
                 -a_edge,
                 -std::f32::consts::TAU + a_edge,
-                24,
+                10,
                 false,
             ),
-            line((d.land_radius, dz), (d.land_radius, hw), 2),
-            line((d.land_radius, hw), (d.back_radius, hw), 2),
+            line((d.land_radius, dz), (d.land_radius, hw), 1),
+            line((d.land_radius, hw), (d.back_radius, hw), 1),
         ],
         slices,
     )

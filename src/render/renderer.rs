@@ -275,7 +275,7 @@ impl SceneRenderer {
         if self.mesh_dims.as_ref() == Some(d) {
             return;
         }
-        let slices = 120;
+        let slices = 72;
         let rb = 0.5 * d.ball_diameter;
         let outer = mesh::outer_ring(
             &RingDims {
@@ -300,7 +300,7 @@ impl SceneRenderer {
         let meshes = [
             (MeshKind::OuterRing, outer),
             (MeshKind::InnerRing, inner),
-            (MeshKind::Ball, mesh::sphere(1.0, 20, 32)),
+            (MeshKind::Ball, mesh::sphere(1.0, 12, 24)),
             (
                 MeshKind::Cage,
                 mesh::cage(d.ball_count, rb, 0.5 * d.pitch_diameter, slices),

@@ -149,7 +149,7 @@ pub struct PanelData {
     /// The same bearing without its defects, for comparison (when defects are on).
     pub healthy_spectrum: Option<LiveSpectrum>,
     /// The waterfall accumulated so far.
-    pub waterfall: Waterfall,
+    pub waterfall: std::sync::Arc<Waterfall>,
     /// Recent (t, x, y), s and m.
     pub signal: Vec<[f64; 3]>,
     /// Per-ball contacts (of the animated state).

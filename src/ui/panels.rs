@@ -80,9 +80,10 @@ pub fn left_panel(
     data: &PanelData,
     actions: &mut Vec<UiAction>,
 ) {
+    let w = ui.ctx().content_rect().width();
     egui::Panel::left("controls")
-        .default_size(285.0)
-        .resizable(true)
+        .exact_size((0.22 * w).clamp(180.0, 360.0))
+        .resizable(false)
         .show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
                 controls(ui, state, data, actions);
@@ -97,6 +98,7 @@ fn controls(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &
     let speed = ui
         .add(
             egui::Slider::new(&mut state.target_rpm, 0.0..=6000.0)
+                .text("target speed")
                 .suffix(" rpm")
                 .step_by(10.0),
         )
@@ -252,7 +254,9 @@ fn controls(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &
         actions.push(UiAction::ApplyScenario(Box::new(state.scenario.clone())));
     }
     ui.horizontal(|ui| {
-        ui.add(egui::TextEdit::singleline(&mut state.scenario_path).desired_width(120.0))
+        let l = ui.label("file");
+        ui.add(egui::TextEdit::singleline(&mut state.scenario_path).desired_width(95.0))
+            .labelled_by(l.id)
             .on_hover_text("Scenario file (TOML) to open or save.");
         if ui.button("open").clicked() {
             actions.push(UiAction::OpenScenario(state.scenario_path.clone()));
@@ -356,7 +360,10 @@ fn controls(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &
         }
     });
     ui.horizontal(|ui| {
-        ui.add(egui::TextEdit::singleline(&mut state.export_path).desired_width(120.0));
+        let l = ui.label("csv");
+        ui.add(egui::TextEdit::singleline(&mut state.export_path).desired_width(95.0))
+            .labelled_by(l.id)
+            .on_hover_text("CSV file for the waterfall export.");
         if ui
             .button("export CSV")
             .on_hover_text("Write the waterfall as CSV (rpm, freq_hz, amplitude_x_m, amplitude_y_m), as `ballpass sweep --out` does.")
@@ -365,8 +372,8 @@ fn controls(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &
             actions.push(UiAction::ExportWaterfall(state.export_path.clone()));
         }
         if ui
-            .button("screenshot (F12)")
-            .on_hover_text("Write the current frame to PNG (the headless path).")
+            .button("screenshot")
+            .on_hover_text("Write the current frame to PNG (the headless path); key F12.")
             .clicked()
         {
             actions.push(UiAction::Screenshot);
@@ -415,9 +422,10 @@ pub fn right_panel(
     data: &PanelData,
     cache: &mut PlotCache,
 ) {
+    let w = ui.ctx().content_rect().width();
     egui::Panel::right("plots")
-        .default_size(440.0)
-        .resizable(true)
+        .exact_size((0.34 * w).clamp(220.0, 640.0))
+        .resizable(false)
         .show(ui, |ui| {
             let h = ui.available_height();
             ui.strong("Live spectrum")
@@ -442,8 +450,8 @@ pub fn right_panel(
 /// Time signal, orbit and contact table.
 pub fn bottom_panel(ui: &mut egui::Ui, _state: &UiState, data: &PanelData) {
     egui::Panel::bottom("bottom")
-        .default_size(190.0)
-        .resizable(true)
+        .exact_size((0.285 * ui.ctx().content_rect().height()).clamp(150.0, 320.0))
+        .resizable(false)
         .show(ui, |ui| {
             let h = (ui.available_height() - 22.0).max(60.0);
             let w = ui.available_width();
@@ -554,12 +562,22 @@ pub fn central_view(
                 },
             ));
         }
-        let resp = resp.on_hover_text(
-            "The bearing, seen along the shaft in the front view. Balls turn with the cage at \
-             f_cage; the shaft and inner ring are displaced by the simulated motion, magnified. \
-             Drag to orbit, right-drag to pan, scroll to zoom.",
-        );
         overlay(ui, state, data, resp.rect);
+        // The explanation sits on a small "?" in the header, not on the whole view.
+        let help = egui::Rect::from_min_size(
+            resp.rect.left_top() + egui::vec2(280.0, 8.0),
+            egui::vec2(18.0, 18.0),
+        );
+        ui.put(
+            help,
+            egui::Label::new(RichText::new("(?)").color(Color32::from_gray(200))),
+        )
+        .on_hover_text(
+            "The bearing, seen along the shaft in the front view. Balls turn with the cage \
+                 at f_cage; the shaft and inner ring are displaced by the simulated motion, \
+                 magnified; the cyan trail is the shaft centre's orbit about its mean. Gravity \
+                 (x) points down. Drag to orbit, right-drag to pan, scroll to zoom.",
+        );
     });
 }
 
@@ -569,15 +587,15 @@ fn overlay(ui: &egui::Ui, state: &UiState, data: &PanelData, rect: egui::Rect) {
     p.rect_filled(
         egui::Rect::from_min_size(
             rect.left_top() + egui::vec2(4.0, 4.0),
-            egui::vec2(420.0, 40.0),
+            egui::vec2(300.0, 40.0),
         ),
         4.0,
         shade,
     );
     p.rect_filled(
         egui::Rect::from_min_max(
-            egui::pos2(rect.left() + 4.0, rect.bottom() - 122.0),
-            egui::pos2(rect.left() + 200.0, rect.bottom() - 4.0),
+            egui::pos2(rect.left() + 4.0, rect.bottom() - 100.0),
+            egui::pos2(rect.left() + 168.0, rect.bottom() - 4.0),
         ),
         4.0,
         shade,
@@ -588,7 +606,7 @@ fn overlay(ui: &egui::Ui, state: &UiState, data: &PanelData, rect: egui::Rect) {
         rect.left_top() + egui::vec2(10.0, 8.0),
         Align2::LEFT_TOP,
         format!(
-            "{} view · displacement ×{:.0} · orbit ×{:.0} about the mean",
+            "{} view · displacement ×{:.0} · orbit ×{:.0}",
             state.view.label(),
             state.view_options.magnification,
             state.view_options.orbit_magnification
@@ -620,21 +638,21 @@ fn overlay(ui: &egui::Ui, state: &UiState, data: &PanelData, rect: egui::Rect) {
         BallColoring::Regime => {
             for r in Regime::ALL.iter().rev() {
                 let c = c32(regime_color(*r));
-                p.circle_filled(egui::pos2(rect.left() + 18.0, y - 6.0), 6.0, c);
+                p.circle_filled(egui::pos2(rect.left() + 15.0, y - 5.0), 5.0, c);
                 p.text(
-                    egui::pos2(rect.left() + 30.0, y - 6.0),
+                    egui::pos2(rect.left() + 25.0, y - 5.0),
                     Align2::LEFT_CENTER,
                     r.label(),
-                    FontId::proportional(13.0),
+                    FontId::proportional(11.5),
                     white,
                 );
-                y -= 18.0;
+                y -= 15.0;
             }
             p.text(
-                egui::pos2(rect.left() + 12.0, y - 6.0),
+                egui::pos2(rect.left() + 10.0, y - 5.0),
                 Align2::LEFT_CENTER,
                 "ball contact regime, δ/δc",
-                FontId::proportional(13.0),
+                FontId::proportional(11.5),
                 white,
             );
         }

@@ -70,6 +70,7 @@ pub fn spectrum(ui: &mut egui::Ui, data: &PanelData, height: f32) {
             .into()
     };
     let resp = Plot::new("spectrum")
+        .show_background(false)
         .height(height)
         .legend(Legend::default().position(egui_plot::Corner::RightTop))
         .default_x_bounds(0.0, fmax)
@@ -304,6 +305,7 @@ pub fn waterfall(
     let derived = data.derived.clone();
     let bpf_per_rpm = derived.as_ref().map(|d| d.bpf_hz_per_rpm).unwrap_or(0.0);
     let resp = Plot::new(("waterfall", axis == Axis::X))
+        .show_background(false)
         .height(height)
         .default_x_bounds(rpm_lo, rpm_hi)
         .default_y_bounds(0.0, fmax)
@@ -422,8 +424,8 @@ pub fn time_signal(ui: &mut egui::Ui, data: &PanelData, height: f32) {
             .into()
     };
     let resp = Plot::new("signal")
+        .show_background(false)
         .height(height)
-        .legend(Legend::default())
         .allow_drag(false)
         .allow_zoom(false)
         .allow_scroll(false)
@@ -454,6 +456,7 @@ pub fn orbit(ui: &mut egui::Ui, data: &PanelData, height: f32) {
         .collect::<Vec<_>>()
         .into();
     let resp = Plot::new("orbit")
+        .show_background(false)
         .height(height)
         .data_aspect(1.0)
         .allow_drag(false)

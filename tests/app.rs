@@ -1,0 +1,118 @@
+//! The app's real panels driven with egui_kittest (issue #4): the speed slider changes the
+//! simulation's target and moves the spectrum's strongest line to the new BPF; a full sweep
+//! starts and is cancelled; an invalid value is refused. The analysis runs inline here, so
+//! simulated time advances only when the test ticks the controller.
+
+use ballpass::app::controller::Controller;
+use ballpass::ui::{PlotCache, UiState};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+
+type Ctx = (Controller, PlotCache);
+
+fn harness() -> Harness<'static, Ctx> {
+    let ctrl = Controller::new(UiState::default(), false);
+    Harness::builder()
+        .with_size(egui::vec2(1280.0, 720.0))
+        .build_ui_state(
+            |ui, c: &mut Ctx| c.0.ui(ui, &mut c.1, None),
+            (ctrl, PlotCache::default()),
+        )
+}
+
+/// Advances the inline analysis and the animation by `seconds` of wall time, in frames.
+fn run_for(h: &mut Harness<'static, Ctx>, seconds: f64) {
+    let frames = (seconds / 0.05).round() as usize;
+    for _ in 0..frames {
+        h.state_mut().0.tick(0.05);
+    }
+    h.step();
+}
+
+#[test]
+fn slider_sets_the_speed_and_the_spectrum_follows() {
+    let mut h = harness();
+    h.step();
+    run_for(&mut h, 1.0);
+    let before = h.state_mut().0.panel_data(None).spectrum.expect("spectrum");
+    assert!((before.strongest_x_hz().expect("line") - 212.5).abs() <= 2.0);
+
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, "target speed")
+        .set_value_accesskit(2000.0);
+    h.step();
+    assert_eq!(h.state().0.state.target_rpm, 2000.0);
+    // The simulation holds the target in rad/s: equal to rounding.
+    assert!((h.state().0.display().sim().target_shaft_speed_rpm() - 2000.0).abs() < 1e-9);
+
+    // The ramp (2000 rpm/s) takes 0.53 s, then the 0.5 s window fills with the new speed.
+    run_for(&mut h, 1.2);
+    let after = h.state_mut().0.panel_data(None).spectrum.expect("spectrum");
+    assert!((after.rpm - 2000.0).abs() < 1e-6, "speed now {}", after.rpm);
+    let bpf = 10.0 * 2000.0 / 60.0 * (1.0 - 4.26 / 25.995) / 2.0;
+    let f = after.strongest_x_hz().expect("line");
+    assert!(
+        (f - bpf).abs() <= 2.0,
+        "strongest line {f} Hz, BPF {bpf} Hz"
+    );
+    // The slider cannot go past its range.
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, "target speed")
+        .set_value_accesskit(9000.0);
+    h.step();
+    assert!(h.state().0.state.target_rpm <= 6000.0);
+}
+
+#[test]
+fn full_sweep_starts_and_cancels() {
+    let mut h = harness();
+    h.step();
+    h.get_by_label("full sweep").click();
+    h.step();
+    assert!(h.state().0.sweep_running(), "the sweep started");
+    // The UI keeps working while it runs: a progress bar and a cancel button are shown.
+    h.step();
+    h.get_by_label("cancel").click();
+    h.step();
+    for _ in 0..200 {
+        h.state_mut().0.tick(0.01);
+        if !h.state().0.sweep_running() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    assert!(
+        !h.state().0.sweep_running(),
+        "the sweep stopped after cancel"
+    );
+    let data = h.state_mut().0.panel_data(None);
+    assert_eq!(data.status.as_deref(), Some("full sweep cancelled"));
+    assert!(
+        data.waterfall.rows.len() < 5,
+        "a cancelled sweep leaves the waterfall alone"
+    );
+}
+
+#[test]
+fn an_invalid_scenario_is_refused_in_the_ui() {
+    let dir = std::env::temp_dir().join(format!("ballpass-app-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let bad = dir.join("bad.toml");
+    let text = ballpass::scenario::PRESETS[0]
+        .1
+        .replace("mass_kg = 0.61458", "mass_kg = -1.0");
+    assert!(text.contains("mass_kg = -1.0"));
+    std::fs::write(&bad, text).expect("write");
+
+    let mut h = harness();
+    h.step();
+    h.state_mut().0.state.scenario_path = bad.display().to_string();
+    h.get_by_label("open").click();
+    h.step();
+    let err = h.state().0.error().expect("an error is shown").to_string();
+    assert!(err.contains("shaft.mass_kg = -1"), "{err}");
+    assert!(err.contains("(0, 10000] kg"), "{err}");
+    // The running bearing is unchanged.
+    assert_eq!(h.state().0.scenario().mass_kg, 0.61458);
+    // And the message is on screen.
+    h.step();
+    assert!(h.query_by_label_contains("shaft.mass_kg = -1").is_some());
+}

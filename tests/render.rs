@@ -1,0 +1,340 @@
+//! Headless rendering on the machine's adapter (lavapipe in CI), checked for content: size, a
+//! non-blank 3D view, balls where the cage angle puts them, motion between frames, the ball
+//! count of another preset, plot pixels in the spectrum panel, and a reference image.
+//!
+//! Colours are compared in sRGB bytes as the PNG holds them.
+
+use std::path::PathBuf;
+
+use ballpass::headless::{Headless, ui_state_for, write_png};
+use ballpass::live::{BallColoring, Derived, LiveSettings, LiveSim};
+use ballpass::render::View;
+use ballpass::render::renderer::Msaa;
+use ballpass::render::scene::ball_center;
+use ballpass::scenario::Scenario;
+use ballpass::ui::{PanelData, UiState};
+use glam::Vec2;
+
+type Rgba = [u8; 4];
+
+struct Frame {
+    size: [u32; 2],
+    px: Vec<u8>,
+}
+
+impl Frame {
+    fn at(&self, x: f32, y: f32) -> Rgba {
+        let (x, y) = (x.round() as i64, y.round() as i64);
+        if x < 0 || y < 0 || x >= self.size[0] as i64 || y >= self.size[1] as i64 {
+            return [0, 0, 0, 0];
+        }
+        let i = 4 * (y as usize * self.size[0] as usize + x as usize);
+        [self.px[i], self.px[i + 1], self.px[i + 2], self.px[i + 3]]
+    }
+}
+
+fn live(preset: &str, rpm: f64, t: f64) -> (Scenario, LiveSim) {
+    let s = Scenario::from_preset(preset, &[format!("operation.shaft_speed_rpm={rpm}")])
+        .expect("preset");
+    let mut l = LiveSim::new(s.clone(), LiveSettings::default()).expect("live");
+    l.advance(t).expect("advance");
+    (s, l)
+}
+
+/// Renders the 3D view alone (no MSAA, so pixel tests see hard edges).
+fn render_3d(live: &mut LiveSim, state: &mut UiState, size: [u32; 2]) -> (Frame, PanelData) {
+    let mut hl =
+        Headless::new(size, false, Msaa::Off).expect("adapter: install mesa-vulkan-drivers");
+    let data = PanelData::from_live(live, state, None, &Default::default());
+    let px = hl.render(state, &data).expect("render");
+    assert_eq!(px.len(), (size[0] * size[1] * 4) as usize);
+    (Frame { size, px }, data)
+}
+
+fn is_background(c: Rgba) -> bool {
+    // palette::BACKGROUND is (0.075, 0.085, 0.105) → (19, 22, 27) in bytes.
+    (c[0] as i32 - 19).abs() < 6 && (c[1] as i32 - 22).abs() < 6 && (c[2] as i32 - 27).abs() < 6
+}
+
+/// Loaded balls are green (regime "elastic"); unloaded grey. Lit colours vary, so the tests look
+/// at hue: green clearly dominant, or a low-saturation mid grey.
+fn is_green(c: Rgba) -> bool {
+    c[1] as i32 > c[0] as i32 + 40 && c[1] as i32 > c[2] as i32 + 40
+}
+fn is_grey_ball(c: Rgba) -> bool {
+    let (r, g, b) = (c[0] as i32, c[1] as i32, c[2] as i32);
+    let max = r.max(g).max(b);
+    let min = r.min(g).min(b);
+    (90..=255).contains(&max) && max - min < 40 && b >= r
+}
+fn is_orange(c: Rgba) -> bool {
+    c[0] as i32 > 120 && c[0] as i32 > c[2] as i32 + 60
+}
+
+/// The PNG the CLI writes has the requested size.
+#[test]
+fn cli_png_has_the_requested_size() {
+    let dir = std::env::temp_dir().join(format!("ballpass-render-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let out = dir.join("f.png");
+    let st = std::process::Command::new(env!("CARGO_BIN_EXE_ballpass"))
+        .args(["render", "--time", "0.2", "--size", "320x200", "--out"])
+        .arg(&out)
+        .status()
+        .expect("run");
+    assert!(st.success());
+    let img = image::open(&out).expect("png").to_rgba8();
+    assert_eq!(img.dimensions(), (320, 200));
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_ballpass"))
+        .args(["render", "--size", "10x10000", "--out"])
+        .arg(dir.join("g.png"))
+        .output()
+        .expect("run");
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--size"));
+    assert!(!dir.join("g.png").exists());
+}
+
+/// The 3D view is not blank, and every ball is where the cage angle puts it: the projected
+/// centre of each ball is ball-coloured, green where the ball is loaded (δ > 0), grey where not.
+#[test]
+fn balls_appear_where_the_cage_angle_puts_them() {
+    let size = [640, 480];
+    let (s, mut l) = live("6203-polymer-hybrid", 3050.0, 0.25);
+    let mut state = ui_state_for(&s, View::Front, BallColoring::Regime, 40.0);
+    let (f, data) = render_3d(&mut l, &mut state, size);
+    let non_bg =
+        f.px.chunks_exact(4)
+            .filter(|c| !is_background([c[0], c[1], c[2], c[3]]))
+            .count();
+    let frac = non_bg as f64 / (size[0] * size[1]) as f64;
+    // The bearing (OD 40 mm) fills 80 % of the height: a disc covering about 37 % of the frame.
+    assert!(
+        (0.25..0.5).contains(&frac),
+        "non-background fraction {frac}"
+    );
+    let scene = data.scene.expect("scene");
+    let contacts = l.contacts();
+    let mut loaded = 0;
+    for (j, b) in contacts.iter().enumerate() {
+        let c = ball_center(&scene, j) + glam::Vec3::new(0.0, 0.0, 0.5 * scene.dims.ball_diameter);
+        let p = state
+            .camera
+            .project(c, Vec2::new(size[0] as f32, size[1] as f32))
+            .expect("in front");
+        let px = f.at(p.x, p.y);
+        if b.load_n > 0.0 {
+            loaded += 1;
+            assert!(is_green(px), "ball {j} (loaded) at {p}: {px:?}");
+        } else {
+            assert!(is_grey_ball(px), "ball {j} (unloaded) at {p}: {px:?}");
+        }
+    }
+    assert!(
+        (3..=6).contains(&loaded),
+        "{loaded} balls loaded under gravity"
+    );
+}
+
+/// Counts the balls met going once round the pitch circle in the front view.
+fn balls_on_pitch_circle(
+    f: &Frame,
+    state: &UiState,
+    pitch_radius_mm: f32,
+    size: [u32; 2],
+) -> usize {
+    let n = 1440;
+    let hits: Vec<bool> = (0..n)
+        .map(|i| {
+            let a = std::f32::consts::TAU * i as f32 / n as f32;
+            let w = glam::Vec3::new(pitch_radius_mm * a.sin(), -pitch_radius_mm * a.cos(), 2.0);
+            let p = state
+                .camera
+                .project(w, Vec2::new(size[0] as f32, size[1] as f32))
+                .expect("in front");
+            let c = f.at(p.x, p.y);
+            (is_green(c) || is_grey_ball(c)) && !is_orange(c)
+        })
+        .collect();
+    // Close gaps narrower than 3° (a highlight or a dark rim inside one ball), then count the
+    // runs (cyclic) wider than 8° (a ball spans 25–35° of the pitch circle here; the cage
+    // prongs between balls, 15–25°, are orange and split the runs).
+    let gap = n / 120;
+    let mut closed = hits.clone();
+    for i in 0..n {
+        if !hits[i] {
+            let before = (1..=gap).any(|k| hits[(i + n - k) % n]);
+            let after = (1..=gap).any(|k| hits[(i + k) % n]);
+            closed[i] = before && after;
+        }
+    }
+    let min_run = n / 45;
+    let start = (0..n).find(|&i| !closed[i]).unwrap_or(0);
+    let mut runs = 0;
+    let mut len = 0;
+    for k in 1..=n {
+        let i = (start + k) % n;
+        if closed[i] {
+            len += 1;
+        } else {
+            if len >= min_run {
+                runs += 1;
+            }
+            len = 0;
+        }
+    }
+    runs
+}
+
+/// A preset with another ball count shows that many balls (7 for the 6201, 9 for the 6205,
+/// 10 for the default), counted round the pitch circle in the rendered image.
+#[test]
+fn another_preset_shows_its_ball_count() {
+    let size = [640, 480];
+    for (preset, z) in [
+        ("6201-polymer-hybrid", 7),
+        ("6205-polymer-hybrid", 9),
+        ("6203-polymer-hybrid", 10),
+    ] {
+        let (s, mut l) = live(preset, 1000.0, 0.05);
+        // No magnification, so the balls sit exactly on the pitch circle.
+        let mut state = ui_state_for(&s, View::Front, BallColoring::Regime, 1.0);
+        let (f, data) = render_3d(&mut l, &mut state, size);
+        let r = 0.5 * data.scene.expect("scene").dims.pitch_diameter;
+        let n = balls_on_pitch_circle(&f, &state, r, size);
+        assert_eq!(n, z, "{preset}: counted {n} balls");
+    }
+}
+
+/// Two frames 3 ms apart differ where the balls moved: the cage turns 23° in that time at
+/// 3050 rpm (f_cage = 21.25 Hz), so each ball's old centre is no longer ball-coloured… and the
+/// pixels near the balls changed while the outer ring did not.
+#[test]
+fn frames_a_few_milliseconds_apart_differ_where_the_balls_moved() {
+    let size = [640, 480];
+    let (s, mut l) = live("6203-polymer-hybrid", 3050.0, 0.25);
+    let mut state = ui_state_for(&s, View::Front, BallColoring::Regime, 40.0);
+    let (f1, d1) = render_3d(&mut l, &mut state, size);
+    l.advance(0.003).expect("advance");
+    let (f2, d2) = render_3d(&mut l, &mut state, size);
+    let (s1, s2) = (d1.scene.expect("1"), d2.scene.expect("2"));
+    let turned = (s2.cage_angle_rad - s1.cage_angle_rad).rem_euclid(std::f32::consts::TAU);
+    assert!(
+        (turned.to_degrees() - 22.95).abs() < 0.1,
+        "cage turned {}°",
+        turned.to_degrees()
+    );
+    let sz = Vec2::new(size[0] as f32, size[1] as f32);
+    let mut moved = 0;
+    for j in 0..s1.dims.ball_count {
+        let p1 = state.camera.project(ball_center(&s1, j), sz).expect("p1");
+        let p2 = state.camera.project(ball_center(&s2, j), sz).expect("p2");
+        assert!(
+            (p2 - p1).length() > 20.0,
+            "ball {j} moved {} px",
+            (p2 - p1).length()
+        );
+        if f1.at(p1.x, p1.y) != f2.at(p1.x, p1.y) {
+            moved += 1;
+        }
+    }
+    assert!(moved >= 8, "only {moved} of 10 ball positions changed");
+    // Far from the balls (the outer ring's face) nothing changed.
+    let ring = state
+        .camera
+        .project(glam::Vec3::new(0.0, 18.5, 6.0), sz)
+        .expect("ring");
+    assert_eq!(f1.at(ring.x, ring.y), f2.at(ring.x, ring.y));
+}
+
+/// With the panels, the spectrum panel (top of the right-hand panel) contains plot pixels in
+/// the x and y line colours.
+#[test]
+fn spectrum_panel_has_plot_pixels() {
+    let size = [1280, 720];
+    let (s, mut l) = live("6203-polymer-hybrid", 3050.0, 0.6);
+    let mut state = ui_state_for(&s, View::Front, BallColoring::Regime, 40.0);
+    let derived = Derived::compute(l.model(), 3050.0, 0.0).ok();
+    let data = PanelData::from_live(&mut l, &state, derived, &Default::default());
+    let mut hl = Headless::new(size, true, Msaa::Off).expect("adapter");
+    let px = hl.render(&mut state, &data).expect("render");
+    let f = Frame { size, px };
+    let near = |c: Rgba, t: [i32; 3]| {
+        (c[0] as i32 - t[0]).abs() < 30
+            && (c[1] as i32 - t[1]).abs() < 30
+            && (c[2] as i32 - t[2]).abs() < 30
+    };
+    let (mut xs, mut ys) = (0, 0);
+    for y in 40..340 {
+        for x in 860..1270 {
+            let c = f.at(x as f32, y as f32);
+            xs += usize::from(near(c, [80, 170, 255]));
+            ys += usize::from(near(c, [255, 150, 60]));
+        }
+    }
+    assert!(
+        xs > 100 && ys > 100,
+        "x-line pixels {xs}, y-line pixels {ys}"
+    );
+}
+
+/// The default preset at t = 0.5 s, 960×540, 3D view and panels, against the reference image.
+///
+/// Tolerance: a pixel differs when a channel differs by more than 24 of 255, and up to 0.5 % of
+/// the pixels may differ. What limits it: llvmpipe's rasterisation varies with its SIMD width
+/// (the CPU) and LLVM version at triangle edges and in egui's anti-aliased text, a pixel or two
+/// wide, while the physics and the layout are deterministic. A real change (a moved ball, a
+/// missing panel, another colour) changes far more than 0.5 %.
+#[test]
+fn reference_image() {
+    let size = [960, 540];
+    let (s, mut l) = live("6203-polymer-hybrid", 3050.0, 0.5);
+    let mut state = ui_state_for(&s, View::Front, BallColoring::Regime, 40.0);
+    let derived = Derived::compute(l.model(), 3050.0, 0.0).ok();
+    let data = PanelData::from_live(&mut l, &state, derived, &Default::default());
+    let mut hl = Headless::new(size, true, Msaa::Off).expect("adapter");
+    let px = hl.render(&mut state, &data).expect("render");
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots");
+    let reference = dir.join("default_preset_t0.5.png");
+    if std::env::var("UPDATE_SNAPSHOTS").is_ok() {
+        write_png(&reference, size, &px).expect("write reference");
+        return;
+    }
+    let refimg = image::open(&reference)
+        .unwrap_or_else(|e| {
+            panic!(
+                "{}: {e}; run with UPDATE_SNAPSHOTS=1 to create it",
+                reference.display()
+            )
+        })
+        .to_rgba8();
+    assert_eq!(refimg.dimensions(), (size[0], size[1]));
+    let mut diff = vec![0u8; px.len()];
+    let mut differing = 0usize;
+    for (i, (a, b)) in px
+        .chunks_exact(4)
+        .zip(refimg.as_raw().chunks_exact(4))
+        .enumerate()
+    {
+        let d = (0..3)
+            .map(|k| (a[k] as i32 - b[k] as i32).abs())
+            .max()
+            .unwrap_or(0);
+        if d > 24 {
+            differing += 1;
+            diff[4 * i..4 * i + 4].copy_from_slice(&[255, 0, 255, 255]);
+        } else {
+            diff[4 * i..4 * i + 4].copy_from_slice(&[a[0] / 3, a[1] / 3, a[2] / 3, 255]);
+        }
+    }
+    let frac = differing as f64 / (size[0] * size[1]) as f64;
+    if frac > 0.005 {
+        write_png(&dir.join("default_preset_t0.5-actual.png"), size, &px).expect("actual");
+        write_png(&dir.join("default_preset_t0.5-difference.png"), size, &diff).expect("diff");
+        panic!(
+            "{:.2} % of pixels differ from {} (tolerance 0.5 %); wrote -actual.png and -difference.png beside it",
+            100.0 * frac,
+            reference.display()
+        );
+    }
+}

@@ -1,0 +1,33 @@
+//! Every WGSL file in `shaders/` parses and validates with naga (no GPU needed), with the
+//! capabilities wgpu grants by default.
+
+#[test]
+fn every_wgsl_file_validates() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    let mut count = 0;
+    for entry in std::fs::read_dir(&dir).expect("shaders/") {
+        let path = entry.expect("entry").path();
+        if path.extension().and_then(|e| e.to_str()) != Some("wgsl") {
+            continue;
+        }
+        let src = std::fs::read_to_string(&path).expect("read");
+        let module = naga::front::wgsl::parse_str(&src)
+            .unwrap_or_else(|e| panic!("{}: {}", path.display(), e.emit_to_string(&src)));
+        naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::default(),
+        )
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{}: {e:?}", path.display()));
+        assert!(
+            !module.entry_points.is_empty(),
+            "{} has no entry points",
+            path.display()
+        );
+        count += 1;
+    }
+    assert!(
+        count >= 2,
+        "expected scene.wgsl and blit.wgsl, found {count}"
+    );
+}
