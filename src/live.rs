@@ -480,11 +480,12 @@ impl LiveSim {
         let [x, y, _, _] = self.sim.state();
         let mean = self.mean_displacement_m();
         let centre = to_world(mean[0], mean[1], view.magnification);
-        let trail = self
-            .recent(self.settings.trail_s)
+        let recent = self.recent(self.settings.trail_s);
+        let orbit_mag = self.orbit_magnification_used(view.orbit_magnification, &recent, mean);
+        let trail = recent
             .iter()
             .map(|p| {
-                let d = to_world(p[1] - mean[0], p[2] - mean[1], view.orbit_magnification);
+                let d = to_world(p[1] - mean[0], p[2] - mean[1], orbit_mag);
                 [centre[0] + d[0], centre[1] + d[1]]
             })
             .collect();
@@ -528,8 +529,25 @@ impl LiveSim {
             ball_colors,
             shaft_offset_mm: to_world(x, y, view.magnification),
             trail_mm: trail,
+            orbit_magnification: orbit_mag,
             defects,
             section: view.section,
+        }
+    }
+
+    /// The orbit magnification actually drawn: the requested one, reduced when the orbit would
+    /// leave the shaft's end face (80 % of its radius), so a faulty bearing's large vibration
+    /// stays on screen; the overlay shows the factor used.
+    fn orbit_magnification_used(&self, requested: f32, recent: &[[f64; 3]], mean: [f64; 2]) -> f32 {
+        let max_dev_m = recent
+            .iter()
+            .map(|p| (p[1] - mean[0]).hypot(p[2] - mean[1]))
+            .fold(0.0, f64::max);
+        let room_m = 0.8 * 0.5 * self.scenario.geometry.bore_diameter_m;
+        if max_dev_m * f64::from(requested) > room_m && max_dev_m > 0.0 {
+            (room_m / max_dev_m) as f32
+        } else {
+            requested
         }
     }
 

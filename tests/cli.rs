@@ -365,3 +365,78 @@ fn failed_export_leaves_no_file() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("diverged"));
     assert!(entries.is_empty(), "left behind: {entries:?}");
 }
+
+/// `sweep --compare-preset` sweeps both bearings on the same speeds (healthy against faulty):
+/// the JSON holds both, on the same speed grid, and the outer-race defect raises the amplitude
+/// at the BPF (= BPFO for a fixed outer race) far above the healthy bearing's.
+#[test]
+fn sweep_compares_healthy_and_faulty() {
+    let out = ballpass(&[
+        "sweep",
+        "--from",
+        "2000",
+        "--to",
+        "3000",
+        "--step",
+        "500",
+        "--settle",
+        "0.2",
+        "--record",
+        "0.3",
+        "--compare-preset",
+        "6203-outer-race-fault",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!(v["rpm"], v["compare"]["rpm"]);
+    let a = v["amplitude_at_bpf_m"]["x"].as_array().expect("a");
+    let b = v["compare"]["amplitude_at_bpf_m"]["x"]
+        .as_array()
+        .expect("b");
+    assert_eq!(a.len(), 3);
+    for (h, f) in a.iter().zip(b) {
+        let (h, f) = (h.as_f64().expect("h"), f.as_f64().expect("f"));
+        assert!(f > 3.0 * h, "faulty {f:e} vs healthy {h:e}");
+    }
+}
+
+/// `runup` and `spectrum --envelope` run and print what the README shows.
+#[test]
+fn runup_and_envelope_commands() {
+    let out = ballpass(&[
+        "runup",
+        "--from",
+        "2800",
+        "--to",
+        "3300",
+        "--duration",
+        "2",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let ridge = v["ridge_rpm"]["x"].as_f64().expect("ridge");
+    assert!((2950.0..3200.0).contains(&ridge), "ridge at {ridge}");
+    let out = ballpass(&[
+        "--preset",
+        "6203-inner-race-fault",
+        "spectrum",
+        "--rpm",
+        "3050",
+        "--envelope",
+        "--record",
+        "1",
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("envelope of the acceleration"), "{text}");
+}

@@ -338,3 +338,37 @@ fn reference_image() {
         );
     }
 }
+
+/// The renderer draws a defect on its race: the outer-race defect of the fault preset (at the
+/// bottom, model angle 0) shows its colour (palette::DEFECT, magenta-red) just inside the outer
+/// ring's shoulder, and the healthy bearing shows none there.
+#[test]
+fn defect_is_drawn_on_its_race() {
+    let size = [640, 480];
+    let probe = |preset: &str| {
+        let (s, mut l) = live(preset, 1000.0, 0.05);
+        let mut state = ui_state_for(&s, View::Front, BallColoring::Regime, 1.0);
+        let (f, data) = render_3d(&mut l, &mut state, size);
+        let d = data.scene.expect("scene").dims;
+        let p = state
+            .camera
+            .project(
+                glam::Vec3::new(0.0, -d.outer_land_radius(), 0.5 * d.width + 0.1),
+                Vec2::new(size[0] as f32, size[1] as f32),
+            )
+            .expect("visible");
+        // palette::DEFECT is (0.85, 0.05, 0.35): red dominant, green low.
+        let mut hits = 0;
+        for dy in -3..=3 {
+            for dx in -3..=3 {
+                let c = f.at(p.x + dx as f32, p.y + dy as f32);
+                if c[0] > 120 && (c[1] as i32) < 60 && c[2] > 40 {
+                    hits += 1;
+                }
+            }
+        }
+        hits
+    };
+    assert!(probe("6203-outer-race-fault") > 10, "no defect pixels");
+    assert_eq!(probe("6203-polymer-hybrid"), 0);
+}

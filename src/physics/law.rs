@@ -29,10 +29,6 @@ pub trait RadialLoad {
     fn elastic_limit_m(&self) -> f64;
     /// K of the Hertz part, N/m^{3/2}.
     fn stiffness(&self) -> f64;
-    /// Whether the law departs from Hertz above its elastic limit.
-    const TABULATED: bool;
-    /// g(δ) − 1 for δ above the elastic limit (the fractional departure from Hertz).
-    fn excess_ratio(&self, deflection_m: f64) -> f64;
 }
 
 /// Hertz law, Q = K δ^{3/2}.
@@ -52,50 +48,39 @@ impl RadialLoad for HertzLaw {
     fn elastic_limit_m(&self) -> f64 {
         f64::INFINITY
     }
-    const TABULATED: bool = false;
-    #[inline(always)]
-    fn excess_ratio(&self, _deflection_m: f64) -> f64 {
-        0.0
-    }
     #[inline(always)]
     fn stiffness(&self) -> f64 {
         self.stiffness
     }
 }
 
-/// Tabulated law Q = K δ^{3/2} g(δ) (borrowed view used inside the step); g = 1 below the
-/// elastic limit, where the table is not read.
+/// Tabulated law (borrowed view used inside the step): Hertz below the elastic limit, the
+/// tabulated load above it.
 #[derive(Debug, Clone, Copy)]
 pub struct TableLaw<'a> {
     stiffness: f64,
     inv_step: f64,
     max_index: f64,
     elastic_limit_m: f64,
-    /// (g_k, g_{k+1} − g_k).
-    ratio: &'a [[f64; 2]; TABLE_POINTS],
+    /// (Q_k, Q_{k+1} − Q_k), N, at δ_k = k · step.
+    load: &'a [[f64; 2]; TABLE_POINTS],
 }
 
 impl RadialLoad for TableLaw<'_> {
     #[inline(always)]
     fn load_n(&self, deflection_m: f64) -> f64 {
         let d = deflection_m.max(0.0);
-        let q = self.stiffness * d * d.sqrt();
         if d <= self.elastic_limit_m {
-            return q;
+            self.stiffness * d * d.sqrt()
+        } else {
+            // Beyond the elastic limit the load itself is interpolated (no square root):
+            // on a 26 nm grid its linear-interpolation error is below 1e-7 relative.
+            table_lookup(self.load, (d * self.inv_step).min(self.max_index))
         }
-        table_lookup(self.ratio, (d * self.inv_step).min(self.max_index)) * q
     }
     #[inline(always)]
     fn elastic_limit_m(&self) -> f64 {
         self.elastic_limit_m
-    }
-    const TABULATED: bool = true;
-    #[inline(always)]
-    fn excess_ratio(&self, deflection_m: f64) -> f64 {
-        table_lookup(
-            self.ratio,
-            (deflection_m * self.inv_step).min(self.max_index),
-        ) - 1.0
     }
     #[inline(always)]
     fn stiffness(&self) -> f64 {
@@ -109,13 +94,13 @@ impl RadialLoad for TableLaw<'_> {
 /// mantissa bits, rounded to nearest, so u − 0.5 is added to get the floor) instead of a
 /// float-to-integer conversion and back, which costs about twice as much in the step.
 #[inline(always)]
-fn table_lookup(ratio: &[[f64; 2]; TABLE_POINTS], u: f64) -> f64 {
+fn table_lookup(table: &[[f64; 2]; TABLE_POINTS], u: f64) -> f64 {
     const MAGIC: f64 = 6_755_399_441_055_744.0; // 1.5 · 2^52
     let t = (u - 0.5) + MAGIC;
     let i = ((t.to_bits() & 0xFFFF_FFFF) as usize).min(TABLE_POINTS - 1);
     let f = u - (t - MAGIC);
-    let [g, dg] = ratio[i];
-    g + f * dg
+    let [v, dv] = table[i];
+    v + f * dv
 }
 
 /// The law of one ball, with what is needed to report per-contact deflections.
@@ -138,8 +123,8 @@ pub struct BallLaw {
 #[derive(Debug, Clone)]
 struct Table {
     step_m: f64,
-    /// (g_k, g_{k+1} − g_k) on the grid δ_k = k · step.
-    ratio: Box<[[f64; 2]; TABLE_POINTS]>,
+    /// (Q_k, Q_{k+1} − Q_k) on the grid δ_k = k · step, N.
+    load: Box<[[f64; 2]; TABLE_POINTS]>,
     inner_share: Vec<f64>,
     /// Radial deflection below which both contacts are elastic (g = 1), m.
     elastic_limit_m: f64,
@@ -325,13 +310,19 @@ impl BallLaw {
             g.push(q / (k_normal * dn * dn.sqrt()));
             inner_share.push(di / dn);
         }
-        let mut ratio = Box::new([[1.0, 0.0]; TABLE_POINTS]);
-        for (k, r) in ratio.iter_mut().enumerate() {
-            *r = [g[k], g.get(k + 1).map_or(0.0, |n| n - g[k])];
+        let k_radial = k_normal * cos_alpha.powf(2.5);
+        let q = |k: usize| {
+            let d = k as f64 * step_m;
+            k_radial * d * d.sqrt() * g[k]
+        };
+        let mut load = Box::new([[0.0, 0.0]; TABLE_POINTS]);
+        for (k, r) in load.iter_mut().enumerate() {
+            let next = if k + 1 < TABLE_POINTS { q(k + 1) } else { q(k) };
+            *r = [q(k), next - q(k)];
         }
         Table {
             step_m,
-            ratio,
+            load,
             inner_share,
             elastic_limit_m,
         }
@@ -349,9 +340,9 @@ impl BallLaw {
         self.table.as_ref().map(|t| TableLaw {
             stiffness: self.radial_stiffness,
             inv_step: 1.0 / t.step_m,
-            max_index: (t.ratio.len() - 2) as f64,
+            max_index: (TABLE_POINTS - 2) as f64,
             elastic_limit_m: t.elastic_limit_m,
-            ratio: &t.ratio,
+            load: &t.load,
         })
     }
 
@@ -373,6 +364,10 @@ impl BallLaw {
         }
         match &self.table {
             None => 1.5 * self.radial_stiffness * deflection_m.sqrt(),
+            // Below the elastic limit the law is Hertz's exactly, and so is its slope.
+            Some(t) if deflection_m + t.step_m <= t.elastic_limit_m => {
+                1.5 * self.radial_stiffness * deflection_m.sqrt()
+            }
             Some(t) => {
                 let h = t.step_m;
                 let lo = (deflection_m - h).max(0.0);
@@ -406,4 +401,99 @@ impl BallLaw {
 fn k_outer_over_inner(li: ContactLawFn, lo: ContactLawFn) -> f64 {
     let q = 1e-6;
     lo.deflection_m(q) / li.deflection_m(q).max(f64::MIN_POSITIVE)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::model::BearingContacts;
+    use crate::scenario::Scenario;
+
+    fn contacts(sets: &[&str]) -> (BearingContacts, f64) {
+        let o: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        let s = Scenario::from_preset("6203-polymer-hybrid", &o).expect("preset");
+        (BearingContacts::new(&s), s.geometry.ball_diameter_m)
+    }
+
+    /// The table reproduces the series law solved directly: for a total deflection δ, find the
+    /// common load Q with δ_i(Q) + δ_o(Q) = δ by bisection on Q, each δ_c(Q) inverted from the
+    /// contact's own law. Linear interpolation on 4096 points (26 nm apart) against a smooth g:
+    /// 1e-4 relative covers it (outside the 0.7 % step of Jackson–Green at 1.9 δc).
+    #[test]
+    fn tabulated_series_law_matches_a_direct_solution() {
+        for kind in [
+            ContactModelKind::JacksonGreen,
+            ContactModelKind::KogutEtsion,
+        ] {
+            let (c, d_ball) = contacts(&[]);
+            let max = 1.25 * 0.02 * d_ball;
+            let law = BallLaw::new(
+                kind,
+                &c.inner,
+                &c.outer,
+                &c.inner_yield,
+                &c.outer_yield,
+                0.0,
+                max,
+            );
+            let li = ContactLawFn::new(kind, &c.inner_yield).expect("law");
+            let lo = ContactLawFn::new(kind, &c.outer_yield).expect("law");
+            for d in [5e-6, 20e-6, 35e-6, 50e-6, 70e-6] {
+                let (mut qa, mut qb) = (0.0, 1e4);
+                for _ in 0..200 {
+                    let q = 0.5 * (qa + qb);
+                    if li.deflection_m(q) + lo.deflection_m(q) < d {
+                        qa = q;
+                    } else {
+                        qb = q;
+                    }
+                }
+                let direct = 0.5 * (qa + qb);
+                let tab = law.load_n(d);
+                let near_step = [li, lo].iter().any(|l| {
+                    let dc = match *l {
+                        ContactLawFn::JacksonGreen { d_c, .. }
+                        | ContactLawFn::KogutEtsion { d_c, .. } => d_c,
+                    };
+                    let di = l.deflection_m(direct);
+                    (di / dc - 1.9).abs() < 0.05
+                });
+                if !near_step {
+                    assert!(
+                        (tab / direct - 1.0).abs() < 1e-4,
+                        "{kind:?} δ = {d}: table {tab}, direct {direct}"
+                    );
+                }
+                // Softer than (or equal to) Hertz.
+                assert!(tab <= law.radial_stiffness * d.powf(1.5) * (1.0 + 1e-9));
+            }
+        }
+    }
+
+    /// The table lookup's float trick gives floor(u) and the fraction exactly, including at the
+    /// grid points and the ends.
+    #[test]
+    fn table_lookup_interpolates() {
+        let mut t = Box::new([[0.0, 0.0]; TABLE_POINTS]);
+        for (k, e) in t.iter_mut().enumerate() {
+            *e = [k as f64, 1.0];
+        }
+        for u in [
+            0.0,
+            0.25,
+            1.0,
+            1.5,
+            2.0,
+            3.75,
+            1000.0,
+            4093.5,
+            (TABLE_POINTS - 2) as f64,
+        ] {
+            assert!(
+                (table_lookup(&t, u) - u).abs() < 1e-9,
+                "u = {u}: {}",
+                table_lookup(&t, u)
+            );
+        }
+    }
 }

@@ -100,6 +100,8 @@ pub struct SceneSnapshot {
     pub shaft_offset_mm: [f32; 2],
     /// Orbit trail of the shaft centre, oldest first, world (x, y), mm.
     pub trail_mm: Vec<[f32; 2]>,
+    /// The magnification the trail was drawn with (about its mean).
+    pub orbit_magnification: f32,
     /// Defects to draw.
     pub defects: Vec<DefectMark>,
     /// Cut the rings along the plane x = 0 (section view).
@@ -260,7 +262,7 @@ pub fn build_instances(s: &SceneSnapshot) -> (Vec<(MeshKind, Instance)>, Vec<Ins
                 let r = d.outer_land_radius();
                 (
                     model_direction(a) * r,
-                    Vec3::new((width_rad * r).max(0.35), 0.5, d.width + 0.3),
+                    Vec3::new((width_rad * r).max(0.7), 0.9, d.width + 0.3),
                     a,
                 )
             }
@@ -272,7 +274,7 @@ pub fn build_instances(s: &SceneSnapshot) -> (Vec<(MeshKind, Instance)>, Vec<Ins
                 let r = d.inner_land_radius();
                 (
                     model_direction(a) * r + off,
-                    Vec3::new((width_rad * r).max(0.35), 0.5, d.width + 0.3),
+                    Vec3::new((width_rad * r).max(0.7), 0.9, d.width + 0.3),
                     a,
                 )
             }
@@ -350,6 +352,7 @@ mod tests {
             ball_colors: vec![[0.0, 1.0, 0.0, 1.0]; 10],
             shaft_offset_mm: [0.0, -1.0],
             trail_mm: vec![[0.0, 0.0], [0.1, 0.0], [0.1, 0.1]],
+            orbit_magnification: 3000.0,
             defects: vec![],
             section: false,
         }

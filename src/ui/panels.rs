@@ -609,7 +609,10 @@ fn overlay(ui: &egui::Ui, state: &UiState, data: &PanelData, rect: egui::Rect) {
             "{} view · displacement ×{:.0} · orbit ×{:.0}",
             state.view.label(),
             state.view_options.magnification,
-            state.view_options.orbit_magnification
+            data.scene
+                .as_ref()
+                .map_or(state.view_options.orbit_magnification, |s| s
+                    .orbit_magnification)
         ),
         font.clone(),
         white,
