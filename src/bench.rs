@@ -149,10 +149,23 @@ pub fn run_render(json_out: bool, quick: bool) -> Result<ExitCode> {
     ] {
         t.push(frame_timing(case, size, panels, msaa, n)?);
     }
+    let latency = spectrum_latency_s()?;
     if json_out {
-        println!("{}", serde_json::to_string_pretty(&json!({ "frames": t }))?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&json!({ "frames": t, "spectrum_latency_s": latency }))?
+        );
         return Ok(ExitCode::SUCCESS);
     }
+    println!(
+        "Speed change 3050 → 2500 rpm (default ramp, {:.0} rpm/s): the live spectrum's strongest line is at \
+         the new BPF {:.2} s after the change, {:.2} s after the ramp ends (simulated time, which \
+         the app's analysis thread runs in real time; the app adds at most one 40 ms publishing \
+         interval and one frame)",
+        crate::physics::dynamics::DEFAULT_RAMP_RPM_PER_S,
+        latency.0,
+        latency.1
+    );
     println!(
         "Headless frames of the default preset, read back to the CPU (no PNG encoding), {n} frames each:"
     );
@@ -166,6 +179,36 @@ pub fn run_render(json_out: bool, quick: bool) -> Result<ExitCode> {
         );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Time from a speed change (3050 → 2500 rpm) until the live spectrum's strongest x line is
+/// within 2 Hz of the new BPF: (from the change, from the end of the ramp), s of simulated time,
+/// which the app's analysis thread runs in real time.
+pub fn spectrum_latency_s() -> Result<(f64, f64)> {
+    use crate::live::{LiveSettings, LiveSim};
+    let s = Scenario::from_preset(DEFAULT_PRESET, &[])?;
+    let mut live = LiveSim::new(s, LiveSettings::default())?;
+    live.advance(1.0)?;
+    live.set_target_rpm(2500.0);
+    let t0 = live.sim().time_s();
+    let bpf = live.model().kinematics.frequencies(2500.0, 0.0).bpf_hz;
+    let mut ramp_end = None;
+    for _ in 0..300 {
+        live.advance(0.01)?;
+        let t = live.sim().time_s();
+        if ramp_end.is_none() && (live.sim().shaft_speed_rpm() - 2500.0).abs() < 0.5 {
+            ramp_end = Some(t);
+        }
+        if let Some(te) = ramp_end
+            && live
+                .spectrum()
+                .strongest_x_hz()
+                .is_some_and(|f| (f - bpf).abs() <= 2.0)
+        {
+            return Ok((t - t0, t - te));
+        }
+    }
+    anyhow::bail!("the spectrum did not follow the speed change within 3 s")
 }
 
 /// `ballpass bench`.

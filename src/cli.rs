@@ -853,7 +853,7 @@ fn simulate(
         Ok(())
     })?;
     println!(
-        "{} at {rpm} rpm: {n} RK4 steps of {} s, {rows} rows written to {}",
+        "{} at {rpm} rpm: {n} RK4 steps of {:e} s, {rows} rows written to {}",
         s.name,
         model.time_step_s,
         out.display()

@@ -17,8 +17,9 @@ use crate::scenario::{DefectKind, Scenario};
 /// Settings of the live analysis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LiveSettings {
-    /// Length of the record the live spectrum is computed over, s (default 0.5: 2 Hz bins, and
-    /// current within half a second of a speed change).
+    /// Length of the record the live spectrum is computed over, s (default 0.4: 2.5 Hz bins,
+    /// fine enough to separate the BPF harmonics and the natural frequencies, short enough that
+    /// the spectrum follows a speed change within half a second).
     pub spectrum_window_s: f64,
     /// Interval of the kept samples, s (default 1e-4: every 10th RK4 step, Nyquist 5 kHz, well
     /// above the BPF harmonics shown).
@@ -34,7 +35,7 @@ pub struct LiveSettings {
 impl Default for LiveSettings {
     fn default() -> Self {
         Self {
-            spectrum_window_s: 0.5,
+            spectrum_window_s: 0.4,
             sample_interval_s: 1e-4,
             max_freq_hz: 1200.0,
             trail_s: 0.06,
@@ -97,11 +98,16 @@ pub struct Waterfall {
 }
 
 impl Waterfall {
-    /// Adds or replaces the row at `row.rpm` (rows within 5 rpm are the same speed).
-    pub fn insert(&mut self, freq_hz: &[f64], row: WaterfallRow) {
-        if self.freq_hz.len() != freq_hz.len() {
+    /// Adds or replaces the row at `row.rpm` (rows within 5 rpm are the same speed). A row on
+    /// another frequency grid (the live spectrum's 0.4 s window against a sweep's 1 s record) is
+    /// resampled onto the waterfall's grid, taking the largest source bin within each target
+    /// bin, so that lines keep their amplitude.
+    pub fn insert(&mut self, freq_hz: &[f64], mut row: WaterfallRow) {
+        if self.rows.is_empty() || self.freq_hz.is_empty() {
             self.freq_hz = freq_hz.to_vec();
-            self.rows.clear();
+        } else if self.freq_hz.len() != freq_hz.len() {
+            row.amplitude_x_m = resample_max(freq_hz, &row.amplitude_x_m, &self.freq_hz);
+            row.amplitude_y_m = resample_max(freq_hz, &row.amplitude_y_m, &self.freq_hz);
         }
         match self.rows.iter_mut().find(|r| (r.rpm - row.rpm).abs() < 5.0) {
             Some(r) => *r = row,
@@ -125,6 +131,32 @@ impl Waterfall {
         self.rows.clear();
         self.version += 1;
     }
+}
+
+/// Resamples a spectrum from the grid `from` onto the grid `to` (both uniform from 0 Hz): each
+/// target bin takes the largest source value within half a target bin of it (or the nearest
+/// source bin when the source is coarser).
+pub fn resample_max(from: &[f64], values: &[f64], to: &[f64]) -> Vec<f64> {
+    let df_from = if from.len() > 1 {
+        from[1] - from[0]
+    } else {
+        1.0
+    };
+    let df_to = if to.len() > 1 { to[1] - to[0] } else { 1.0 };
+    to.iter()
+        .map(|&f| {
+            let lo = ((f - 0.5 * df_to) / df_from).ceil().max(0.0) as usize;
+            let hi = ((f + 0.5 * df_to) / df_from).floor().max(0.0) as usize;
+            let hi = hi.min(values.len().saturating_sub(1));
+            if lo <= hi {
+                values[lo..=hi].iter().copied().fold(0.0, f64::max)
+            } else {
+                let i =
+                    ((f / df_from).round().max(0.0) as usize).min(values.len().saturating_sub(1));
+                values.get(i).copied().unwrap_or(0.0)
+            }
+        })
+        .collect()
 }
 
 /// Quantities derived from the scenario, shown in the app and updated at once on every change.
@@ -563,7 +595,7 @@ mod tests {
 
     /// After a speed change the live spectrum's strongest line moves to the new BPF within the
     /// ramp time plus one window (the "within about a second"): 3050 → 2000 rpm at
-    /// 2000 rpm/s is 0.53 s of ramp, then 0.5 s of window.
+    /// 4000 rpm/s is 0.26 s of ramp, then 0.5 s of window.
     #[test]
     fn spectrum_follows_a_speed_change() {
         let s = Scenario::from_preset("6203-polymer-hybrid", &[]).expect("preset");
@@ -577,7 +609,7 @@ mod tests {
             before.bpf_hz
         );
         live.set_target_rpm(2000.0);
-        live.advance(0.53 + 0.55).expect("run");
+        live.advance(0.27 + 0.55).expect("run");
         let after = live.spectrum();
         assert!((after.rpm - 2000.0).abs() < 1e-6);
         let f1 = after.strongest_x_hz().expect("line");
@@ -600,5 +632,43 @@ mod tests {
         live.set_target_rpm(2500.0);
         live.advance(0.1).expect("run");
         assert!(live.waterfall_row().is_none(), "ramping");
+    }
+}
+
+#[cfg(test)]
+mod waterfall_tests {
+    use super::*;
+
+    /// A live row (2.5 Hz bins) joins a sweep's waterfall (1 Hz bins) without clearing it, and
+    /// its line keeps its amplitude on the finer grid.
+    #[test]
+    fn rows_on_another_grid_are_resampled() {
+        let fine: Vec<f64> = (0..=100).map(f64::from).collect();
+        let coarse: Vec<f64> = (0..=40).map(|k| 2.5 * f64::from(k)).collect();
+        let mut w = Waterfall::default();
+        w.insert(
+            &fine,
+            WaterfallRow {
+                rpm: 1000.0,
+                amplitude_x_m: vec![0.0; 101],
+                amplitude_y_m: vec![0.0; 101],
+            },
+        );
+        let mut a = vec![0.0; 41];
+        a[20] = 7.0; // 50 Hz
+        w.insert(
+            &coarse,
+            WaterfallRow {
+                rpm: 2000.0,
+                amplitude_x_m: a.clone(),
+                amplitude_y_m: a,
+            },
+        );
+        assert_eq!(w.rows.len(), 2);
+        assert_eq!(w.freq_hz.len(), 101);
+        let r = &w.rows[1];
+        assert_eq!(r.amplitude_x_m.len(), 101);
+        assert_eq!(r.amplitude_x_m[50], 7.0);
+        assert_eq!(r.amplitude_x_m[45], 0.0);
     }
 }

@@ -4,7 +4,22 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
+/// Restores the default SIGPIPE disposition, so that `ballpass sweep | head` ends quietly when
+/// the reader closes the pipe (Rust ignores SIGPIPE and would otherwise panic in println!).
+#[cfg(unix)]
+fn restore_sigpipe() {
+    // SAFETY: called first thing in main, before any other thread exists; setting a signal's
+    // disposition to SIG_DFL has no other precondition.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
+#[cfg(not(unix))]
+fn restore_sigpipe() {}
+
 fn main() -> ExitCode {
+    restore_sigpipe();
     let cli = match ballpass::cli::Cli::try_parse() {
         Ok(c) => c,
         // clap prints help and usage errors itself; usage errors exit with 2.

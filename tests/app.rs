@@ -44,7 +44,7 @@ fn slider_sets_the_speed_and_the_spectrum_follows() {
     // The simulation holds the target in rad/s: equal to rounding.
     assert!((h.state().0.display().sim().target_shaft_speed_rpm() - 2000.0).abs() < 1e-9);
 
-    // The ramp (2000 rpm/s) takes 0.53 s, then the 0.5 s window fills with the new speed.
+    // The ramp (4000 rpm/s) takes 0.26 s, then the 0.5 s window fills with the new speed.
     run_for(&mut h, 1.2);
     let after = h.state_mut().0.panel_data(None).spectrum.expect("spectrum");
     assert!((after.rpm - 2000.0).abs() < 1e-6, "speed now {}", after.rpm);

@@ -68,7 +68,7 @@ impl Analysis {
             healthy: None,
             waterfall: Waterfall::default(),
             target_rpm: scenario.shaft_speed_rpm,
-            ramp: 2000.0,
+            ramp: crate::physics::dynamics::DEFAULT_RAMP_RPM_PER_S,
             error: None,
             scenario: None,
         };

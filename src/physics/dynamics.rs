@@ -23,10 +23,12 @@ use super::defect::Angles;
 use super::law::{HertzLaw, RadialLoad};
 use super::model::{BallContact, BearingModel};
 
-/// Default rate at which the shaft speed follows a new target, rad/s² (2000 rpm per second):
-/// fast enough to feel immediate on the slider, slow enough to show the sweep through a
-/// resonance.
-pub const DEFAULT_RAMP_RAD_S2: f64 = 2000.0 * TAU / 60.0;
+/// Default rate at which the shaft speed follows a new target, rad/s² (4000 rpm per second):
+/// a slider move of 500 rpm takes an eighth of a second, smooth to watch, and the live spectrum
+/// shows the new BPF within half a second of the change.
+pub const DEFAULT_RAMP_RPM_PER_S: f64 = 4000.0;
+/// The same in rad/s².
+pub const DEFAULT_RAMP_RAD_S2: f64 = DEFAULT_RAMP_RPM_PER_S * TAU / 60.0;
 
 /// Steps between exact recomputations of the cage direction from the integrated angle.
 const RESYNC_STEPS: u32 = 4096;

@@ -307,7 +307,7 @@ impl SceneRenderer {
             ),
             (
                 MeshKind::Shaft,
-                mesh::shaft(0.5 * d.bore_diameter, d.shaft_length(), 64),
+                mesh::shaft(0.49 * d.bore_diameter, d.shaft_length(), 64),
             ),
             (MeshKind::Quad, mesh::quad()),
             (MeshKind::Cube, mesh::boxed([0.0; 3], [0.5; 3], 0.0)),

@@ -76,7 +76,7 @@ impl Default for UiState {
             target_rpm: scenario.operation.shaft_speed_rpm,
             scenario,
             preset: crate::scenario::DEFAULT_PRESET.to_string(),
-            ramp_rpm_per_s: 2000.0,
+            ramp_rpm_per_s: crate::physics::dynamics::DEFAULT_RAMP_RPM_PER_S,
             slow_motion: 0.02,
             paused: false,
             view: View::Front,

@@ -96,14 +96,15 @@ pub fn spectrum(ui: &mut egui::Ui, data: &PanelData, height: f32) {
                         .style(LineStyle::dotted_dense()),
                 );
             }
-            p.line(
-                Line::new("x", series(&s.amplitude_x_m))
-                    .color(X_COLOR)
-                    .width(1.5),
-            );
+            // y first, so that x (the gravity axis, the paper's Fig. 6) is drawn on top.
             p.line(
                 Line::new("y", series(&s.amplitude_y_m))
                     .color(Y_COLOR)
+                    .width(1.5),
+            );
+            p.line(
+                Line::new("x", series(&s.amplitude_x_m))
+                    .color(X_COLOR)
                     .width(1.5),
             );
             marker_lines(p, s, data, fmax, ymax);
