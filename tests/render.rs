@@ -372,3 +372,27 @@ fn defect_is_drawn_on_its_race() {
     assert!(probe("6203-outer-race-fault") > 10, "no defect pixels");
     assert_eq!(probe("6203-polymer-hybrid"), 0);
 }
+
+/// Without an adapter `render` says which packages to install and exits with 1, writing
+/// nothing. (Vulkan only, with the loader pointed at no driver.)
+#[test]
+fn missing_adapter_names_the_packages() {
+    let out_file =
+        std::env::temp_dir().join(format!("ballpass-noadapter-{}.png", std::process::id()));
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ballpass"))
+        .args(["render", "--time", "0.1", "--out"])
+        .arg(&out_file)
+        .env("WGPU_BACKEND", "vulkan")
+        .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+        .output()
+        .expect("run");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("no graphics adapter") && err.contains("mesa-vulkan-drivers"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(!out_file.exists());
+}

@@ -4,8 +4,9 @@ use egui_wgpu::wgpu;
 use thiserror::Error;
 
 /// The Debian packages that provide a software adapter on a machine without a GPU.
-pub const SOFTWARE_ADAPTER_PACKAGES: &str = "mesa-vulkan-drivers libvulkan1 (Vulkan, lavapipe) \
-     or libegl1 libegl-mesa0 libgl1-mesa-dri (GL, llvmpipe; select it with WGPU_BACKEND=gl)";
+pub const SOFTWARE_ADAPTER_PACKAGES: &str = "`apt-get install mesa-vulkan-drivers libvulkan1` \
+     (Vulkan, lavapipe), or `apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri` (GL, llvmpipe; \
+     then set WGPU_BACKEND=gl)";
 
 /// Rendering failures.
 #[derive(Debug, Error)]
@@ -13,7 +14,7 @@ pub enum RenderError {
     /// No adapter: no GPU driver and no software rasteriser.
     #[error(
         "no graphics adapter found ({0}). On a machine without a GPU install a software \
-         renderer: on Debian or Ubuntu `apt-get install {SOFTWARE_ADAPTER_PACKAGES}`"
+         renderer; on Debian or Ubuntu: {SOFTWARE_ADAPTER_PACKAGES}"
     )]
     NoAdapter(String),
     /// The device could not be created.

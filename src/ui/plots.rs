@@ -189,6 +189,22 @@ fn marker_lines(
                     );
                 }
             }
+            // Shaft-speed sidebands of BPFI (an inner-race defect turning through the load
+            // zone modulates its impacts at f_s) and cage sidebands of 2·BSF.
+            for f in [
+                c.bpfi_hz - c.shaft_hz,
+                c.bpfi_hz + c.shaft_hz,
+                2.0 * c.bsf_hz - c.ftf_hz,
+                2.0 * c.bsf_hz + c.ftf_hz,
+            ] {
+                if f > 0.0 && f < fmax {
+                    p.vline(
+                        VLine::new("", f)
+                            .color(FAULT_COLOR.gamma_multiply(0.3))
+                            .style(LineStyle::dotted_dense()),
+                    );
+                }
+            }
         }
     }
 }
