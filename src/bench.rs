@@ -129,7 +129,8 @@ pub fn paper_sweep(
         max_freq_hz: 1000.0,
         threads,
     };
-    let steps = cfg.speeds_rpm.len() * 150_000;
+    let steps = cfg.speeds_rpm.len() * crate::analysis::steps_for(cfg.settle_s, model.time_step_s)
+        + cfg.speeds_rpm.len() * crate::analysis::steps_for(cfg.record_s, model.time_step_s);
     let t0 = Instant::now();
     let r = run_sweep(&model, &cfg, &|_, _| {}, &AtomicBool::new(false))?;
     Ok((t0.elapsed().as_secs_f64(), steps, r.resonance_rpm))

@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
 use serde_json::json;
 
@@ -393,7 +393,7 @@ fn presets() -> Result<ExitCode> {
 }
 
 fn materials() -> Result<ExitCode> {
-    let t = MaterialTable::builtin().context("the built-in material table")?;
+    let t = MaterialTable::builtin().map_err(ScenarioError::MaterialTable)?;
     println!(
         "{:<16} {:>9} {:>6} {:>10} {:>8}  description / source",
         "name", "E (GPa)", "ν", "S_y (MPa)", "ρ kg/m³"

@@ -263,27 +263,30 @@ pub fn regime_color(r: Regime) -> [f32; 4] {
 
 /// sRGB colour for a force as a fraction of the scale (0–1): dark blue → cyan → yellow → red.
 pub fn force_color(fraction: f64) -> [f32; 4] {
-    let t = fraction.clamp(0.0, 1.0) as f32;
-    let stops = [
-        (0.0, [0.12, 0.14, 0.45]),
-        (0.35, [0.10, 0.65, 0.85]),
-        (0.7, [0.95, 0.90, 0.20]),
-        (1.0, [0.95, 0.20, 0.10]),
-    ];
+    let [r, g, b] = color_ramp(
+        &[
+            (0.0, [0.12, 0.14, 0.45]),
+            (0.35, [0.10, 0.65, 0.85]),
+            (0.7, [0.95, 0.90, 0.20]),
+            (1.0, [0.95, 0.20, 0.10]),
+        ],
+        fraction as f32,
+    );
+    [r, g, b, 1.0]
+}
+
+/// Piecewise-linear colour map through `stops` (position in [0, 1], sRGB), at `t` (clamped).
+pub fn color_ramp(stops: &[(f32, [f32; 3])], t: f32) -> [f32; 3] {
+    let t = t.clamp(0.0, 1.0);
     for w in stops.windows(2) {
-        let (t0, c0) = w[0];
-        let (t1, c1) = w[1];
+        let (t0, a) = w[0];
+        let (t1, b) = w[1];
         if t <= t1 {
-            let u = (t - t0) / (t1 - t0);
-            return [
-                c0[0] + u * (c1[0] - c0[0]),
-                c0[1] + u * (c1[1] - c0[1]),
-                c0[2] + u * (c1[2] - c0[2]),
-                1.0,
-            ];
+            let u = if t1 > t0 { (t - t0) / (t1 - t0) } else { 1.0 };
+            return std::array::from_fn(|k| a[k] + u * (b[k] - a[k]));
         }
     }
-    [0.95, 0.20, 0.10, 1.0]
+    stops.last().map_or([1.0; 3], |s| s.1)
 }
 
 /// A simulation running forward with its history.

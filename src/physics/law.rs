@@ -187,21 +187,38 @@ impl ContactLawFn {
     /// The smallest deflection carrying at least `q` (the laws are monotonic except for
     /// Jackson–Green's published −0.7 % step at 1.9 δ_c, which this definition steps over).
     fn deflection_m(&self, q: f64) -> f64 {
+        self.deflection_from_m(q, 0.0, self.critical_m())
+    }
+
+    /// δ_c of this law's normalisation, m.
+    fn critical_m(&self) -> f64 {
+        match *self {
+            Self::JacksonGreen { d_c, .. } | Self::KogutEtsion { d_c, .. } => d_c,
+        }
+    }
+
+    /// As [`Self::deflection_m`], with the answer known to be at least `lo_m` and a first upper
+    /// guess `hi_m` (a warm start: consecutive samples of the table differ by a fraction of a
+    /// per cent, so the bracket is tight and 36 halvings take it below 1e-12 relative).
+    fn deflection_from_m(&self, q: f64, lo_m: f64, hi_m: f64) -> f64 {
         if q <= 0.0 {
             return 0.0;
         }
-        let d_c = match *self {
-            Self::JacksonGreen { d_c, .. } | Self::KogutEtsion { d_c, .. } => d_c,
+        let mut lo = lo_m.max(0.0);
+        // A cold start begins at the critical interference's scale, not at zero.
+        let mut hi = if hi_m > 0.0 {
+            hi_m.max(lo * 1.01)
+        } else {
+            self.critical_m()
         };
-        let mut hi = d_c;
         while self.load_n(hi) < q {
+            lo = hi;
             hi *= 2.0;
             if hi > 1.0 {
                 return hi;
             }
         }
-        let mut lo = 0.0;
-        for _ in 0..80 {
+        for _ in 0..36 {
             let mid = 0.5 * (lo + hi);
             if self.load_n(mid) < q {
                 lo = mid;
@@ -268,19 +285,26 @@ impl BallLaw {
         while li.deflection_m(q_hi) + lo.deflection_m(q_hi) < max_normal {
             q_hi *= 2.0;
         }
-        let q_lo = q_hi * 1e-12;
-        const SAMPLES: usize = 2400;
+        // Below the smaller elastic load both contacts are Hertz's and g = 1: the samples start
+        // just under it (600 on a log scale, about 0.5 % apart over the 1–2 decades above: the
+        // linear interpolation between them is good to about 1e-6).
+        let q_el = li.elastic_load_n().min(lo.elastic_load_n());
+        let q_lo = (0.5 * q_el).min(0.5 * q_hi);
+        const SAMPLES: usize = 600;
         let mut pts: Vec<(f64, f64, f64)> = Vec::with_capacity(SAMPLES + 1);
         pts.push((0.0, 0.0, 0.0));
+        let (mut di_prev, mut do_prev) = (0.0, 0.0);
+        let step = (q_hi / q_lo).powf(1.0 / (SAMPLES - 1) as f64);
         for s in 0..SAMPLES {
-            let q = q_lo * (q_hi / q_lo).powf(s as f64 / (SAMPLES - 1) as f64);
-            let di = li.deflection_m(q);
-            let d = di + lo.deflection_m(q);
-            pts.push((d, q, di));
+            let q = q_lo * step.powi(s as i32);
+            let di = li.deflection_from_m(q, di_prev, di_prev * 1.01);
+            let do_ = lo.deflection_from_m(q, do_prev, do_prev * 1.01);
+            di_prev = di;
+            do_prev = do_;
+            pts.push((di + do_, q, di));
         }
         // 2. Resample on the uniform radial grid: Q_r(δ_r) = cos α · Q_n(δ_r cos α).
         //    Both contacts are elastic up to the smaller of their elastic loads; there g = 1.
-        let q_el = li.elastic_load_n().min(lo.elastic_load_n());
         let elastic_limit_m = (q_el / k_normal).powf(2.0 / 3.0) / cos_alpha;
         let step_m = max_radial_m / (TABLE_POINTS - 2) as f64;
         let mut g = Vec::with_capacity(TABLE_POINTS);

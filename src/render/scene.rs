@@ -253,31 +253,33 @@ pub fn build_instances(s: &SceneSnapshot) -> (Vec<(MeshKind, Instance)>, Vec<Ins
         ));
     }
     for m in &s.defects {
+        // A race defect: a mark across the ring's shoulder at its angle in the ring's frame.
+        let race_mark = |angle: f32, width_rad: f32, r: f32, origin: Vec3| {
+            (
+                model_direction(angle) * r + origin,
+                Vec3::new((width_rad * r).max(0.7), 0.9, d.width + 0.3),
+                angle,
+            )
+        };
         let (centre, size, angle) = match *m {
             DefectMark::Outer {
                 angle_rad,
                 width_rad,
-            } => {
-                let a = angle_rad + s.outer_angle_rad;
-                let r = d.outer_land_radius();
-                (
-                    model_direction(a) * r,
-                    Vec3::new((width_rad * r).max(0.7), 0.9, d.width + 0.3),
-                    a,
-                )
-            }
+            } => race_mark(
+                angle_rad + s.outer_angle_rad,
+                width_rad,
+                d.outer_land_radius(),
+                Vec3::ZERO,
+            ),
             DefectMark::Inner {
                 angle_rad,
                 width_rad,
-            } => {
-                let a = angle_rad + s.shaft_angle_rad;
-                let r = d.inner_land_radius();
-                (
-                    model_direction(a) * r + off,
-                    Vec3::new((width_rad * r).max(0.7), 0.9, d.width + 0.3),
-                    a,
-                )
-            }
+            } => race_mark(
+                angle_rad + s.shaft_angle_rad,
+                width_rad,
+                d.inner_land_radius(),
+                off,
+            ),
             DefectMark::Ball { ball, angle_rad } => {
                 let z = d.ball_count.max(1) as f32;
                 let theta = s.cage_angle_rad + std::f32::consts::TAU * ball as f32 / z;

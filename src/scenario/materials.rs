@@ -65,10 +65,15 @@ pub struct MaterialTable {
 impl MaterialTable {
     /// The table shipped in `assets/materials.toml`.
     ///
-    /// The file is part of the build, and a test parses it, so a failure here is a build defect;
-    /// it is still reported as an error rather than a panic.
-    pub fn builtin() -> Result<Self, toml::de::Error> {
-        Self::parse(MATERIALS_TOML)
+    /// The file is part of the build, and the tests parse it, so a failure here is a build
+    /// defect; it is still reported as an error (the parser's message) rather than a panic.
+    pub fn builtin() -> Result<Self, String> {
+        // Parsed once: validation and every frame's panel data ask for it.
+        static TABLE: std::sync::OnceLock<Result<MaterialTable, String>> =
+            std::sync::OnceLock::new();
+        TABLE
+            .get_or_init(|| Self::parse(MATERIALS_TOML).map_err(|e| e.to_string()))
+            .clone()
     }
 
     /// Parses a table in the format of `assets/materials.toml`.

@@ -571,8 +571,7 @@ impl Scenario {
 
     /// Validates the file form.
     pub fn from_file(file: ScenarioFile, origin: &str) -> Result<Self, ScenarioError> {
-        let table =
-            MaterialTable::builtin().map_err(|e| ScenarioError::MaterialTable(e.to_string()))?;
+        let table = MaterialTable::builtin().map_err(ScenarioError::MaterialTable)?;
         validate::validate(file, &table).map_err(|violations| ScenarioError::Invalid {
             origin: origin.to_string(),
             violations,

@@ -211,24 +211,18 @@ fn marker_lines(
 
 /// Colour map for the waterfall: black → blue → magenta → orange → white.
 fn heat(t: f32) -> Color32 {
-    let t = t.clamp(0.0, 1.0);
-    let stops: [(f32, [f32; 3]); 5] = [
-        (0.0, [0.02, 0.02, 0.06]),
-        (0.3, [0.10, 0.15, 0.55]),
-        (0.55, [0.65, 0.15, 0.60]),
-        (0.8, [0.98, 0.55, 0.15]),
-        (1.0, [1.0, 0.98, 0.85]),
-    ];
-    for w in stops.windows(2) {
-        let (t0, a) = w[0];
-        let (t1, b) = w[1];
-        if t <= t1 {
-            let u = (t - t0) / (t1 - t0);
-            let c = |k: usize| ((a[k] + u * (b[k] - a[k])) * 255.0) as u8;
-            return Color32::from_rgb(c(0), c(1), c(2));
-        }
-    }
-    Color32::WHITE
+    let c = crate::live::color_ramp(
+        &[
+            (0.0, [0.02, 0.02, 0.06]),
+            (0.3, [0.10, 0.15, 0.55]),
+            (0.55, [0.65, 0.15, 0.60]),
+            (0.8, [0.98, 0.55, 0.15]),
+            (1.0, [1.0, 0.98, 0.85]),
+        ],
+        t,
+    );
+    let b = |k: usize| (c[k] * 255.0) as u8;
+    Color32::from_rgb(b(0), b(1), b(2))
 }
 
 /// The waterfall as an image: columns are speeds (uniform bins over the covered range; empty
