@@ -158,7 +158,8 @@ impl PanelData {
             .map(|t| t.all().iter().map(|m| m.name.clone()).collect())
             .unwrap_or_default();
         let spectrum = live.spectrum();
-        let scene = live.scene_snapshot(&state.view_options);
+        let contacts = live.contacts();
+        let scene = live.scene_snapshot(&state.view_options, &contacts);
         Self {
             scenario_name: live.scenario().name.clone(),
             rpm_now: live.sim().shaft_speed_rpm(),
@@ -167,7 +168,7 @@ impl PanelData {
             healthy_spectrum: None,
             waterfall: std::sync::Arc::clone(waterfall),
             signal: live.recent(0.1),
-            contacts: live.contacts(),
+            contacts,
             derived,
             scene: Some(scene),
             sweep_progress: None,

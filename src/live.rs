@@ -498,11 +498,11 @@ impl LiveSim {
         self.sim.ball_contacts()
     }
 
-    /// The renderer's snapshot of the state now.
-    pub fn scene_snapshot(&self, view: &ViewOptions) -> SceneSnapshot {
+    /// The renderer's snapshot of the state now; `contacts` are [`Self::contacts`] (computed
+    /// once per frame by the caller, who shows them in the contact table too).
+    pub fn scene_snapshot(&self, view: &ViewOptions, contacts: &[BallContact]) -> SceneSnapshot {
         let g = &self.scenario.geometry;
         let mm = |m: f64| (m * 1e3) as f32;
-        let contacts = self.contacts();
         let ball_colors = contacts
             .iter()
             .map(|b| match view.coloring {

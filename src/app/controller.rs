@@ -12,7 +12,6 @@ use crate::analysis::AnalysisError;
 use crate::analysis::sweep::{SweepConfig, SweepResult, default_threads, run_sweep};
 use crate::export::write_atomic_with;
 use crate::live::{Derived, LiveSettings, LiveSim, WaterfallRow};
-use crate::physics::BearingModel;
 use crate::render::Camera;
 use crate::scenario::{MaterialTable, PRESETS, Scenario, ScenarioFile};
 use crate::ui::{PanelData, UiAction, UiState};
@@ -143,15 +142,13 @@ impl Controller {
     }
 
     fn update_derived(&mut self) {
-        self.derived = BearingModel::new(&self.scenario)
-            .and_then(|m| {
-                Derived::compute(
-                    &m,
-                    self.state.target_rpm,
-                    self.scenario.outer_race_speed_rpm,
-                )
-            })
-            .ok();
+        // The animated simulation runs the same scenario: its model serves (no rebuild).
+        self.derived = Derived::compute(
+            self.display.model(),
+            self.state.target_rpm,
+            self.scenario.outer_race_speed_rpm,
+        )
+        .ok();
     }
 
     /// The running (validated) scenario.
@@ -324,13 +321,8 @@ impl Controller {
                 return;
             }
         };
-        let model = match BearingModel::new(&self.scenario) {
-            Ok(m) => Arc::new(m),
-            Err(e) => {
-                self.error = Some(e.to_string());
-                return;
-            }
-        };
+        // Each sweep speed sets its own shaft speed: the animated run's model serves.
+        let model = Arc::clone(self.display.model());
         let cfg = SweepConfig {
             speeds_rpm: speeds,
             settle_s: 0.5,
@@ -457,15 +449,19 @@ impl Controller {
         let p = self.analysis.latest();
         self.last_published = p.clone();
         let error = self.error.clone().or(p.error.clone());
+        let contacts = self.display.contacts();
         PanelData {
             scenario_name: self.scenario.name.clone(),
             spectrum: p.spectrum,
             healthy_spectrum: p.healthy_spectrum,
             waterfall: p.waterfall,
             signal: p.signal,
-            contacts: self.display.contacts(),
+            contacts: contacts.clone(),
             derived: self.derived.clone(),
-            scene: Some(self.display.scene_snapshot(&self.state.view_options)),
+            scene: Some(
+                self.display
+                    .scene_snapshot(&self.state.view_options, &contacts),
+            ),
             sim_time_s: p.sim_time_s,
             rpm_now: p.rpm_now,
             sweep_progress: self

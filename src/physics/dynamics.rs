@@ -168,30 +168,7 @@ impl Simulation {
     /// Advances one RK4 step.
     #[inline]
     pub fn step(&mut self) -> Result<(), PhysicsError> {
-        let model = Arc::clone(&self.model);
-        if model.defects.is_empty() {
-            match model.law.hertz() {
-                Some(law) => self.step_with::<_, false>(&law),
-                None => {
-                    let law = model
-                        .law
-                        .tabulated()
-                        .ok_or_else(|| PhysicsError::Model("contact law has no table".into()))?;
-                    self.step_with::<_, false>(&law)
-                }
-            }
-        } else {
-            match model.law.hertz() {
-                Some(law) => self.step_with::<_, true>(&law),
-                None => {
-                    let law = model
-                        .law
-                        .tabulated()
-                        .ok_or_else(|| PhysicsError::Model("contact law has no table".into()))?;
-                    self.step_with::<_, true>(&law)
-                }
-            }
-        }
+        self.run(1, |_| {})
     }
 
     /// Advances `n` steps, calling `each` after every step.

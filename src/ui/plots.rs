@@ -418,14 +418,21 @@ pub fn waterfall(
     );
 }
 
+/// Means of x and y over a (t, x, y) record, m.
+fn signal_means(signal: &[[f64; 3]]) -> (f64, f64) {
+    let n = signal.len().max(1) as f64;
+    (
+        signal.iter().map(|p| p[1]).sum::<f64>() / n,
+        signal.iter().map(|p| p[2]).sum::<f64>() / n,
+    )
+}
+
 /// The last tenth of a second of x and y about their means, µm.
 pub fn time_signal(ui: &mut egui::Ui, data: &PanelData, height: f32) {
     if data.signal.is_empty() {
         return;
     }
-    let n = data.signal.len() as f64;
-    let mx = data.signal.iter().map(|p| p[1]).sum::<f64>() / n;
-    let my = data.signal.iter().map(|p| p[2]).sum::<f64>() / n;
+    let (mx, my) = signal_means(&data.signal);
     let t0 = data.signal[0][0];
     let pts = |k: usize, m: f64| -> PlotPoints<'static> {
         data.signal
@@ -457,9 +464,7 @@ pub fn orbit(ui: &mut egui::Ui, data: &PanelData, height: f32) {
     if data.signal.is_empty() {
         return;
     }
-    let n = data.signal.len() as f64;
-    let mx = data.signal.iter().map(|p| p[1]).sum::<f64>() / n;
-    let my = data.signal.iter().map(|p| p[2]).sum::<f64>() / n;
+    let (mx, my) = signal_means(&data.signal);
     let pts: PlotPoints = data
         .signal
         .iter()
