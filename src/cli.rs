@@ -177,6 +177,9 @@ pub enum Command {
         /// Time headless rendering instead of the numeric core.
         #[arg(long)]
         render: bool,
+        /// Time the app's UI thread while a slider is dragged.
+        #[arg(long)]
+        ui: bool,
     },
 }
 
@@ -358,12 +361,20 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Some(Command::Bench {
             json,
             quick,
+            ui: true,
+            ..
+        }) => crate::bench::run_ui(json, quick),
+        Some(Command::Bench {
+            json,
+            quick,
             render: false,
+            ..
         }) => crate::bench::run(json, quick),
         Some(Command::Bench {
             json,
             quick,
             render: true,
+            ..
         }) => crate::bench::run_render(json, quick),
     }
 }

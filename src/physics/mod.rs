@@ -12,6 +12,26 @@ pub mod modal;
 pub mod model;
 pub mod plastic;
 
+/// Work counters: how many bearing models were built and static equilibria solved since the
+/// program started (all threads). The controller benchmark reads them to count the work a UI
+/// frame causes.
+pub mod counters {
+    use std::sync::atomic::{AtomicU64, Ordering};
+
+    /// Bearing models built.
+    pub static MODEL_BUILDS: AtomicU64 = AtomicU64::new(0);
+    /// Static equilibria solved.
+    pub static EQUILIBRIA: AtomicU64 = AtomicU64::new(0);
+
+    /// (model builds, equilibria) so far.
+    pub fn snapshot() -> (u64, u64) {
+        (
+            MODEL_BUILDS.load(Ordering::Relaxed),
+            EQUILIBRIA.load(Ordering::Relaxed),
+        )
+    }
+}
+
 use thiserror::Error;
 
 pub use dynamics::Simulation;

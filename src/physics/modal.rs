@@ -47,6 +47,7 @@ pub fn static_equilibrium(
     model: &BearingModel,
     cage_rad: f64,
 ) -> Result<([f64; 2], usize), PhysicsError> {
+    super::counters::EQUILIBRIA.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let target = Vector2::new(model.force_x_n, model.force_y_n);
     let f_norm = target.norm();
     if f_norm == 0.0 {

@@ -148,6 +148,7 @@ pub struct BallContact {
 impl BearingModel {
     /// Builds the model of a validated scenario.
     pub fn new(s: &Scenario) -> Result<Self, PhysicsError> {
+        super::counters::MODEL_BUILDS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let g = &s.geometry;
         let z = g.ball_count;
         let contacts = BearingContacts::new(s);
