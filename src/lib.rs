@@ -6,22 +6,33 @@
 //! Hertz and elasto-plastic contact and fixed-step RK4, analysed by spectra and waterfalls, and
 //! shown in 3D.
 //!
-//! Layers, each knowing only those before it:
-//! - [`scenario`]: the TOML bearing case, presets, materials, validation;
-//! - [`physics`]: contact mechanics, kinematics, equations of motion, modal analysis;
+//! Layers, each using only those above it in this list (`tests/layers.rs` checks it):
+//! - [`bearing`]: plain descriptions of a bearing case (geometry, materials, defects, the
+//!   contact law, the shaft);
+//! - [`physics`]: contact mechanics, kinematics, equations of motion, modal analysis,
+//!   feasibility;
+//! - [`scenario`]: the TOML bearing case, presets, `--set`, the parameter table, validation;
 //! - [`analysis`]: spectra, envelope spectra, sweeps, run-ups;
-//! - `render`, `ui`, `app`: the wgpu scene, the egui panels and the window;
-//! - `cli`: the subcommands.
+//! - [`sim`]: the running simulation, its waterfall and summary;
+//! - [`export`]: files written whole or not at all, CSV and PNG;
+//! - [`render`]: the wgpu scene, drawn from a plain snapshot into any texture view;
+//! - [`view`]: the simulation as the renderer's snapshot, and the palette;
+//! - [`ui`]: the egui panels on plain state;
+//! - [`frame`]: one frame (3D view and panels) into a texture view, window or offscreen;
+//! - [`app`]: the controller, the analysis worker, the window;
+//! - [`bench`]: benchmarks of the core, the frames and the UI thread;
+//! - [`cli`]: the command line.
 
 pub mod analysis;
 pub mod app;
+pub mod bearing;
 pub mod bench;
 pub mod cli;
 pub mod export;
 pub mod frame;
-pub mod headless;
-pub mod live;
 pub mod physics;
 pub mod render;
 pub mod scenario;
+pub mod sim;
 pub mod ui;
+pub mod view;

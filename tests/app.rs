@@ -40,7 +40,7 @@ fn slider_sets_the_speed_and_the_spectrum_follows() {
     h.get_by_role_and_label(egui::accesskit::Role::Slider, "target speed")
         .set_value_accesskit(2000.0);
     h.step();
-    assert_eq!(h.state().0.state.target_rpm, 2000.0);
+    assert_eq!(h.state().0.state.target_rpm(), 2000.0);
     // The simulation holds the target in rad/s: equal to rounding.
     assert!((h.state().0.display().sim().target_shaft_speed_rpm() - 2000.0).abs() < 1e-9);
 
@@ -58,7 +58,7 @@ fn slider_sets_the_speed_and_the_spectrum_follows() {
     h.get_by_role_and_label(egui::accesskit::Role::Slider, "target speed")
         .set_value_accesskit(9000.0);
     h.step();
-    assert!(h.state().0.state.target_rpm <= 6000.0);
+    assert!(h.state().0.state.target_rpm() <= 6000.0);
 }
 
 #[test]
@@ -111,7 +111,7 @@ fn an_invalid_scenario_is_refused_in_the_ui() {
     assert!(err.contains("shaft.mass_kg = -1"), "{err}");
     assert!(err.contains("(0, 10000] kg"), "{err}");
     // The running bearing is unchanged.
-    assert_eq!(h.state().0.scenario().mass_kg, 0.61458);
+    assert_eq!(h.state().0.scenario().assembly.shaft.mass_kg, 0.61458);
     // And the message is on screen.
     h.step();
     assert!(h.query_by_label_contains("shaft.mass_kg = -1").is_some());

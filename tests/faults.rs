@@ -23,7 +23,7 @@ const RPM: f64 = 3050.0;
 fn envelope_of(preset: &str, sets: &[&str]) -> (Spectrum, CharacteristicFrequencies) {
     let o: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
     let s = Scenario::from_preset(preset, &o).expect("preset");
-    let m = Arc::new(BearingModel::new(&s).expect("model"));
+    let m = Arc::new(BearingModel::new(&s.assembly).expect("model"));
     let rec = steady_record(&m, RPM, 0.5, 2.0, None).expect("record");
     let a = acceleration(&rec.vx_m_s, rec.dt_s);
     let env = envelope_spectrum(&a, rec.dt_s, 2000.0, 10_000.0, 800.0);
@@ -113,7 +113,7 @@ fn elasto_plastic_laws_soften_the_loaded_contacts() {
     let modal = |sets: &[&str]| {
         let o: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
         let s = Scenario::from_preset("6203-polymer-hybrid", &o).expect("preset");
-        analyse_at(&BearingModel::new(&s).expect("model"), 0.0).expect("modal")
+        analyse_at(&BearingModel::new(&s.assembly).expect("model"), 0.0).expect("modal")
     };
     let hertz = modal(&["shaft.load_x_n=100"]);
     let jg = modal(&["shaft.load_x_n=100", "contact.model=jackson-green"]);
@@ -137,7 +137,7 @@ fn elasto_plastic_laws_soften_the_loaded_contacts() {
 #[test]
 fn run_up_ridge_matches_the_stepped_resonance() {
     let s = Scenario::from_preset("6203-polymer-hybrid", &[]).expect("preset");
-    let m = Arc::new(BearingModel::new(&s).expect("model"));
+    let m = Arc::new(BearingModel::new(&s.assembly).expect("model"));
     let cfg = RunupConfig {
         from_rpm: 2600.0,
         to_rpm: 3500.0,

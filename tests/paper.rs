@@ -18,7 +18,7 @@ const PAPER_FY_HZ: f64 = 179.95;
 
 fn default_model() -> Arc<BearingModel> {
     let s = Scenario::from_preset("6203-polymer-hybrid", &[]).expect("default preset");
-    Arc::new(BearingModel::new(&s).expect("model"))
+    Arc::new(BearingModel::new(&s.assembly).expect("model"))
 }
 
 /// The x natural frequency is the paper's 212.40 Hz within 1 % (the requirement), both
@@ -107,9 +107,9 @@ fn sweep_resonances_are_the_papers() {
     // Superharmonics of the BPF are visible with lower amplitude (seed, Section 4): at 3050 rpm
     // the 2×BPF line in x is present but below the BPF line.
     let p = r.points.iter().find(|p| p.rpm == 3050.0).expect("3050");
-    let df = r.freq_hz[1] - r.freq_hz[0];
+    let df = p.resolution_hz;
     let bin = |f: f64| (f / df).round() as usize;
-    let a1 = p.spectrum_x_m[bin(p.bpf_hz)];
-    let a2 = p.spectrum_x_m[bin(2.0 * p.bpf_hz)];
+    let a1 = p.x_m[bin(p.bpf_hz)];
+    let a2 = p.x_m[bin(2.0 * p.bpf_hz)];
     assert!(a2 > 0.0 && a2 < a1, "2xBPF {a2} vs BPF {a1}");
 }

@@ -5,14 +5,19 @@
 //! Colours are compared in sRGB bytes as the PNG holds them.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
-use ballpass::headless::{Headless, ui_state_for, write_png};
-use ballpass::live::{BallColoring, Derived, LiveSettings, LiveSim};
+use ballpass::export::png::write_png;
+use ballpass::frame::Headless;
+use ballpass::frame::job::ui_state_for;
+use ballpass::physics::BearingModel;
 use ballpass::render::View;
 use ballpass::render::renderer::Msaa;
 use ballpass::render::scene::ball_center;
-use ballpass::scenario::Scenario;
+use ballpass::scenario::{Scenario, ScenarioFile};
+use ballpass::sim::{LiveSettings, LiveSim, ModalSummary};
 use ballpass::ui::{PanelData, UiState};
+use ballpass::view::BallColoring;
 use glam::Vec2;
 
 type Rgba = [u8; 4];
@@ -33,19 +38,38 @@ impl Frame {
     }
 }
 
-fn live(preset: &str, rpm: f64, t: f64) -> (Scenario, LiveSim) {
-    let s = Scenario::from_preset(preset, &[format!("operation.shaft_speed_rpm={rpm}")])
+fn live(preset: &str, rpm: f64, t: f64) -> (ScenarioFile, LiveSim) {
+    let f = ScenarioFile::from_preset(preset, &[format!("operation.shaft_speed_rpm={rpm}")])
         .expect("preset");
-    let mut l = LiveSim::new(s.clone(), LiveSettings::default()).expect("live");
+    let s = Scenario::from_file(f.clone(), preset).expect("valid");
+    let m = Arc::new(BearingModel::new(&s.assembly).expect("model"));
+    let mut l =
+        LiveSim::at_equilibrium(m, s.shaft_speed_rpm, LiveSettings::default()).expect("live");
     l.advance(t).expect("advance");
-    (s, l)
+    (f, l)
+}
+
+/// The panels' data of `live` as a render shows it, with the model's summary (`summary`) or
+/// without.
+fn panel_data(live: &mut LiveSim, state: &UiState, summary: bool) -> PanelData {
+    let m = Arc::clone(live.model());
+    let summary = summary.then(|| ModalSummary::compute(&m).expect("summary").with_range(&m));
+    let published = live.publish(Default::default());
+    PanelData::assemble(
+        live,
+        published,
+        summary.as_ref(),
+        state,
+        "6203 polymer hybrid (seed Table 1)",
+        "6203-polymer-hybrid",
+    )
 }
 
 /// Renders the 3D view alone (no MSAA, so pixel tests see hard edges).
 fn render_3d(live: &mut LiveSim, state: &mut UiState, size: [u32; 2]) -> (Frame, PanelData) {
     let mut hl =
         Headless::new(size, false, Msaa::Off).expect("adapter: install mesa-vulkan-drivers");
-    let data = PanelData::from_live(live, state, None, &Default::default());
+    let data = panel_data(live, state, false);
     let px = hl.render(state, &data).expect("render");
     assert_eq!(px.len(), (size[0] * size[1] * 4) as usize);
     (Frame { size, px }, data)
@@ -254,8 +278,7 @@ fn spectrum_panel_has_plot_pixels() {
     let size = [1280, 720];
     let (s, mut l) = live("6203-polymer-hybrid", 3050.0, 0.6);
     let mut state = ui_state_for(&s, View::Front, BallColoring::Regime, 40.0);
-    let derived = Derived::compute(l.model(), 3050.0, 0.0).ok();
-    let data = PanelData::from_live(&mut l, &state, derived, &Default::default());
+    let data = panel_data(&mut l, &state, true);
     let mut hl = Headless::new(size, true, Msaa::Off).expect("adapter");
     let px = hl.render(&mut state, &data).expect("render");
     let f = Frame { size, px };
@@ -290,8 +313,7 @@ fn reference_image() {
     let size = [960, 540];
     let (s, mut l) = live("6203-polymer-hybrid", 3050.0, 0.5);
     let mut state = ui_state_for(&s, View::Front, BallColoring::Regime, 40.0);
-    let derived = Derived::compute(l.model(), 3050.0, 0.0).ok();
-    let data = PanelData::from_live(&mut l, &state, derived, &Default::default());
+    let data = panel_data(&mut l, &state, true);
     let mut hl = Headless::new(size, true, Msaa::Off).expect("adapter");
     let px = hl.render(&mut state, &data).expect("render");
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots");

@@ -74,5 +74,8 @@ fn window_changes_speed_screenshots_and_exits() {
     let saved =
         std::fs::read_to_string(dir.join("config/ballpass/state.json")).expect("saved state");
     let v: serde_json::Value = serde_json::from_str(&saved).expect("json");
-    assert_eq!(v["target_rpm"].as_f64(), Some(2500.0));
+    assert_eq!(
+        v["scenario"]["operation"]["shaft_speed_rpm"].as_f64(),
+        Some(2500.0)
+    );
 }

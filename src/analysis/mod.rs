@@ -24,9 +24,39 @@ pub enum AnalysisError {
     /// The caller cancelled the run.
     #[error("cancelled")]
     Cancelled,
-    /// An argument is out of range (names the argument and its limit).
+    /// A requested quantity is out of range. Names the quantity in words (the callers, the
+    /// command line and the app, check their own flags and fields first and name those).
+    #[error("{quantity} = {value}: must be in {range}")]
+    OutOfRange {
+        /// What, in words ("settling time").
+        quantity: &'static str,
+        /// The value given.
+        value: f64,
+        /// The allowed range with its unit ("[0, 1000] s").
+        range: String,
+    },
+    /// A request that cannot be met, with the reason.
     #[error("{0}")]
     Invalid(String),
+}
+
+/// Checks a finite `value` within [lo, hi] (`unit` follows the range in the message).
+pub(crate) fn check_range(
+    quantity: &'static str,
+    value: f64,
+    lo: f64,
+    hi: f64,
+    unit: &str,
+) -> Result<(), AnalysisError> {
+    if value.is_finite() && value >= lo && value <= hi {
+        Ok(())
+    } else {
+        Err(AnalysisError::OutOfRange {
+            quantity,
+            value,
+            range: format!("[{lo}, {hi}] {unit}"),
+        })
+    }
 }
 
 /// Steps between checks of the cancel flag: 10 000 steps are 0.1 s of simulated time at
@@ -57,6 +87,23 @@ fn check_cancel(cancel: Option<&AtomicBool>) -> Result<(), AnalysisError> {
     }
 }
 
+/// Runs `sim` for `duration_s` without recording, checking `cancel` every 0.1 s of simulated
+/// time.
+pub fn settle(
+    sim: &mut Simulation,
+    duration_s: f64,
+    cancel: Option<&AtomicBool>,
+) -> Result<(), AnalysisError> {
+    let mut left = steps_for(duration_s, sim.model().time_step_s);
+    while left > 0 {
+        check_cancel(cancel)?;
+        let n = left.min(CANCEL_CHECK_STEPS);
+        sim.run(n, |_| {})?;
+        left -= n;
+    }
+    Ok(())
+}
+
 /// Number of RK4 steps covering `duration_s`.
 pub fn steps_for(duration_s: f64, dt_s: f64) -> usize {
     (duration_s / dt_s).round().max(0.0) as usize
@@ -84,13 +131,7 @@ pub fn steady_record(
 ) -> Result<Record, AnalysisError> {
     let mut sim = start_at_equilibrium(model, rpm)?;
     let dt = model.time_step_s;
-    let mut left = steps_for(settle_s, dt);
-    while left > 0 {
-        check_cancel(cancel)?;
-        let n = left.min(CANCEL_CHECK_STEPS);
-        sim.run(n, |_| {})?;
-        left -= n;
-    }
+    settle(&mut sim, settle_s, cancel)?;
     let n = steps_for(record_s, dt);
     let mut rec = Record {
         rpm,
@@ -124,7 +165,6 @@ pub fn steady_record(
 pub fn free_vibration_hz(model: &BearingModel, record_s: f64) -> Result<Xy, AnalysisError> {
     let mut m = model.clone();
     m.damping_n_s_per_m = 0.0;
-    m.shaft_speed_rad_s = 0.0;
     m.outer_speed_rad_s = 0.0;
     let m = Arc::new(m);
     let ([x0, y0], _) = modal::static_equilibrium(&m, 0.0)?;
@@ -153,15 +193,18 @@ pub fn calibrate_mass_kg(
     target_hz: f64,
 ) -> Result<f64, AnalysisError> {
     if !(target_hz > 0.0 && target_hz.is_finite()) {
-        return Err(AnalysisError::Invalid(format!(
-            "--fx-hz = {target_hz}: must be a positive frequency in Hz"
-        )));
+        return Err(AnalysisError::OutOfRange {
+            quantity: "target x natural frequency",
+            value: target_hz,
+            range: "(0, inf) Hz".into(),
+        });
     }
-    let mut mass = scenario.mass_kg;
+    let mut mass = scenario.assembly.shaft.mass_kg;
+    let base = BearingModel::new(&scenario.assembly)?;
     for _ in 0..100 {
-        let mut s = scenario.clone();
-        s.mass_kg = mass;
-        let model = BearingModel::new(&s)?;
+        let mut shaft = scenario.assembly.shaft;
+        shaft.mass_kg = mass;
+        let model = base.with_shaft(&shaft);
         let f = modal::analyse_at(&model, 0.0)?.natural_frequencies_hz.x;
         if !(f > 0.0) {
             return Err(AnalysisError::Invalid(

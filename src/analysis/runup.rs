@@ -6,10 +6,8 @@
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use serde::Serialize;
-
-use super::spectrum::{SpectrumAnalyzer, Window, amplitude_at};
-use super::{AnalysisError, start_at_equilibrium, steps_for};
+use super::spectrum::{SpectrumAnalyzer, SpeedSpectrum, peak_at_bpf};
+use super::{AnalysisError, check_range, settle, start_at_equilibrium, steps_for};
 use crate::physics::BearingModel;
 use crate::physics::modal::Xy;
 
@@ -30,33 +28,12 @@ pub struct RunupConfig {
     pub max_freq_hz: f64,
 }
 
-/// One short-time frame.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RunupFrame {
-    /// Frame centre time from the start of the ramp, s.
-    pub time_s: f64,
-    /// Speed at the frame centre, rpm.
-    pub rpm: f64,
-    /// BPF at the frame centre, Hz.
-    pub bpf_hz: f64,
-    /// Amplitude at the BPF, m.
-    pub amplitude_at_bpf_m: Xy,
-    /// x spectrum on the result's grid, m.
-    #[serde(skip)]
-    pub spectrum_x_m: Vec<f64>,
-    /// y spectrum, m.
-    #[serde(skip)]
-    pub spectrum_y_m: Vec<f64>,
-}
-
 /// A finished run-up.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RunupResult {
-    /// Frequency grid of every frame's spectrum, Hz.
-    #[serde(skip)]
-    pub freq_hz: Vec<f64>,
-    /// The frames in time order (50 % overlap).
-    pub frames: Vec<RunupFrame>,
+    /// The short-time frames in time order (50 % overlap); each frame's `time_s` is its centre
+    /// from the start of the ramp and its `rpm` the speed there.
+    pub frames: Vec<SpeedSpectrum>,
     /// Speed of the frame where the amplitude at the BPF is largest (the ridge's maximum), rpm.
     pub ridge_rpm: Xy,
     /// That amplitude, m.
@@ -71,42 +48,21 @@ pub fn run_runup(
     cfg: &RunupConfig,
     cancel: Option<&AtomicBool>,
 ) -> Result<RunupResult, AnalysisError> {
-    let bad = |m: String| Err(AnalysisError::Invalid(m));
-    for (name, v) in [("--from", cfg.from_rpm), ("--to", cfg.to_rpm)] {
-        if !(0.0..=100_000.0).contains(&v) {
-            return bad(format!("{name} = {v}: must be in [0, 100000] rpm"));
-        }
-    }
+    let (lo, hi) = crate::scenario::params::speed_range_rpm();
+    check_range("start speed", cfg.from_rpm, lo, hi, "rpm")?;
+    check_range("end speed", cfg.to_rpm, lo, hi, "rpm")?;
     if !(cfg.duration_s > 0.0 && cfg.duration_s <= 1000.0) {
-        return bad(format!(
-            "--duration = {}: must be in (0, 1000] s",
-            cfg.duration_s
-        ));
+        return Err(AnalysisError::OutOfRange {
+            quantity: "ramp duration",
+            value: cfg.duration_s,
+            range: "(0, 1000] s".into(),
+        });
     }
-    if !(cfg.frame_s >= 0.01 && cfg.frame_s <= cfg.duration_s) {
-        return bad(format!(
-            "--frame = {}: must be in [0.01, duration = {}] s",
-            cfg.frame_s, cfg.duration_s
-        ));
-    }
-    if !(cfg.settle_s >= 0.0 && cfg.settle_s <= 1000.0) {
-        return bad(format!(
-            "--settle = {}: must be in [0, 1000] s",
-            cfg.settle_s
-        ));
-    }
+    check_range("frame length", cfg.frame_s, 0.01, cfg.duration_s, "s")?;
+    check_range("settling time", cfg.settle_s, 0.0, 1000.0, "s")?;
     let dt = model.time_step_s;
     let mut sim = start_at_equilibrium(model, cfg.from_rpm)?;
-    let settle = steps_for(cfg.settle_s, dt);
-    let mut left = settle;
-    while left > 0 {
-        if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-            return Err(AnalysisError::Cancelled);
-        }
-        let k = left.min(10_000);
-        sim.run(k, |_| {})?;
-        left -= k;
-    }
+    settle(&mut sim, cfg.settle_s, cancel)?;
     let n = steps_for(cfg.duration_s, dt);
     let mut xs = Vec::with_capacity(n);
     let mut ys = Vec::with_capacity(n);
@@ -123,49 +79,31 @@ pub fn run_runup(
     }
     let frame = steps_for(cfg.frame_s, dt).max(2);
     let hop = (frame / 2).max(1);
-    let outer_rpm = model.outer_speed_rad_s * 60.0 / std::f64::consts::TAU;
+    let outer_rpm = model.outer_rpm();
     let mut an = SpectrumAnalyzer::new();
     let mut frames = Vec::new();
-    let mut freq = Vec::new();
     let mut start = 0;
     while start + frame <= n {
         let t_mid = (start as f64 + 0.5 * frame as f64) * dt;
         let rpm = cfg.from_rpm + rate * t_mid;
         let bpf = model.kinematics.frequencies(rpm, outer_rpm).bpf_hz;
-        let fx = &xs[start..start + frame];
-        let fy = &ys[start..start + frame];
-        let sx = an.amplitude_spectrum(fx, dt, Window::Hann, true, Some(cfg.max_freq_hz));
-        let sy = an.amplitude_spectrum(fy, dt, Window::Hann, true, Some(cfg.max_freq_hz));
-        if freq.is_empty() {
-            freq = sx.freq_hz.clone();
-        }
-        frames.push(RunupFrame {
-            time_s: t_mid,
+        frames.push(SpeedSpectrum::analyse(
+            &mut an,
+            &xs[start..start + frame],
+            &ys[start..start + frame],
+            dt,
             rpm,
-            bpf_hz: bpf,
-            amplitude_at_bpf_m: Xy {
-                x: amplitude_at(fx, dt, bpf, Window::Hann),
-                y: amplitude_at(fy, dt, bpf, Window::Hann),
-            },
-            spectrum_x_m: sx.amplitude,
-            spectrum_y_m: sy.amplitude,
-        });
+            bpf,
+            t_mid,
+            cfg.max_freq_hz,
+        ));
         start += hop;
     }
-    let pick = |f: &dyn Fn(&RunupFrame) -> f64| {
-        frames
-            .iter()
-            .max_by(|a, b| f(a).total_cmp(&f(b)))
-            .map(|p| (p.rpm, f(p)))
-            .unwrap_or((0.0, 0.0))
-    };
-    let (rx, ax) = pick(&|p| p.amplitude_at_bpf_m.x);
-    let (ry, ay) = pick(&|p| p.amplitude_at_bpf_m.y);
+    let (ridge_rpm, ridge_amplitude_m) = peak_at_bpf(&frames);
     Ok(RunupResult {
-        freq_hz: freq,
         resolution_rpm: rate.abs() * hop as f64 * dt,
         frames,
-        ridge_rpm: Xy { x: rx, y: ry },
-        ridge_amplitude_m: Xy { x: ax, y: ay },
+        ridge_rpm,
+        ridge_amplitude_m,
     })
 }

@@ -13,6 +13,8 @@ use std::sync::Arc;
 use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftPlanner};
 
+use crate::physics::modal::Xy;
+
 /// Window applied before the FFT.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Window {
@@ -101,6 +103,147 @@ impl Spectrum {
         }
         self.amplitude.get(i as usize).copied().unwrap_or(0.0)
     }
+}
+
+/// The x and y amplitude spectra of one record at one shaft speed, on a uniform grid from 0 Hz,
+/// with the amplitude at exactly the BPF. The one spectrum type of the live spectrum, the
+/// waterfall's rows, a sweep's points and a run-up's frames.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SpeedSpectrum {
+    /// Shaft speed, rpm (at the end of the record, or at a run-up frame's centre).
+    pub rpm: f64,
+    /// Ball pass frequency at that speed, Hz.
+    pub bpf_hz: f64,
+    /// Simulated time of the record (its end; a run-up frame's centre from the ramp's start), s.
+    pub time_s: f64,
+    /// Bin spacing, Hz; bin k is at k · resolution_hz.
+    pub resolution_hz: f64,
+    /// Amplitude of x per bin, m.
+    pub x_m: Vec<f64>,
+    /// Amplitude of y per bin, m.
+    pub y_m: Vec<f64>,
+    /// Amplitude at exactly the BPF (no scalloping loss), m.
+    pub amplitude_at_bpf_m: Xy,
+}
+
+impl SpeedSpectrum {
+    /// The Hann spectra of the records `x_m`, `y_m` sampled every `dt_s` (means removed) up to
+    /// `max_freq_hz`, and their amplitude at `bpf_hz`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn analyse(
+        analyzer: &mut SpectrumAnalyzer,
+        x_m: &[f64],
+        y_m: &[f64],
+        dt_s: f64,
+        rpm: f64,
+        bpf_hz: f64,
+        time_s: f64,
+        max_freq_hz: f64,
+    ) -> Self {
+        let sx = analyzer.amplitude_spectrum(x_m, dt_s, Window::Hann, true, Some(max_freq_hz));
+        let sy = analyzer.amplitude_spectrum(y_m, dt_s, Window::Hann, true, Some(max_freq_hz));
+        Self {
+            rpm,
+            bpf_hz,
+            time_s,
+            resolution_hz: sx.resolution_hz(),
+            x_m: sx.amplitude,
+            y_m: sy.amplitude,
+            amplitude_at_bpf_m: Xy {
+                x: amplitude_at(x_m, dt_s, bpf_hz, Window::Hann),
+                y: amplitude_at(y_m, dt_s, bpf_hz, Window::Hann),
+            },
+        }
+    }
+
+    /// Number of bins.
+    pub fn len(&self) -> usize {
+        self.x_m.len()
+    }
+
+    /// Whether there are no bins.
+    pub fn is_empty(&self) -> bool {
+        self.x_m.is_empty()
+    }
+
+    /// Frequency of bin `k`, Hz.
+    pub fn freq_hz(&self, k: usize) -> f64 {
+        k as f64 * self.resolution_hz
+    }
+
+    /// The highest bin's frequency, Hz.
+    pub fn max_freq_hz(&self) -> f64 {
+        self.freq_hz(self.len().saturating_sub(1))
+    }
+
+    /// Whether `other` is on the same frequency grid.
+    pub fn same_grid(&self, other: &SpeedSpectrum) -> bool {
+        self.len() == other.len() && self.resolution_hz == other.resolution_hz
+    }
+
+    /// Frequency of the strongest line of x above 5 Hz, Hz.
+    pub fn strongest_x_hz(&self) -> Option<f64> {
+        self.x_m
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| self.freq_hz(*k) > 5.0)
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map(|(k, _)| self.freq_hz(k))
+    }
+
+    /// This spectrum on the grid of `grid` (`len` bins of `resolution_hz`): each target bin takes
+    /// the largest source bin within half a target bin of it (or the nearest source bin when the
+    /// source is coarser), so that lines keep their amplitude.
+    pub fn resampled(&self, resolution_hz: f64, len: usize) -> Self {
+        let from = if self.resolution_hz > 0.0 {
+            self.resolution_hz
+        } else {
+            1.0
+        };
+        let to = if resolution_hz > 0.0 {
+            resolution_hz
+        } else {
+            1.0
+        };
+        let resample = |values: &[f64]| -> Vec<f64> {
+            (0..len)
+                .map(|k| {
+                    let f = k as f64 * to;
+                    let lo = ((f - 0.5 * to) / from).ceil().max(0.0) as usize;
+                    let hi = ((f + 0.5 * to) / from).floor().max(0.0) as usize;
+                    let hi = hi.min(values.len().saturating_sub(1));
+                    if lo <= hi {
+                        values[lo..=hi].iter().copied().fold(0.0, f64::max)
+                    } else {
+                        let i = ((f / from).round().max(0.0) as usize)
+                            .min(values.len().saturating_sub(1));
+                        values.get(i).copied().unwrap_or(0.0)
+                    }
+                })
+                .collect()
+        };
+        Self {
+            resolution_hz,
+            x_m: resample(&self.x_m),
+            y_m: resample(&self.y_m),
+            ..self.clone()
+        }
+    }
+}
+
+/// The speeds at which the amplitude at the BPF peaks in x and in y, and those peaks, m, over
+/// spectra in speed (or time) order; zeros when there are none.
+pub fn peak_at_bpf(spectra: &[SpeedSpectrum]) -> (Xy, Xy) {
+    let arg = |f: &dyn Fn(&SpeedSpectrum) -> f64| {
+        spectra
+            .iter()
+            .max_by(|a, b| f(a).total_cmp(&f(b)))
+            .map(|p| (p.rpm, f(p)))
+            .unwrap_or((0.0, 0.0))
+    };
+    let (rx, ax) = arg(&|p| p.amplitude_at_bpf_m.x);
+    let (ry, ay) = arg(&|p| p.amplitude_at_bpf_m.y);
+    (Xy { x: rx, y: ry }, Xy { x: ax, y: ay })
 }
 
 /// Holds FFT plans and buffers between calls (the app computes a spectrum every frame).
@@ -313,6 +456,23 @@ mod tests {
             })
             .sum();
         assert!((sum / mean_sq - 1.0).abs() < 1e-10, "{sum} vs {mean_sq}");
+    }
+
+    /// A spectrum on 2.5 Hz bins resampled onto 1 Hz bins keeps its line's amplitude.
+    #[test]
+    fn resampling_keeps_lines() {
+        let mut a = vec![0.0; 41];
+        a[20] = 7.0; // 50 Hz
+        let s = SpeedSpectrum {
+            resolution_hz: 2.5,
+            x_m: a.clone(),
+            y_m: a,
+            ..Default::default()
+        };
+        let r = s.resampled(1.0, 101);
+        assert_eq!(r.len(), 101);
+        assert_eq!(r.x_m[50], 7.0);
+        assert_eq!(r.x_m[45], 0.0);
     }
 
     /// Two tones are separated and read at their amplitudes (Hann leakage between lines 100 bins

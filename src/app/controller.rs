@@ -1,19 +1,28 @@
-//! The app's logic without a window: it owns the plain UI state, the animated simulation, the
-//! analysis (threaded or inline) and the background sweep, carries out the UI's actions and
-//! assembles what the panels show. The window (and the egui_kittest tests) drive it.
+//! The app's logic without a window: it owns the plain UI state, the running scenario and its
+//! model, the animated simulation, the analysis (threaded or inline) and the background sweep;
+//! it carries out the UI's actions and assembles what the panels show. The window (and the
+//! egui_kittest tests) drive it.
+//!
+//! One source of truth per value: the edited scenario ([`UiState::scenario`]) holds every
+//! bearing value, the target speed included; the last valid one runs ([`Running`]). An edit is
+//! classified by [`changes::classify`]: a speed change retargets the simulations; shaft values
+//! patch the model (no contact mechanics recomputed) and solve one equilibrium; anything else
+//! builds the model once, shared by the animation, the analysis and sweeps.
 
 use std::path::Path;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::thread::JoinHandle;
 
-use super::worker::{Analysis, Command, Published, Worker};
+use super::changes;
+use super::worker::{Analysis, Command, Models, Worker};
 use crate::analysis::AnalysisError;
 use crate::analysis::sweep::{SweepConfig, SweepResult, default_threads, run_sweep};
-use crate::export::write_atomic_with;
-use crate::live::{Derived, LiveSettings, LiveSim, WaterfallRow};
-use crate::render::Camera;
-use crate::scenario::{MaterialTable, PRESETS, Scenario, ScenarioFile};
+use crate::export::{csv, write_atomic, write_atomic_with};
+use crate::physics::BearingModel;
+use crate::scenario::params::{self, Change};
+use crate::scenario::{Checked, DEFAULT_PRESET, Scenario, ScenarioFile};
+use crate::sim::{LiveSettings, LiveSim, ModalSummary, Published, Waterfall};
 use crate::ui::{PanelData, UiAction, UiState};
 
 /// Where the analysis runs.
@@ -21,7 +30,7 @@ pub enum AnalysisRunner {
     /// On its own thread in real time (the app).
     Threaded(Worker),
     /// Inline, advanced by [`Controller::tick`] (tests).
-    Inline(Box<Analysis>, Arc<crate::live::Waterfall>),
+    Inline(Box<Analysis>, Arc<Waterfall>),
 }
 
 impl AnalysisRunner {
@@ -48,20 +57,32 @@ struct SweepJob {
     handle: Option<JoinHandle<Result<SweepResult, AnalysisError>>>,
 }
 
+/// The scenario that runs: its file (what Save writes), validated form, model and summary.
+struct Running {
+    file: ScenarioFile,
+    scenario: Scenario,
+    models: Models,
+    summary: ModalSummary,
+    /// The summary's range over a ball pass is still to compute (after the edits stop).
+    range_pending: bool,
+    /// What the preset selector shows.
+    preset_label: String,
+}
+
 /// The app without its window.
 pub struct Controller {
     /// What the user edits.
     pub state: UiState,
-    scenario: Scenario,
+    running: Running,
     display: LiveSim,
-    derived: Option<Derived>,
     analysis: AnalysisRunner,
     sweep: Option<SweepJob>,
     error: Option<String>,
     status: Option<String>,
     screenshot_requested: bool,
-    materials: Vec<String>,
     last_published: Published,
+    /// An edit was applied this frame (the range over a ball pass waits until none is).
+    edited_this_frame: bool,
 }
 
 /// The scenario to run for a UI state: its file, without defects when they are switched off.
@@ -73,14 +94,27 @@ fn effective_file(state: &UiState) -> ScenarioFile {
     f
 }
 
-/// The healthy twin of a scenario with defects.
-fn healthy_twin(s: &Scenario) -> Option<Scenario> {
-    if s.defects.is_empty() {
-        return None;
+/// The models of a checked scenario: the model, its healthy twin (when it has defects), and the
+/// equilibrium they start from.
+fn models_of(checked: &Checked) -> Models {
+    let model = Arc::new(checked.model.clone());
+    let healthy = (!model.defects.is_empty()).then(|| Arc::new(model.without_defects()));
+    let s = checked.equilibrium.static_deflection_m;
+    Models {
+        model,
+        healthy,
+        start_m: [s.x, s.y],
     }
-    let mut f = s.file.clone();
-    f.defects.clear();
-    Scenario::from_file(f, "healthy twin").ok()
+}
+
+/// The preset selector's text: `preset` while the file is that preset in every key but the
+/// speed, else "custom".
+fn preset_label(preset: &str, file: &ScenarioFile) -> String {
+    if file.matches_preset(preset) {
+        preset.to_string()
+    } else {
+        "custom".into()
+    }
 }
 
 impl Controller {
@@ -88,72 +122,74 @@ impl Controller {
     /// preset runs instead.
     pub fn new(mut state: UiState, threaded: bool) -> Self {
         let mut error = None;
-        let scenario = match Scenario::from_file(effective_file(&state), "the saved scenario") {
-            Ok(s) => s,
+        let checked = match Scenario::check(&effective_file(&state), "the saved scenario") {
+            Ok(c) => c,
             Err(e) => {
                 error = Some(format!("{e}\nRunning the default preset instead."));
-                let s = Scenario::from_preset(crate::scenario::DEFAULT_PRESET, &[])
-                    .unwrap_or_else(|_| unreachable!("the default preset is valid (tested)"));
-                state.scenario = s.file.clone();
-                s
+                let file = ScenarioFile::default_preset()
+                    .unwrap_or_else(|_| unreachable!("the default preset parses (tested)"));
+                state.scenario = file.clone();
+                state.preset = DEFAULT_PRESET.into();
+                Scenario::check(&file, "the default preset")
+                    .unwrap_or_else(|_| unreachable!("the default preset is valid (tested)"))
             }
         };
-        let analysis = Analysis::new(
-            &with_rpm(&scenario, state.target_rpm),
-            healthy_twin(&scenario).as_ref(),
-        );
+        let models = models_of(&checked);
+        let rpm = state.target_rpm();
+        let analysis = Analysis::new(models.clone(), rpm, state.ramp_rpm_per_s);
         let analysis = if threaded {
             AnalysisRunner::Threaded(Worker::spawn(analysis))
         } else {
             AnalysisRunner::Inline(Box::new(analysis), Arc::default())
         };
-        let display = Self::display_sim(&scenario, state.target_rpm, state.ramp_rpm_per_s)
-            .unwrap_or_else(|_| {
-                unreachable!("a validated scenario builds (its static load was checked)")
-            });
-        let mut c = Self {
-            derived: None,
+        let display = Self::display_sim(&models, rpm, state.ramp_rpm_per_s);
+        let file = effective_file(&state);
+        let running = Running {
+            preset_label: preset_label(&state.preset, &file),
+            summary: ModalSummary::from_equilibrium(&checked.model, &checked.equilibrium),
+            range_pending: true,
+            file,
+            scenario: checked.scenario,
+            models,
+        };
+        Self {
             state,
-            scenario,
+            running,
             display,
             analysis,
             sweep: None,
             error,
             status: None,
             screenshot_requested: false,
-            materials: MaterialTable::builtin()
-                .map(|t| t.all().iter().map(|m| m.name.clone()).collect())
-                .unwrap_or_default(),
             last_published: Published::default(),
-        };
-        c.analysis.send(Command::SetRamp(c.state.ramp_rpm_per_s));
-        c.update_derived();
-        c
+            edited_this_frame: false,
+        }
     }
 
-    fn display_sim(
-        s: &Scenario,
-        rpm: f64,
-        ramp: f64,
-    ) -> Result<LiveSim, crate::physics::PhysicsError> {
-        let mut l = LiveSim::new(with_rpm(s, rpm), LiveSettings::default())?;
+    fn display_sim(models: &Models, rpm: f64, ramp: f64) -> LiveSim {
+        let mut l = LiveSim::new(
+            Arc::clone(&models.model),
+            models.start_m,
+            rpm,
+            LiveSettings::default(),
+        );
         l.sim_mut().set_ramp_rpm_per_s(ramp);
-        Ok(l)
-    }
-
-    fn update_derived(&mut self) {
-        // The animated simulation runs the same scenario: its model serves (no rebuild).
-        self.derived = Derived::compute(
-            self.display.model(),
-            self.state.target_rpm,
-            self.scenario.outer_race_speed_rpm,
-        )
-        .ok();
+        l
     }
 
     /// The running (validated) scenario.
     pub fn scenario(&self) -> &Scenario {
-        &self.scenario
+        &self.running.scenario
+    }
+
+    /// The running scenario's file form (what Save writes).
+    pub fn running_file(&self) -> &ScenarioFile {
+        &self.running.file
+    }
+
+    /// The running model (shared by the animation, the analysis and sweeps).
+    pub fn model(&self) -> &Arc<BearingModel> {
+        &self.running.models.model
     }
 
     /// The animated simulation.
@@ -186,86 +222,120 @@ impl Controller {
         self.error = Some(s);
     }
 
-    fn apply_file(&mut self, file: ScenarioFile, origin: &str) -> bool {
-        let mut st = self.state.clone();
-        st.scenario = file.clone();
-        match Scenario::from_file(effective_file(&st), origin) {
-            Ok(s) => {
-                let od_changed =
-                    s.geometry.outside_diameter_m != self.scenario.geometry.outside_diameter_m;
-                match Self::display_sim(
-                    &s,
-                    self.display.sim().shaft_speed_rpm(),
-                    self.state.ramp_rpm_per_s,
-                ) {
-                    Ok(mut d) => {
-                        d.set_target_rpm(self.state.target_rpm);
-                        self.display = d;
-                    }
-                    Err(e) => {
-                        self.error = Some(e.to_string());
-                        return false;
-                    }
-                }
-                let h = healthy_twin(&s).map(Box::new);
-                self.analysis.send(Command::SetScenario(
-                    Box::new(with_rpm(&s, self.state.target_rpm)),
-                    h,
+    /// Applies the edited scenario with the least work its change needs. Returns whether it now
+    /// runs (false: refused, the message is shown and the last valid scenario keeps running).
+    fn apply_edit(&mut self, origin: &str) -> bool {
+        let edited = effective_file(&self.state);
+        let Some(change) = changes::classify(&self.running.file, &edited) else {
+            self.error = None;
+            return true;
+        };
+        self.edited_this_frame = true;
+        if change == Change::Speed {
+            let rpm = edited.operation.shaft_speed_rpm;
+            let (lo, hi) = params::speed_range_rpm();
+            if !(rpm >= lo && rpm <= hi) {
+                self.error = Some(format!(
+                    "operation.shaft_speed_rpm = {rpm}: must be in [{lo}, {hi}] rpm"
                 ));
-                self.scenario = s;
-                self.state.scenario = file;
-                if od_changed {
-                    self.state.camera = Camera::for_view(
-                        self.state.view,
-                        (self.scenario.geometry.outside_diameter_m * 1e3) as f32,
-                    );
-                }
-                self.error = None;
-                self.update_derived();
+                return false;
+            }
+            self.display.set_target_rpm(rpm);
+            self.analysis.send(Command::SetTargetRpm(rpm));
+            self.running.file = edited;
+            self.running.scenario.shaft_speed_rpm = rpm;
+            self.error = None;
+            return true;
+        }
+        let checked = if change == Change::Shaft {
+            Scenario::check_shaft_patch(&edited, origin, &self.running.models.model)
+        } else {
+            Scenario::check(&edited, origin)
+        };
+        match checked {
+            Ok(c) => {
+                self.install(c, edited, change == Change::Shaft);
                 true
             }
             Err(e) => {
                 // Refused: the running scenario stays, the editor shows the message.
                 self.error = Some(e.to_string());
-                self.state.scenario = file;
                 false
             }
         }
+    }
+
+    /// Runs a checked scenario: the animation and the analysis take its model (patched: they go
+    /// on from its equilibrium; otherwise they restart there).
+    fn install(&mut self, checked: Checked, file: ScenarioFile, patched: bool) {
+        let models = models_of(&checked);
+        let od_changed = checked.scenario.assembly.geometry.outside_diameter_m
+            != self.running.scenario.assembly.geometry.outside_diameter_m;
+        let rpm = checked.scenario.shaft_speed_rpm;
+        if patched {
+            self.display
+                .set_model(Arc::clone(&models.model), models.start_m);
+        } else {
+            let mut d = Self::display_sim(
+                &models,
+                self.display.sim().shaft_speed_rpm(),
+                self.state.ramp_rpm_per_s,
+            );
+            d.set_target_rpm(rpm);
+            self.display = d;
+        }
+        self.display.set_target_rpm(rpm);
+        self.analysis
+            .send(Command::SetModels(models.clone(), patched));
+        self.analysis.send(Command::SetTargetRpm(rpm));
+        self.running = Running {
+            preset_label: preset_label(&self.state.preset, &file),
+            summary: ModalSummary::from_equilibrium(&checked.model, &checked.equilibrium),
+            range_pending: true,
+            file,
+            scenario: checked.scenario,
+            models,
+        };
+        if od_changed {
+            let view = self.state.view;
+            self.state.set_view(view);
+        }
+        self.error = None;
     }
 
     /// Carries out one action.
     pub fn handle(&mut self, action: UiAction) {
         match action {
             UiAction::SetTargetRpm(rpm) => {
-                let rpm = rpm.clamp(0.0, 6000.0);
-                self.state.target_rpm = rpm;
-                self.display.set_target_rpm(rpm);
-                self.analysis.send(Command::SetTargetRpm(rpm));
-                self.update_derived();
+                let (lo, hi) = params::speed_editor_range_rpm();
+                self.state.scenario.operation.shaft_speed_rpm = rpm.clamp(lo, hi);
+                self.apply_edit("the target speed");
             }
             UiAction::SetRamp(r) => {
                 self.state.ramp_rpm_per_s = r;
                 self.display.sim_mut().set_ramp_rpm_per_s(r);
                 self.analysis.send(Command::SetRamp(r));
             }
-            UiAction::ApplyScenario(file) => {
-                self.apply_file(*file, "the edited scenario");
+            UiAction::ScenarioEdited => {
+                self.apply_edit("the edited scenario");
             }
-            UiAction::LoadPreset(name) => match Scenario::from_preset(&name, &[]) {
-                Ok(s) => {
+            UiAction::LoadPreset(name) => match ScenarioFile::from_preset(&name, &[]) {
+                Ok(mut file) => {
+                    // A preset changes the bearing, not the speed being run.
+                    file.operation.shaft_speed_rpm = self.state.target_rpm();
                     self.state.preset = name;
-                    self.apply_file(s.file, "preset");
+                    self.state.scenario = file;
+                    self.apply_edit("preset");
                 }
                 Err(e) => self.error = Some(e.to_string()),
             },
             UiAction::Reset => {
-                if let Ok(d) = Self::display_sim(
-                    &self.scenario,
-                    self.state.target_rpm,
+                let d = Self::display_sim(
+                    &self.running.models,
+                    self.state.target_rpm(),
                     self.state.ramp_rpm_per_s,
-                ) {
-                    self.display = d;
-                }
+                );
+                self.display = d;
                 self.analysis.send(Command::Reset);
                 self.error = None;
             }
@@ -285,28 +355,34 @@ impl Controller {
             UiAction::ClearWaterfall => self.analysis.send(Command::ClearWaterfall),
             UiAction::ExportWaterfall(path) => self.export_waterfall(Path::new(&path)),
             UiAction::Screenshot => self.screenshot_requested = true,
-            UiAction::OpenScenario(path) => match std::fs::read_to_string(&path) {
-                Ok(text) => match text
-                    .parse::<toml::Table>()
-                    .map_err(|e| e.to_string())
-                    .and_then(|t| ScenarioFile::from_table(t, &path).map_err(|e| e.to_string()))
-                {
-                    Ok(file) => {
-                        if self.apply_file(file, &path) {
-                            self.status = Some(format!("opened {path}"));
-                        }
-                    }
-                    Err(e) => self.error = Some(format!("{path}: {e}")),
-                },
-                Err(e) => self.error = Some(format!("cannot read {path}: {e}")),
+            UiAction::OpenScenario(path) => self.open(&path),
+            UiAction::SaveScenario(path) => self.save(&path),
+        }
+    }
+
+    /// Opens a scenario file; it runs at its own speed (a saved scenario round-trips).
+    fn open(&mut self, path: &str) {
+        match ScenarioFile::from_path(Path::new(path), &[]) {
+            Ok(file) => {
+                // A refused file stays in the editor with its message, as a typed value does,
+                // while the last valid scenario runs.
+                self.state.scenario = file;
+                if self.apply_edit(path) {
+                    self.status = Some(format!("opened {path}"));
+                }
+            }
+            Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+
+    /// Writes the running scenario, its target speed included.
+    fn save(&mut self, path: &str) {
+        match self.running.file.to_toml_string() {
+            Ok(text) => match write_atomic(Path::new(path), text.as_bytes()) {
+                Ok(()) => self.status = Some(format!("saved {path}")),
+                Err(e) => self.error = Some(e.to_string()),
             },
-            UiAction::SaveScenario(path) => match self.state.scenario.to_toml_string() {
-                Ok(text) => match crate::export::write_atomic(Path::new(&path), text.as_bytes()) {
-                    Ok(()) => self.status = Some(format!("saved {path}")),
-                    Err(e) => self.error = Some(e.to_string()),
-                },
-                Err(e) => self.error = Some(format!("cannot write the scenario as TOML: {e}")),
-            },
+            Err(e) => self.error = Some(format!("cannot write the scenario as TOML: {e}")),
         }
     }
 
@@ -317,12 +393,12 @@ impl Controller {
         let speeds = match SweepConfig::speeds(from, to, step) {
             Ok(s) => s,
             Err(e) => {
-                self.error = Some(e.to_string());
+                self.error = Some(format!("full sweep: {e}"));
                 return;
             }
         };
-        // Each sweep speed sets its own shaft speed: the animated run's model serves.
-        let model = Arc::clone(self.display.model());
+        // Each sweep speed sets its own shaft speed: the running model serves.
+        let model = Arc::clone(&self.running.models.model);
         let cfg = SweepConfig {
             speeds_rpm: speeds,
             settle_s: 0.5,
@@ -369,21 +445,11 @@ impl Controller {
         };
         match job.handle.take().map(|h| h.join()) {
             Some(Ok(Ok(r))) => {
-                let rows = r
-                    .points
-                    .into_iter()
-                    .map(|p| WaterfallRow {
-                        rpm: p.rpm,
-                        amplitude_x_m: p.spectrum_x_m,
-                        amplitude_y_m: p.spectrum_y_m,
-                    })
-                    .collect();
                 self.status = Some(format!(
                     "full sweep done: resonance x {:.0} rpm, y {:.0} rpm",
                     r.resonance_rpm.x, r.resonance_rpm.y
                 ));
-                self.analysis
-                    .send(Command::ReplaceWaterfall(r.freq_hz, rows));
+                self.analysis.send(Command::ReplaceWaterfall(r.points));
             }
             Some(Ok(Err(AnalysisError::Cancelled))) => {
                 self.status = Some("full sweep cancelled".into());
@@ -401,20 +467,8 @@ impl Controller {
             return;
         }
         let r = write_atomic_with(path, |out| -> std::io::Result<()> {
-            writeln!(out, "rpm,freq_hz,amplitude_x_m,amplitude_y_m")?;
-            for row in &w.rows {
-                for (i, f) in w.freq_hz.iter().enumerate() {
-                    writeln!(
-                        out,
-                        "{},{},{:e},{:e}",
-                        row.rpm,
-                        f,
-                        row.amplitude_x_m.get(i).copied().unwrap_or(0.0),
-                        row.amplitude_y_m.get(i).copied().unwrap_or(0.0)
-                    )?;
-                }
-            }
-            Ok(())
+            csv::waterfall_header(out, false)?;
+            csv::waterfall_rows(out, &w.rows, None)
         });
         match r {
             Ok(()) => {
@@ -429,7 +483,8 @@ impl Controller {
     }
 
     /// Advances the animation by `wall_dt_s` of wall time (times the slow-motion factor unless
-    /// paused), the inline analysis by `wall_dt_s`, and collects a finished sweep.
+    /// paused), the inline analysis by `wall_dt_s`, collects a finished sweep, and completes the
+    /// model summary once the edits have stopped.
     pub fn tick(&mut self, wall_dt_s: f64) {
         let dt = wall_dt_s.clamp(0.0, 0.1);
         if !self.state.paused
@@ -442,41 +497,34 @@ impl Controller {
             a.advance(dt);
         }
         self.poll_sweep();
+        if self.running.range_pending && !self.edited_this_frame {
+            let summary = self.running.summary.clone();
+            self.running.summary = summary.with_range(&self.running.models.model);
+            self.running.range_pending = false;
+        }
+        self.edited_this_frame = false;
     }
 
     /// What the panels show now.
     pub fn panel_data(&mut self, fps: Option<f32>) -> PanelData {
         let p = self.analysis.latest();
         self.last_published = p.clone();
-        let error = self.error.clone().or(p.error.clone());
-        let contacts = self.display.contacts();
-        PanelData {
-            scenario_name: self.scenario.name.clone(),
-            spectrum: p.spectrum,
-            healthy_spectrum: p.healthy_spectrum,
-            waterfall: p.waterfall,
-            signal: p.signal,
-            contacts: contacts.clone(),
-            derived: self.derived.clone(),
-            scene: Some(
-                self.display
-                    .scene_snapshot(&self.state.view_options, &contacts),
-            ),
-            sim_time_s: p.sim_time_s,
-            rpm_now: p.rpm_now,
-            sweep_progress: self
-                .sweep
-                .as_ref()
-                .map(|j| (j.done.load(Ordering::Relaxed), j.total)),
-            fps,
-            force_scale_n: self.display.force_scale_n(),
-            materials: self.materials.clone(),
-            presets: PRESETS.iter().map(|(n, _)| (*n).to_string()).collect(),
-            has_defects: !self.state.scenario.defects.is_empty(),
-            contact_model: self.scenario.contact_model.as_str().to_string(),
-            error,
-            status: self.status.clone(),
-        }
+        let mut data = PanelData::assemble(
+            &self.display,
+            p,
+            Some(&self.running.summary),
+            &self.state,
+            &self.running.scenario.name,
+            &self.running.preset_label,
+        );
+        data.error = self.error.clone().or(data.error);
+        data.status = self.status.clone();
+        data.fps = fps;
+        data.sweep_progress = self
+            .sweep
+            .as_ref()
+            .map(|j| (j.done.load(Ordering::Relaxed), j.total));
+        data
     }
 
     /// Lays out and handles one frame of UI in `ui` (what the window and the tests call).
@@ -495,10 +543,4 @@ impl Drop for Controller {
             j.cancel.store(true, Ordering::Relaxed);
         }
     }
-}
-
-fn with_rpm(s: &Scenario, rpm: f64) -> Scenario {
-    let mut s = s.clone();
-    s.shaft_speed_rpm = rpm;
-    s
 }

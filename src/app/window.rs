@@ -1,25 +1,25 @@
-//! The window: winit events, a wgpu surface, and the shared frame path ([`FrameRenderer`]).
+//! The window: winit events, the surface ([`WindowSurface`]) and the shared frame path
+//! ([`FrameRenderer`]).
 //!
 //! Robustness: a zero-sized (minimised) window skips rendering; an outdated surface is
 //! reconfigured and a lost one recreated; a missing adapter ends the program with the same
 //! message as `ballpass render`; the physics and sweeps run off this thread.
 
 use std::path::PathBuf;
-use std::sync::Arc;
 use std::time::Instant;
 
 use egui_wgpu::wgpu;
 use winit::application::ApplicationHandler;
 use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
-use winit::window::{Window, WindowId};
+use winit::window::WindowId;
 
 use super::controller::Controller;
+use super::surface::WindowSurface;
+use crate::export::png::write_png;
 use crate::frame::FrameRenderer;
-use crate::headless::write_png;
 use crate::render::readback::{Readback, target_texture};
 use crate::render::renderer::default_msaa_4x;
-use crate::render::{Gpu, RenderError};
 use crate::ui::UiAction;
 
 /// A scripted run for smoke tests: change the speed after a delay, then screenshot and exit.
@@ -36,10 +36,7 @@ pub struct Script {
 }
 
 struct Gfx {
-    window: Arc<Window>,
-    gpu: Gpu,
-    surface: wgpu::Surface<'static>,
-    config: wgpu::SurfaceConfiguration,
+    surface: WindowSurface,
     frame: FrameRenderer,
     egui_state: egui_winit::State,
 }
@@ -55,7 +52,7 @@ pub struct App {
     script_changed: bool,
     last_frame: Instant,
     fps: f32,
-    /// Frame times of the last second, for the benchmark line printed on exit.
+    /// Frame times, for the line printed at the end of a scripted run.
     frame_times: Vec<f32>,
     save_state: Box<dyn FnMut(&crate::ui::UiState)>,
 }
@@ -82,146 +79,52 @@ impl App {
     }
 
     fn init(&mut self, el: &ActiveEventLoop) -> anyhow::Result<Gfx> {
-        let attrs = Window::default_attributes()
-            .with_title("ballpass — polymer hybrid ball bearing")
-            .with_inner_size(winit::dpi::LogicalSize::new(1280.0, 720.0));
-        let window = Arc::new(el.create_window(attrs)?);
-        let instance = wgpu::Instance::new(
-            wgpu::InstanceDescriptor::new_with_display_handle(Box::new(el.owned_display_handle()))
-                .with_env(),
-        );
-        let surface = instance
-            .create_surface(Arc::clone(&window))
-            .map_err(|e| RenderError::NoAdapter(format!("cannot create a surface: {e}")))?;
-        let gpu = Gpu::from_instance(instance, Some(&surface))?;
-        let caps = surface.get_capabilities(&gpu.adapter);
-        // egui wants a gamma-space (non-sRGB) target.
-        let format = caps
-            .formats
-            .iter()
-            .copied()
-            .find(|f| !f.is_srgb())
-            .or_else(|| caps.formats.first().copied())
-            .ok_or_else(|| RenderError::NoAdapter("the surface supports no format".into()))?;
-        let size = window.inner_size();
-        let config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            format,
-            width: size.width.max(1),
-            height: size.height.max(1),
-            present_mode: present_mode(),
-            desired_maximum_frame_latency: 2,
-            alpha_mode: caps
-                .alpha_modes
-                .first()
-                .copied()
-                .unwrap_or(wgpu::CompositeAlphaMode::Auto),
-            view_formats: vec![],
-            color_space: wgpu::SurfaceColorSpace::Auto,
-        };
-        surface.configure(&gpu.device, &config);
-        let msaa = default_msaa_4x(&gpu.adapter);
-        let frame = FrameRenderer::new(&gpu.device, format, msaa);
+        let surface = WindowSurface::open(el, "ballpass — polymer hybrid ball bearing")?;
+        let msaa = default_msaa_4x(&surface.gpu.adapter);
+        let frame = FrameRenderer::new(&surface.gpu.device, surface.format(), msaa);
         let egui_state = egui_winit::State::new(
             frame.ctx.clone(),
             egui::ViewportId::ROOT,
-            &window,
-            Some(window.scale_factor() as f32),
+            &surface.window,
+            Some(surface.window.scale_factor() as f32),
             None,
-            Some(gpu.device.limits().max_texture_dimension_2d as usize),
+            Some(surface.gpu.device.limits().max_texture_dimension_2d as usize),
         );
         Ok(Gfx {
-            window,
-            gpu,
             surface,
-            config,
             frame,
             egui_state,
         })
     }
 
+    /// One frame: advance the simulation, lay out the panels, paint them into the surface's
+    /// next texture (and, for a screenshot, into an offscreen one), present, act on the input.
     fn redraw(&mut self, el: &ActiveEventLoop) {
-        let now = Instant::now();
-        let dt = (now - self.last_frame).as_secs_f64();
-        self.last_frame = now;
-        if dt > 0.0 {
-            self.fps = 0.9 * self.fps + 0.1 * (1.0 / dt as f32);
-            self.frame_times.push(dt as f32);
-        }
+        let dt = self.frame_clock();
         self.controller.tick(dt);
-        self.run_script(el);
-        let shot_path = self.screenshot_path();
+        self.run_script();
         let script_shot = self.pending_script_shot();
+        let shot_path = self.screenshot_path();
         let Some(g) = &mut self.gfx else { return };
-        if g.config.width == 0 || g.config.height == 0 {
-            return; // minimised
-        }
-        let texture = match g.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(t)
-            | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
-            wgpu::CurrentSurfaceTexture::Outdated => {
-                g.surface.configure(&g.gpu.device, &g.config);
+        let texture = match g.surface.acquire() {
+            Ok(Some(t)) => t,
+            Ok(None) => return,
+            Err(e) => {
+                self.controller.set_error(e);
                 return;
             }
-            wgpu::CurrentSurfaceTexture::Lost => {
-                match g.gpu.instance.create_surface(Arc::clone(&g.window)) {
-                    Ok(s) => {
-                        s.configure(&g.gpu.device, &g.config);
-                        g.surface = s;
-                    }
-                    Err(e) => self
-                        .controller
-                        .set_error(format!("the window surface was lost: {e}")),
-                }
-                return;
-            }
-            _ => return, // timeout, occluded, validation: skip this frame
         };
-        let input = g.egui_state.take_egui_input(&g.window);
+        let input = g.egui_state.take_egui_input(&g.surface.window);
         let data = self.controller.panel_data(Some(self.fps));
         let (out, actions) = g.frame.layout(input, &mut self.controller.state, &data);
         g.egui_state
-            .handle_platform_output(&g.window, out.platform_output.clone());
-        let view = texture
-            .texture
-            .create_view(&wgpu::TextureViewDescriptor::default());
-        let size = [g.config.width, g.config.height];
+            .handle_platform_output(&g.surface.window, out.platform_output.clone());
         let shot = self.controller.take_screenshot_request()
             || actions.contains(&UiAction::Screenshot)
             || script_shot;
-        // A screenshot is the same frame painted a second time into an offscreen texture and
-        // read back, the headless path; the surface itself needs no COPY_SRC.
-        let mut exit_after = false;
         if shot {
             let path = shot_path;
-            let target = target_texture(&g.gpu.device, size, g.config.format);
-            let target_view = target.create_view(&wgpu::TextureViewDescriptor::default());
-            let r = Readback::new(&g.gpu.device, size);
-            let mut again = out.clone();
-            // Textures are freed by the surface's paint below, not twice.
-            again.textures_delta.free.clear();
-            let mut copy = |enc: &mut wgpu::CommandEncoder| r.copy(enc, &target);
-            g.frame.paint(
-                &g.gpu.device,
-                &g.gpu.queue,
-                &target_view,
-                size,
-                again,
-                Some(&mut copy),
-            );
-            let bgra = matches!(
-                g.config.format,
-                wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
-            );
-            match r
-                .read(&g.gpu.device)
-                .map_err(anyhow::Error::from)
-                .and_then(|mut px| {
-                    if bgra {
-                        px.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
-                    }
-                    write_png(&path, size, &px)
-                }) {
+            match screenshot(g, &out, &path) {
                 Ok(()) => self
                     .controller
                     .set_status(format!("screenshot written to {}", path.display())),
@@ -231,14 +134,23 @@ impl App {
             }
             if self.script.is_some() {
                 println!("screenshot written to {}", path.display());
-                exit_after = true;
             }
         }
-        g.frame
-            .paint(&g.gpu.device, &g.gpu.queue, &view, size, out, None);
-        g.gpu.queue.present(texture);
-        g.window.request_redraw();
-        if exit_after {
+        let view = texture
+            .texture
+            .create_view(&wgpu::TextureViewDescriptor::default());
+        let size = g.surface.size();
+        g.frame.paint(
+            &g.surface.gpu.device,
+            &g.surface.gpu.queue,
+            &view,
+            size,
+            out,
+            None,
+        );
+        g.surface.present(texture);
+        g.surface.window.request_redraw();
+        if shot && self.script.is_some() {
             self.print_frame_stats();
             (self.save_state)(&self.controller.state);
             el.exit();
@@ -248,6 +160,18 @@ impl App {
                 self.controller.handle(a);
             }
         }
+    }
+
+    /// Seconds since the last frame; updates the frame rate.
+    fn frame_clock(&mut self) -> f64 {
+        let now = Instant::now();
+        let dt = (now - self.last_frame).as_secs_f64();
+        self.last_frame = now;
+        if dt > 0.0 {
+            self.fps = 0.9 * self.fps + 0.1 * (1.0 / dt as f32);
+            self.frame_times.push(dt as f32);
+        }
+        dt
     }
 
     fn screenshot_path(&self) -> PathBuf {
@@ -263,14 +187,13 @@ impl App {
         }
     }
 
-    fn run_script(&mut self, _el: &ActiveEventLoop) {
+    fn run_script(&mut self) {
         let Some(s) = &self.script else { return };
         let t0 = *self.started.get_or_insert_with(Instant::now);
         let t = t0.elapsed().as_secs_f64();
         if !self.script_changed && t >= s.after_s {
             self.script_changed = true;
             let rpm = s.rpm;
-            self.controller.state.target_rpm = rpm;
             self.controller.handle(UiAction::SetTargetRpm(rpm));
         }
     }
@@ -299,6 +222,38 @@ impl App {
     }
 }
 
+/// A screenshot is the same frame painted a second time into an offscreen texture and read
+/// back, the headless path; the surface itself needs no COPY_SRC.
+fn screenshot(g: &mut Gfx, out: &egui::FullOutput, path: &std::path::Path) -> anyhow::Result<()> {
+    let gpu = &g.surface.gpu;
+    let size = g.surface.size();
+    let format = g.surface.format();
+    let target = target_texture(&gpu.device, size, format);
+    let target_view = target.create_view(&wgpu::TextureViewDescriptor::default());
+    let r = Readback::new(&gpu.device, size);
+    let mut again = out.clone();
+    // Textures are freed by the surface's paint, not twice.
+    again.textures_delta.free.clear();
+    let mut copy = |enc: &mut wgpu::CommandEncoder| r.copy(enc, &target);
+    g.frame.paint(
+        &gpu.device,
+        &gpu.queue,
+        &target_view,
+        size,
+        again,
+        Some(&mut copy),
+    );
+    let bgra = matches!(
+        format,
+        wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
+    );
+    let mut px = r.read(&gpu.device)?;
+    if bgra {
+        px.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
+    }
+    write_png(path, size, &px)
+}
+
 impl ApplicationHandler for App {
     fn resumed(&mut self, el: &ActiveEventLoop) {
         if self.gfx.is_some() {
@@ -306,7 +261,7 @@ impl ApplicationHandler for App {
         }
         match self.init(el) {
             Ok(g) => {
-                g.window.request_redraw();
+                g.surface.window.request_redraw();
                 self.gfx = Some(g);
             }
             Err(e) => {
@@ -318,9 +273,9 @@ impl ApplicationHandler for App {
 
     fn window_event(&mut self, el: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
         if let Some(g) = &mut self.gfx {
-            let resp = g.egui_state.on_window_event(&g.window, &event);
+            let resp = g.egui_state.on_window_event(&g.surface.window, &event);
             if resp.repaint {
-                g.window.request_redraw();
+                g.surface.window.request_redraw();
             }
         }
         match event {
@@ -330,12 +285,8 @@ impl ApplicationHandler for App {
             }
             WindowEvent::Resized(size) => {
                 if let Some(g) = &mut self.gfx {
-                    g.config.width = size.width;
-                    g.config.height = size.height;
-                    if size.width > 0 && size.height > 0 {
-                        g.surface.configure(&g.gpu.device, &g.config);
-                        g.window.request_redraw();
-                    }
+                    g.surface.resize(size.width, size.height);
+                    g.surface.window.request_redraw();
                 }
             }
             WindowEvent::RedrawRequested => self.redraw(el),
@@ -346,10 +297,9 @@ impl ApplicationHandler for App {
     fn about_to_wait(&mut self, el: &ActiveEventLoop) {
         el.set_control_flow(ControlFlow::Poll);
         if let Some(g) = &self.gfx
-            && g.config.width > 0
-            && g.config.height > 0
+            && !g.surface.is_minimised()
         {
-            g.window.request_redraw();
+            g.surface.window.request_redraw();
         }
     }
 }
@@ -367,14 +317,4 @@ pub fn run(mut app: App) -> anyhow::Result<()> {
         return Err(e);
     }
     Ok(())
-}
-
-/// AutoNoVsync unless `BALLPASS_VSYNC=1`: on a software rasteriser, vsync rounds a 25 ms
-/// frame up to 33 ms and a 35 ms one to 50 ms.
-fn present_mode() -> wgpu::PresentMode {
-    if std::env::var("BALLPASS_VSYNC").as_deref() == Ok("1") {
-        wgpu::PresentMode::AutoVsync
-    } else {
-        wgpu::PresentMode::AutoNoVsync
-    }
 }

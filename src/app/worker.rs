@@ -1,21 +1,36 @@
-//! The analysis that feeds the spectrum: a [`LiveSim`] run at full rate (real time, whatever
-//! the animation's slow motion), its spectrum, the waterfall of visited speeds and, for a bearing
+//! The analysis that feeds the spectrum: a [`LiveSim`] run at full rate (real time, whatever the
+//! animation's slow motion), its spectrum, the waterfall of visited speeds and, for a bearing
 //! with defects, a healthy twin for comparison. It runs on its own thread in the app
-//! ([`Worker`]) or inline in tests ([`Analysis::advance`]).
+//! ([`Worker`]) or inline in tests ([`Analysis::advance`]). It is given models, built once by
+//! the controller and shared with it (`Arc`), never scenarios to build itself.
 
 use std::sync::mpsc::{Receiver, Sender, TryRecvError, channel};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use crate::live::{LiveSettings, LiveSim, LiveSpectrum, Waterfall, WaterfallRow};
-use crate::scenario::Scenario;
+use crate::analysis::spectrum::SpeedSpectrum;
+use crate::physics::BearingModel;
+use crate::sim::{LiveSettings, LiveSim, Published, Waterfall};
+
+/// The models the analysis runs and where they start.
+#[derive(Debug, Clone)]
+pub struct Models {
+    /// The bearing.
+    pub model: Arc<BearingModel>,
+    /// Its healthy twin, when it has defects.
+    pub healthy: Option<Arc<BearingModel>>,
+    /// The static equilibrium both start from, m.
+    pub start_m: [f64; 2],
+}
 
 /// Commands to the analysis.
 #[derive(Debug, Clone)]
 pub enum Command {
-    /// Run this scenario (and, when it has defects, this healthy twin).
-    SetScenario(Box<Scenario>, Option<Box<Scenario>>),
+    /// Run these models. `patched`: the same bearing with new shaft values (the simulations go
+    /// on from the new equilibrium); otherwise a new bearing (they restart). Either way the
+    /// waterfall, which belonged to the old values, is cleared.
+    SetModels(Models, bool),
     /// Target speed, rpm.
     SetTargetRpm(f64),
     /// Ramp rate, rpm/s.
@@ -23,30 +38,11 @@ pub enum Command {
     /// Restart from the static equilibrium.
     Reset,
     /// Replace the waterfall (a finished full sweep).
-    ReplaceWaterfall(Vec<f64>, Vec<WaterfallRow>),
+    ReplaceWaterfall(Vec<SpeedSpectrum>),
     /// Forget the waterfall.
     ClearWaterfall,
     /// Stop the thread.
     Quit,
-}
-
-/// What the analysis shows.
-#[derive(Debug, Clone, Default)]
-pub struct Published {
-    /// The live spectrum.
-    pub spectrum: Option<LiveSpectrum>,
-    /// The healthy twin's.
-    pub healthy_spectrum: Option<LiveSpectrum>,
-    /// The waterfall.
-    pub waterfall: Arc<Waterfall>,
-    /// The last 0.1 s of (t, x, y).
-    pub signal: Vec<[f64; 3]>,
-    /// Simulated time, s.
-    pub sim_time_s: f64,
-    /// Speed now, rpm.
-    pub rpm_now: f64,
-    /// A divergence, if the run stopped.
-    pub error: Option<String>,
 }
 
 /// The analysis state.
@@ -57,66 +53,72 @@ pub struct Analysis {
     target_rpm: f64,
     ramp: f64,
     error: Option<String>,
-    scenario: Option<(Scenario, Option<Scenario>)>,
+    models: Models,
 }
 
 impl Analysis {
-    /// Starts with a scenario.
-    pub fn new(scenario: &Scenario, healthy: Option<&Scenario>) -> Self {
+    /// Starts `models` at `rpm` (ramp `ramp_rpm_per_s`).
+    pub fn new(models: Models, rpm: f64, ramp_rpm_per_s: f64) -> Self {
         let mut a = Self {
             live: None,
             healthy: None,
             waterfall: Waterfall::default(),
-            target_rpm: scenario.shaft_speed_rpm,
-            ramp: crate::physics::dynamics::DEFAULT_RAMP_RPM_PER_S,
+            target_rpm: rpm,
+            ramp: ramp_rpm_per_s,
             error: None,
-            scenario: None,
+            models,
         };
-        a.set_scenario(scenario.clone(), healthy.cloned());
+        a.restart(rpm);
         a
     }
 
-    fn set_scenario(&mut self, s: Scenario, healthy: Option<Scenario>) {
-        let start = |sc: &Scenario, rpm: f64, ramp: f64| -> Result<LiveSim, String> {
-            let mut sc = sc.clone();
-            sc.shaft_speed_rpm = rpm;
-            let mut l = LiveSim::new(sc, LiveSettings::default()).map_err(|e| e.to_string())?;
-            l.sim_mut().set_ramp_rpm_per_s(ramp);
-            Ok(l)
-        };
-        // Keep the current speed across scenario changes.
-        let rpm = self
-            .live
+    fn start(&self, model: &Arc<BearingModel>, rpm: f64) -> LiveSim {
+        let mut l = LiveSim::new(
+            Arc::clone(model),
+            self.models.start_m,
+            rpm,
+            LiveSettings::default(),
+        );
+        l.sim_mut().set_ramp_rpm_per_s(self.ramp);
+        l.set_target_rpm(self.target_rpm);
+        l
+    }
+
+    /// (Re)starts the simulations at `rpm` from the models' equilibrium.
+    fn restart(&mut self, rpm: f64) {
+        self.live = Some(self.start(&self.models.model, rpm));
+        self.healthy = self.models.healthy.as_ref().map(|h| self.start(h, rpm));
+        self.error = None;
+    }
+
+    /// The current speed (of the running simulation, else the target).
+    fn rpm_now(&self) -> f64 {
+        self.live
             .as_ref()
             .map(|l| l.sim().shaft_speed_rpm())
-            .unwrap_or(self.target_rpm);
-        match start(&s, rpm, self.ramp) {
-            Ok(mut l) => {
-                l.set_target_rpm(self.target_rpm);
-                self.live = Some(l);
-                self.error = None;
-            }
-            Err(e) => {
-                self.live = None;
-                self.error = Some(e);
-            }
-        }
-        self.healthy = healthy.as_ref().and_then(|h| {
-            start(h, rpm, self.ramp).ok().map(|mut l| {
-                l.set_target_rpm(self.target_rpm);
-                l
-            })
-        });
-        self.scenario = Some((s, healthy));
+            .unwrap_or(self.target_rpm)
     }
 
     /// Carries out a command.
     pub fn command(&mut self, c: Command) {
         match c {
-            Command::SetScenario(s, h) => {
-                // A new bearing makes the old waterfall meaningless.
+            Command::SetModels(models, patched) => {
                 self.waterfall.clear();
-                self.set_scenario(*s, h.map(|b| *b));
+                let rpm = self.rpm_now();
+                self.models = models;
+                match (&mut self.live, patched) {
+                    (Some(l), true) => {
+                        l.set_model(Arc::clone(&self.models.model), self.models.start_m);
+                        match (&mut self.healthy, &self.models.healthy) {
+                            (Some(h), Some(m)) => h.set_model(Arc::clone(m), self.models.start_m),
+                            _ => {
+                                self.healthy =
+                                    self.models.healthy.as_ref().map(|h| self.start(h, rpm))
+                            }
+                        }
+                    }
+                    _ => self.restart(rpm),
+                }
             }
             Command::SetTargetRpm(r) => {
                 self.target_rpm = r;
@@ -131,19 +133,17 @@ impl Analysis {
                 }
             }
             Command::Reset => {
-                if let Some((s, h)) = self.scenario.take() {
-                    self.live = None;
-                    self.set_scenario(s, h);
-                }
+                let rpm = self.target_rpm;
+                self.restart(rpm);
             }
-            Command::ReplaceWaterfall(f, rows) => self.waterfall.replace(f, rows),
+            Command::ReplaceWaterfall(rows) => self.waterfall.replace(rows),
             Command::ClearWaterfall => self.waterfall.clear(),
             Command::Quit => {}
         }
     }
 
     /// Advances by `sim_s` of simulated time; adds the current speed to the waterfall once it is
-    /// steady. A divergence stops the run (shown as an error) until the next scenario or reset.
+    /// steady. A divergence stops the run (shown as an error) until the next model or reset.
     pub fn advance(&mut self, sim_s: f64) {
         let Some(l) = &mut self.live else { return };
         if let Err(e) = l.advance(sim_s) {
@@ -158,17 +158,14 @@ impl Analysis {
         }
         // Each visited speed joins the waterfall once, when it has been steady long enough.
         let rpm = l.sim().shaft_speed_rpm();
-        let known = self
-            .waterfall
-            .rows
-            .iter()
-            .any(|r| (r.rpm - rpm).abs() < 5.0);
-        if !known && let Some((f, row)) = l.waterfall_row() {
-            self.waterfall.insert(&f, row);
+        if !self.waterfall.has_speed(rpm)
+            && let Some(row) = l.waterfall_row()
+        {
+            self.waterfall.insert(row);
         }
     }
 
-    /// What to show now.
+    /// What to show now; `waterfall` is the last published copy, replaced when it changed.
     pub fn publish(&mut self, waterfall: &mut Arc<Waterfall>) -> Published {
         if waterfall.version != self.waterfall.version
             || waterfall.rows.len() != self.waterfall.rows.len()
@@ -176,15 +173,12 @@ impl Analysis {
             *waterfall = Arc::new(self.waterfall.clone());
         }
         match &mut self.live {
-            Some(l) => Published {
-                spectrum: Some(l.spectrum()),
-                healthy_spectrum: self.healthy.as_mut().map(|h| h.spectrum()),
-                waterfall: Arc::clone(waterfall),
-                signal: l.recent(0.1),
-                sim_time_s: l.sim().time_s(),
-                rpm_now: l.sim().shaft_speed_rpm(),
-                error: self.error.clone(),
-            },
+            Some(l) => {
+                let mut p = l.publish(Arc::clone(waterfall));
+                p.healthy_spectrum = self.healthy.as_mut().map(|h| h.spectrum());
+                p.error = self.error.clone();
+                p
+            }
             None => Published {
                 waterfall: Arc::clone(waterfall),
                 error: self.error.clone(),

@@ -16,7 +16,7 @@
 use std::f64::consts::{PI, TAU};
 
 use super::model::BearingContacts;
-use crate::scenario::{Defect, DefectKind, DefectProfile, Geometry};
+use crate::bearing::{Defect, DefectKind, DefectProfile, Geometry};
 
 /// A defect ready for the step.
 #[derive(Debug, Clone, Copy, PartialEq)]

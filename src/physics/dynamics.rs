@@ -62,7 +62,8 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    /// Starts at rest at the origin (centred shaft) with the model's speeds, cage angle 0 (a ball
+    /// Starts at rest at the origin (centred shaft), the shaft not turning (set a speed with
+    /// [`Self::set_shaft_speed_rpm`]), the outer race at the model's speed, cage angle 0 (a ball
     /// at the bottom).
     pub fn new(model: Arc<BearingModel>) -> Self {
         let z = model.ball_count;
@@ -71,9 +72,9 @@ impl Simulation {
             state: [0.0; 4],
             time_s: 0.0,
             angles: Angles::default(),
-            shaft_speed_rad_s: model.shaft_speed_rad_s,
+            shaft_speed_rad_s: 0.0,
             outer_speed_rad_s: model.outer_speed_rad_s,
-            target_shaft_speed_rad_s: model.shaft_speed_rad_s,
+            target_shaft_speed_rad_s: 0.0,
             ramp_rad_s2: DEFAULT_RAMP_RAD_S2,
             cage_sin_cos: (0.0, 1.0),
             rotation_speed_rad_s: f64::NAN,
@@ -96,6 +97,21 @@ impl Simulation {
     /// The model.
     pub fn model(&self) -> &Arc<BearingModel> {
         &self.model
+    }
+
+    /// Goes on with another model of the same bearing (the same ball count): the state, time,
+    /// angles and speeds are kept. For a model patched with new shaft values.
+    pub fn set_model(&mut self, model: Arc<BearingModel>) {
+        let z = model.ball_count;
+        let lim = model.max_deflection_m + model.clearance_m;
+        self.limit_sq_m2 = lim * lim;
+        if z != self.ball_offsets.len() {
+            self.beta = vec![0.0; 3 * z];
+            self.ball_offsets = (0..z).map(|j| TAU * j as f64 / z as f64).collect();
+        }
+        self.outer_speed_rad_s = model.outer_speed_rad_s;
+        self.rotation_speed_rad_s = f64::NAN;
+        self.model = model;
     }
 
     /// (x, y, ẋ, ẏ), m and m/s.
@@ -500,7 +516,14 @@ mod tests {
     fn default_model(overrides: &[&str]) -> Arc<BearingModel> {
         let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
         let s = Scenario::from_preset("6203-polymer-hybrid", &o).expect("preset");
-        Arc::new(BearingModel::new(&s).expect("model"))
+        Arc::new(BearingModel::new(&s.assembly).expect("model"))
+    }
+
+    /// A simulation of `model` at the default preset's 3050 rpm.
+    fn at_3050(model: Arc<BearingModel>) -> Simulation {
+        let mut s = Simulation::new(model);
+        s.set_shaft_speed_rpm(3050.0);
+        s
     }
 
     /// The error of x(n dt) of ẍ = −ω² x, x(0) = 1, by `rk4_step`, against cos(ω n dt).
@@ -547,7 +570,7 @@ mod tests {
                 ],
             )
             .expect("preset");
-            let m = Arc::new(BearingModel::new(&s).expect("model"));
+            let m = Arc::new(BearingModel::new(&s.assembly).expect("model"));
             let ([x0, y0], _) = static_equilibrium(&m, 0.0).expect("eq");
             let mut sim = Simulation::with_displacement(m, x0 * 1.05, y0 + 0.05 * x0);
             sim.run((0.02 / dt).round() as usize, |_| {}).expect("run");
@@ -605,7 +628,7 @@ mod tests {
     #[test]
     fn speed_change_moves_no_ball() {
         let m = default_model(&[]);
-        let mut sim = Simulation::new(Arc::clone(&m));
+        let mut sim = at_3050(Arc::clone(&m));
         sim.run(1000, |_| {}).expect("run");
         let before = sim.angles().cage_rad;
         sim.set_shaft_speed_rpm(6000.0);
@@ -629,7 +652,7 @@ mod tests {
     #[test]
     fn cached_rotation_tracks_the_angle() {
         let m = default_model(&[]);
-        let mut sim = Simulation::new(m);
+        let mut sim = at_3050(m);
         sim.run(100_003, |_| {}).expect("run");
         let (s, c) = sim.cage_sin_cos;
         let (s_ref, c_ref) = sim.angles().cage_rad.sin_cos();
@@ -641,7 +664,7 @@ mod tests {
     fn overload_diverges_with_a_message() {
         let mut model = (*default_model(&[])).clone();
         model.force_x_n = 1e6;
-        let mut sim = Simulation::new(Arc::new(model));
+        let mut sim = at_3050(Arc::new(model));
         let err = sim.run(100_000, |_| {}).expect_err("must diverge");
         let msg = err.to_string();
         assert!(msg.contains("diverged") && msg.contains("limit"), "{msg}");
@@ -650,7 +673,7 @@ mod tests {
     /// A non-finite state stops the run at once.
     #[test]
     fn nan_state_diverges() {
-        let mut sim = Simulation::new(default_model(&[]));
+        let mut sim = at_3050(default_model(&[]));
         sim.set_state([f64::NAN, 0.0, 0.0, 0.0]);
         let err = sim.step().expect_err("must diverge");
         assert!(err.to_string().contains("no longer finite"), "{err}");

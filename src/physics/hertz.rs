@@ -14,7 +14,7 @@
 use std::f64::consts::PI;
 
 use super::elliptic::complete_elliptic_integrals;
-use crate::scenario::Material;
+use crate::bearing::Material;
 
 /// Which raceway a contact is on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::scenario::Geometry;
+use crate::bearing::Geometry;
 
 /// rpm → rad/s.
 pub fn rpm_to_rad_s(rpm: f64) -> f64 {

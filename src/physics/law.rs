@@ -12,7 +12,7 @@
 
 use super::hertz::HertzContact;
 use super::plastic::{JacksonGreen, KogutEtsion, YieldOnset, jackson_green_c, kogut_etsion_k};
-use crate::scenario::ContactModelKind;
+use crate::bearing::ContactModelKind;
 
 /// Grid points of the tabulated laws. 4096 points over the deflection limit put the first
 /// yield (δ ≈ 20 µm for the 6203 in POM, limit 106 µm) about 800 points in: interpolation error
@@ -436,7 +436,10 @@ mod tests {
     fn contacts(sets: &[&str]) -> (BearingContacts, f64) {
         let o: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
         let s = Scenario::from_preset("6203-polymer-hybrid", &o).expect("preset");
-        (BearingContacts::new(&s), s.geometry.ball_diameter_m)
+        (
+            BearingContacts::new(&s.assembly),
+            s.assembly.geometry.ball_diameter_m,
+        )
     }
 
     /// The table reproduces the series law solved directly: for a total deflection δ, find the

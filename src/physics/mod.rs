@@ -5,6 +5,7 @@
 pub mod defect;
 pub mod dynamics;
 pub mod elliptic;
+pub mod feasibility;
 pub mod hertz;
 pub mod kinematics;
 pub mod law;
@@ -37,7 +38,9 @@ use thiserror::Error;
 pub use dynamics::Simulation;
 pub use model::{BallContact, BearingContacts, BearingModel};
 
-/// Errors of the numeric core.
+/// Errors of the numeric core. The feasibility variants ([`PhysicsError::Overload`],
+/// [`PhysicsError::TimeStepTooCoarse`]) carry their numbers, so that validation can name the
+/// keys that set them.
 #[derive(Debug, Clone, Error, PartialEq)]
 pub enum PhysicsError {
     /// A run left the range the model can represent.
@@ -52,8 +55,44 @@ pub enum PhysicsError {
     #[error("no static equilibrium: {0}")]
     NoEquilibrium(String),
     /// The static load is beyond what the contact model holds.
-    #[error("overload: {0}")]
-    Overload(String),
+    #[error(
+        "overload: the static load (M g + P_x = {force_x_n:.1} N, P_y = {force_y_n:.1} N) \
+         displaces the shaft {:.1} µm, beyond the contact model's limit of {:.1} µm of ball \
+         deflection (2 % of the ball diameter; about {max_load_n:.0} N of total load); reduce \
+         the load or choose stiffer materials",
+        displacement_m * 1e6,
+        max_deflection_m * 1e6
+    )]
+    Overload {
+        /// Static force along +x, M g + P_x, N.
+        force_x_n: f64,
+        /// Static force along +y, N.
+        force_y_n: f64,
+        /// Static displacement of the shaft centre, m.
+        displacement_m: f64,
+        /// Largest ball deflection the contact model holds, m.
+        max_deflection_m: f64,
+        /// About the largest total load it holds (Hertz scaling), N.
+        max_load_n: f64,
+    },
+    /// The RK4 step does not resolve the fastest linearised mode.
+    #[error(
+        "the time step {time_step_s} s is too coarse: the linearised natural period at static \
+         equilibrium is {period_s} s ({natural_frequency_hz:.1} Hz); RK4 needs at least \
+         {steps_per_period} steps per period, so the step must be at most {max_s} s"
+    )]
+    TimeStepTooCoarse {
+        /// The step given, s.
+        time_step_s: f64,
+        /// The largest step allowed, s.
+        max_s: f64,
+        /// The shortest linearised natural period, s.
+        period_s: f64,
+        /// Its frequency, Hz.
+        natural_frequency_hz: f64,
+        /// The steps per period required.
+        steps_per_period: f64,
+    },
     /// The model could not be built.
     #[error("invalid bearing model: {0}")]
     Model(String),

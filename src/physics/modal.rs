@@ -126,16 +126,13 @@ pub fn analyse_at(model: &BearingModel, cage_rad: f64) -> Result<ModalPoint, Phy
         // Hertz scaling at zero clearance: F ∝ δ^{3/2}.
         let f = model.force_x_n.hypot(model.force_y_n);
         let f_max = f * ((limit - model.clearance_m) / (r - model.clearance_m)).powf(1.5);
-        return Err(PhysicsError::Overload(format!(
-            "the static load (M g + P_x = {:.1} N, P_y = {:.1} N) displaces the shaft {:.1} µm, \
-             beyond the contact model's limit of {:.1} µm of ball deflection (2 % of the ball \
-             diameter; about {:.0} N of total load); reduce the load or choose stiffer materials",
-            model.force_x_n,
-            model.force_y_n,
-            r * 1e6,
-            model.max_deflection_m * 1e6,
-            f_max
-        )));
+        return Err(PhysicsError::Overload {
+            force_x_n: model.force_x_n,
+            force_y_n: model.force_y_n,
+            displacement_m: r,
+            max_deflection_m: model.max_deflection_m,
+            max_load_n: f_max,
+        });
     }
     let (_, kt) = model.contact_force_and_stiffness(x, y, cage_rad);
     let k = Matrix2::new(kt[0][0], kt[0][1], kt[1][0], kt[1][1]);

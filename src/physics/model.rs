@@ -1,5 +1,10 @@
-//! The bearing model: every constant the equations of motion need, derived once from a
-//! validated [`Scenario`].
+//! The bearing model: every constant the equations of motion need, derived once from an
+//! [`Assembly`]. Building one costs the elliptic-integral solutions and, for the elasto-plastic
+//! laws, the tabulated series law (a few milliseconds); the law is shared (`Arc`), so a model
+//! patched with new shaft values ([`BearingModel::with_shaft`]) or without its defects costs a
+//! copy of a few numbers.
+
+use std::sync::Arc;
 
 use serde::Serialize;
 
@@ -9,7 +14,7 @@ use super::hertz::{Curvature, HertzContact, Race, series_stiffness};
 use super::kinematics::Kinematics;
 use super::law::BallLaw;
 use super::plastic::{Regime, YieldOnset};
-use crate::scenario::{ContactModelKind, Scenario};
+use crate::bearing::{Assembly, ContactModelKind, Geometry, Shaft};
 
 /// The largest radial ball deflection the contact model is trusted with, as a fraction of the
 /// ball diameter. At 2 % of D the Hertz contact's semi-axis is about a fifth of the ball radius,
@@ -35,8 +40,8 @@ pub struct BearingContacts {
 }
 
 impl BearingContacts {
-    /// Hertz contacts and yield onsets of a scenario's geometry and materials.
-    pub fn new(s: &Scenario) -> Self {
+    /// Hertz contacts and yield onsets of an assembly's geometry and materials.
+    pub fn new(s: &Assembly) -> Self {
         let g = &s.geometry;
         let m = &s.materials;
         let inner = HertzContact::new(
@@ -86,6 +91,8 @@ impl BearingContacts {
 /// Everything constant during a run.
 #[derive(Debug, Clone)]
 pub struct BearingModel {
+    /// The geometry it was built from (drawing, kinematics, defect positions).
+    pub geometry: Geometry,
     /// Z.
     pub ball_count: usize,
     /// cos φ_j, φ_j = 2π j / Z: ball j's angle relative to the cage.
@@ -102,10 +109,10 @@ pub struct BearingModel {
     pub force_x_n: f64,
     /// Static force along +y, P_y, N.
     pub force_y_n: f64,
-    /// The ball's radial load law.
-    pub law: BallLaw,
+    /// The ball's radial load law (shared between patched copies of the model).
+    pub law: Arc<BallLaw>,
     /// Contacts and yield data.
-    pub contacts: BearingContacts,
+    pub contacts: Arc<BearingContacts>,
     /// Kinematic constants.
     pub kinematics: Kinematics,
     /// Localised defects.
@@ -114,10 +121,10 @@ pub struct BearingModel {
     pub max_deflection_m: f64,
     /// RK4 step, s.
     pub time_step_s: f64,
-    /// Initial shaft speed, rad/s.
-    pub shaft_speed_rad_s: f64,
     /// Outer race speed, rad/s.
     pub outer_speed_rad_s: f64,
+    /// The shaft values the model was built or last patched with.
+    pub shaft: Shaft,
 }
 
 /// Per-ball contact state at one instant.
@@ -146,8 +153,8 @@ pub struct BallContact {
 }
 
 impl BearingModel {
-    /// Builds the model of a validated scenario.
-    pub fn new(s: &Scenario) -> Result<Self, PhysicsError> {
+    /// Builds the model of an assembly (validated by [`crate::scenario`]).
+    pub fn new(s: &Assembly) -> Result<Self, PhysicsError> {
         super::counters::MODEL_BUILDS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let g = &s.geometry;
         let z = g.ball_count;
@@ -176,24 +183,62 @@ impl BearingModel {
             .iter()
             .map(|d| DefectModel::new(d, &contacts, g))
             .collect();
-        Ok(Self {
+        let mut model = Self {
+            geometry: *g,
             ball_count: z,
             ball_cos,
             ball_sin,
             clearance_m: g.radial_clearance_m,
-            mass_kg: s.mass_kg,
-            damping_n_s_per_m: s.damping_n_s_per_m,
-            force_x_n: s.force_x_n(),
-            force_y_n: s.load_y_n,
-            law,
-            contacts,
+            mass_kg: 0.0,
+            damping_n_s_per_m: 0.0,
+            force_x_n: 0.0,
+            force_y_n: 0.0,
+            law: Arc::new(law),
+            contacts: Arc::new(contacts),
             kinematics: Kinematics::new(g),
             defects,
             max_deflection_m,
             time_step_s: s.time_step_s,
-            shaft_speed_rad_s: super::kinematics::rpm_to_rad_s(s.shaft_speed_rpm),
             outer_speed_rad_s: super::kinematics::rpm_to_rad_s(s.outer_race_speed_rpm),
-        })
+            shaft: s.shaft,
+        };
+        model.set_shaft(&s.shaft);
+        Ok(model)
+    }
+
+    fn set_shaft(&mut self, shaft: &Shaft) {
+        self.mass_kg = shaft.mass_kg;
+        self.damping_n_s_per_m = shaft.damping_n_s_per_m;
+        self.force_x_n = shaft.force_x_n();
+        self.force_y_n = shaft.load_y_n;
+        self.shaft = *shaft;
+    }
+
+    /// The same bearing carrying a shaft with other values (mass, damping, loads, gravity): no
+    /// contact mechanics is recomputed, the law is shared.
+    pub fn with_shaft(&self, shaft: &Shaft) -> Self {
+        let mut m = self.clone();
+        m.set_shaft(shaft);
+        m
+    }
+
+    /// The same bearing without its defects (the healthy twin of a faulty bearing).
+    pub fn without_defects(&self) -> Self {
+        let mut m = self.clone();
+        m.defects.clear();
+        m
+    }
+
+    /// The same model with another integration step, s.
+    pub fn with_time_step_s(&self, time_step_s: f64) -> Self {
+        let mut m = self.clone();
+        m.time_step_s = time_step_s;
+        m
+    }
+
+    /// Outer race speed, rpm.
+    pub fn outer_rpm(&self) -> f64 {
+        self.outer_speed_rad_s * 60.0 / std::f64::consts::TAU
     }
 
     /// The contact law in use.

@@ -23,7 +23,7 @@
 use serde::Serialize;
 
 use super::hertz::HertzContact;
-use crate::scenario::Material;
+use crate::bearing::Material;
 
 /// δ/δ_c up to which the contact is fully elastic (Kogut & Etsion 2002, as the seed states).
 pub const ELASTIC_LIMIT: f64 = 1.0;
@@ -361,8 +361,8 @@ mod tests {
     /// For a sphere the pressure criterion gives exactly Eq. 1: δ_c = (πCS_y/(2E'))² R.
     #[test]
     fn pressure_criterion_reduces_to_eq_1_for_a_sphere() {
+        use crate::bearing::{Material, MaterialProps};
         use crate::physics::hertz::{Curvature, HertzContact};
-        use crate::scenario::{Material, MaterialProps};
         let mat = |e: f64, nu: f64, sy: f64| Material {
             name: "m".into(),
             props: MaterialProps {

@@ -3,17 +3,7 @@
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
 /// The named views.
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Default,
-    clap::ValueEnum,
-    serde::Serialize,
-    serde::Deserialize,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum View {
     /// Along the shaft axis: the ball pass and the orbit are clearest.

@@ -620,26 +620,14 @@ pub fn srgb_to_linear(c: f32) -> f64 {
 }
 
 /// Multisampling choice.
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Default,
-    clap::ValueEnum,
-    serde::Serialize,
-    serde::Deserialize,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum Msaa {
     /// 4× on a hardware GPU, off on a software rasteriser (see [`default_msaa_4x`]).
     #[default]
     Auto,
     /// No multisampling.
-    #[value(name = "off", alias = "1")]
     Off,
     /// 4× where the adapter supports it.
-    #[value(name = "4")]
     X4,
 }
 

@@ -1,25 +1,24 @@
 //! Field-by-field validation of a [`ScenarioFile`] into a [`Scenario`].
 //!
-//! Each check names the key, the value and the allowed range. All problems are collected so that
-//! a user fixes a file in one pass. The time-step check needs the contact stiffness, so it runs
-//! last, only when every field is valid.
+//! Each check names the key, the value and the allowed range, all read from the one parameter
+//! table ([`super::params`]). All problems are collected so that a user fixes a file in one
+//! pass. The physical feasibility checks need a model; [`feasibility_violations`] maps their
+//! typed errors to the keys that set them.
 
 use std::fmt;
 
-use super::{
-    Defect, DefectKind, Geometry, MaterialSet, MaterialSpec, MaterialTable, Scenario, ScenarioFile,
+use super::Scenario;
+use super::file::{GeometryFile, MaterialSpec, ScenarioFile};
+use super::params::{self, Param};
+use crate::bearing::{
+    Assembly, Defect, DefectKind, Geometry, Material, MaterialSet, MaterialTable, Shaft,
 };
-use crate::scenario::materials::Material;
+use crate::physics::PhysicsError;
 
 /// Tolerance for the consistency of optional raceway diameters with the pitch diameter, ball
 /// diameter and clearance, m. One micrometre: an order finer than the 0.01 mm resolution of the
 /// seed's Table 1, so only a real inconsistency trips it.
 pub const RACEWAY_TOLERANCE_M: f64 = 1e-6;
-
-/// The largest time step allowed, as a fraction of the shortest linearised natural period.
-/// RK4 is stable for ω·dt < 2.8 (period/dt > 2.2); 20 steps a period keeps its amplitude error
-/// per period below about 0.05 % (the error of RK4 per period scales as (ω dt)^4 / 120 · 2π).
-pub const STEPS_PER_PERIOD_MIN: f64 = 20.0;
 
 /// One problem with one key.
 #[derive(Debug, Clone, PartialEq)]
@@ -62,69 +61,51 @@ struct Checker {
     out: Vec<Violation>,
 }
 
-/// An interval end.
-#[derive(Clone, Copy)]
-enum End {
-    Open(f64),
-    Closed(f64),
-    Unbounded,
-}
-
 impl Checker {
     fn push(&mut self, key: &str, value: impl fmt::Display, message: impl Into<String>) {
         self.out
             .push(Violation::new(key, value.to_string(), message.into()));
     }
 
-    /// Checks that `v` is finite and within `[lo, hi]` (ends open or closed); `unit` follows the
-    /// range in the message.
-    fn range(&mut self, key: &str, v: f64, lo: End, hi: End, unit: &str) -> bool {
-        let range_text = {
-            let l = match lo {
-                End::Open(x) => format!("({}", fmt_num(x)),
-                End::Closed(x) => format!("[{}", fmt_num(x)),
-                End::Unbounded => "(-inf".to_string(),
-            };
-            let h = match hi {
-                End::Open(x) => format!("{})", fmt_num(x)),
-                End::Closed(x) => format!("{}]", fmt_num(x)),
-                End::Unbounded => "inf)".to_string(),
-            };
-            format!("{l}, {h}")
-        };
-        let unit = if unit.is_empty() {
-            String::new()
-        } else {
-            format!(" {unit}")
-        };
+    /// Checks one table parameter of `t` (key `prefix` + its key) against its range for ball
+    /// diameter `d_m`; an absent optional key passes. Returns whether it passed.
+    fn param<T>(&mut self, prefix: &str, p: &Param<T>, t: &T, d_m: Option<f64>) -> bool {
+        let Some(v) = (p.get)(t) else { return true };
+        let key = format!("{prefix}{}", p.key);
+        let range = p.range_text(d_m);
         if !v.is_finite() {
             self.push(
-                key,
+                &key,
                 fmt_num(v),
-                format!("must be a finite number in {range_text}{unit}"),
+                format!("must be a finite number in {range}"),
             );
             return false;
         }
-        let lo_ok = match lo {
-            End::Open(x) => v > x,
-            End::Closed(x) => v >= x,
-            End::Unbounded => true,
-        };
-        let hi_ok = match hi {
-            End::Open(x) => v < x,
-            End::Closed(x) => v <= x,
-            End::Unbounded => true,
-        };
-        if !(lo_ok && hi_ok) {
-            self.push(key, fmt_num(v), format!("must be in {range_text}{unit}"));
+        let lo = p.lo.resolve(d_m, true);
+        let hi = p.hi.resolve(d_m, false);
+        if !lo.admits(v, true) && !p.below.is_empty() {
+            let bound = lo.value().map(fmt_num).unwrap_or_default();
+            self.push(&key, fmt_num(v), p.below.replace("{bound}", &bound));
+            return false;
+        }
+        if !(lo.admits(v, true) && hi.admits(v, false)) {
+            self.push(&key, fmt_num(v), format!("must be in {range}"));
             return false;
         }
         true
     }
+
+    /// Checks the table parameter `key` of the scenario.
+    fn key(&mut self, file: &ScenarioFile, key: &str, d_m: Option<f64>) -> bool {
+        match params::scenario_param(key) {
+            Some(p) => self.param("", p, file, d_m),
+            None => true,
+        }
+    }
 }
 
 /// Formats a number compactly for messages (`0.00426`, `5e-6`, `inf`).
-pub(crate) fn fmt_num(v: f64) -> String {
+pub fn fmt_num(v: f64) -> String {
     if v.is_nan() {
         return "nan".into();
     }
@@ -183,78 +164,27 @@ fn resolve_material(
             source: "scenario file".into(),
         },
     };
-    let p = &m.props;
-    let mut ok = c.range(
-        &format!("{key}.youngs_modulus_pa"),
-        p.youngs_modulus_pa,
-        End::Open(0.0),
-        End::Closed(1e13),
-        "Pa",
-    );
-    ok &= c.range(
-        &format!("{key}.poisson_ratio"),
-        p.poisson_ratio,
-        End::Open(-1.0),
-        End::Open(0.5),
-        "",
-    );
-    ok &= c.range(
-        &format!("{key}.yield_strength_pa"),
-        p.yield_strength_pa,
-        End::Open(0.0),
-        End::Closed(1e11),
-        "Pa",
-    );
-    ok &= c.range(
-        &format!("{key}.density_kg_m3"),
-        p.density_kg_m3,
-        End::Open(0.0),
-        End::Closed(1e5),
-        "kg/m³",
-    );
+    let prefix = format!("{key}.");
+    let mut ok = true;
+    for p in params::MATERIAL {
+        ok &= c.param(&prefix, p, &m.props, None);
+    }
     ok.then_some(m)
 }
 
-/// Validates every field; on success runs the stiffness-dependent time-step check.
-pub(super) fn validate(
-    file: ScenarioFile,
+/// Validates every field and the relations between fields (no physics).
+pub(super) fn validate_fields(
+    file: &ScenarioFile,
     table: &MaterialTable,
 ) -> Result<Scenario, Vec<Violation>> {
     let mut c = Checker::default();
     let g = &file.geometry;
 
     // --- geometry ---
-    let d_ok = c.range(
-        "geometry.ball_diameter_m",
-        g.ball_diameter_m,
-        End::Open(0.0),
-        End::Closed(1.0),
-        "m",
-    );
-    let dm_ok = c.range(
-        "geometry.pitch_diameter_m",
-        g.pitch_diameter_m,
-        End::Open(0.0),
-        End::Closed(10.0),
-        "m",
-    );
-    let cr_ok = if d_ok {
-        c.range(
-            "geometry.radial_clearance_m",
-            g.radial_clearance_m,
-            End::Closed(0.0),
-            End::Closed(0.1 * g.ball_diameter_m),
-            "m (at most a tenth of the ball diameter)",
-        )
-    } else {
-        c.range(
-            "geometry.radial_clearance_m",
-            g.radial_clearance_m,
-            End::Closed(0.0),
-            End::Unbounded,
-            "m",
-        )
-    };
+    let d_ok = c.key(file, "geometry.ball_diameter_m", None);
+    let d = d_ok.then_some(g.ball_diameter_m);
+    let dm_ok = c.key(file, "geometry.pitch_diameter_m", d);
+    let cr_ok = c.key(file, "geometry.radial_clearance_m", d);
     if d_ok && dm_ok && cr_ok {
         let min_dm = g.ball_diameter_m + g.radial_clearance_m;
         if g.pitch_diameter_m <= min_dm {
@@ -269,35 +199,8 @@ pub(super) fn validate(
             );
         }
     }
-    for (key, r) in [
-        ("geometry.inner_groove_radius_m", g.inner_groove_radius_m),
-        ("geometry.outer_groove_radius_m", g.outer_groove_radius_m),
-    ] {
-        if d_ok {
-            let rb = 0.5 * g.ball_diameter_m;
-            if r.is_finite() && r <= rb {
-                c.push(
-                    key,
-                    fmt_num(r),
-                    format!(
-                        "the groove radius must be larger than the ball radius {} m (a groove \
-                         tighter than the ball cannot hold it; typical: 0.52 × ball diameter)",
-                        fmt_num(rb)
-                    ),
-                );
-            } else {
-                c.range(
-                    key,
-                    r,
-                    End::Open(rb),
-                    End::Closed(10.0 * g.ball_diameter_m),
-                    "m",
-                );
-            }
-        } else {
-            c.range(key, r, End::Open(0.0), End::Unbounded, "m");
-        }
-    }
+    c.key(file, "geometry.inner_groove_radius_m", d);
+    c.key(file, "geometry.outer_groove_radius_m", d);
     let z_ok = if g.ball_count < 3 {
         c.push(
             "geometry.ball_count",
@@ -334,44 +237,12 @@ pub(super) fn validate(
             );
         }
     }
-    c.range(
-        "geometry.contact_angle_deg",
-        g.contact_angle_deg,
-        End::Closed(0.0),
-        End::Open(45.0),
-        "degrees",
-    );
-    let bore_ok = c.range(
-        "geometry.bore_diameter_m",
-        g.bore_diameter_m,
-        End::Open(0.0),
-        End::Unbounded,
-        "m",
-    );
-    let od_ok = c.range(
-        "geometry.outside_diameter_m",
-        g.outside_diameter_m,
-        End::Open(0.0),
-        End::Unbounded,
-        "m",
-    );
-    if d_ok {
-        c.range(
-            "geometry.width_m",
-            g.width_m,
-            End::Closed(g.ball_diameter_m),
-            End::Closed(10.0),
-            "m (at least the ball diameter)",
-        );
-    } else {
-        c.range(
-            "geometry.width_m",
-            g.width_m,
-            End::Open(0.0),
-            End::Unbounded,
-            "m",
-        );
-    }
+    c.key(file, "geometry.contact_angle_deg", d);
+    let bore_ok = c.key(file, "geometry.bore_diameter_m", d);
+    let od_ok = c.key(file, "geometry.outside_diameter_m", d);
+    c.key(file, "geometry.width_m", d);
+    c.key(file, "geometry.inner_raceway_diameter_m", d);
+    c.key(file, "geometry.outer_raceway_diameter_m", d);
     let geometry_ok = c.out.is_empty();
     if geometry_ok {
         let di = g.pitch_diameter_m - g.ball_diameter_m - g.radial_clearance_m;
@@ -414,110 +285,33 @@ pub(super) fn validate(
     );
     let ball = resolve_material(&mut c, "materials.ball", &file.materials.ball, table);
 
-    // --- shaft ---
-    let s = &file.shaft;
-    c.range(
+    // --- shaft, operation, solver ---
+    for key in [
         "shaft.mass_kg",
-        s.mass_kg,
-        End::Open(0.0),
-        End::Closed(1e4),
-        "kg",
-    );
-    c.range(
         "shaft.damping_n_s_per_m",
-        s.damping_n_s_per_m,
-        End::Closed(0.0),
-        End::Closed(1e6),
-        "N·s/m",
-    );
-    c.range(
         "shaft.load_x_n",
-        s.load_x_n,
-        End::Closed(-1e6),
-        End::Closed(1e6),
-        "N",
-    );
-    c.range(
         "shaft.load_y_n",
-        s.load_y_n,
-        End::Closed(-1e6),
-        End::Closed(1e6),
-        "N",
-    );
-    c.range(
         "shaft.gravity_m_s2",
-        s.gravity_m_s2,
-        End::Closed(0.0),
-        End::Closed(1000.0),
-        "m/s²",
-    );
-
-    // --- operation ---
-    let o = &file.operation;
-    c.range(
         "operation.shaft_speed_rpm",
-        o.shaft_speed_rpm,
-        End::Closed(0.0),
-        End::Closed(100_000.0),
-        "rpm",
-    );
-    c.range(
         "operation.outer_race_speed_rpm",
-        o.outer_race_speed_rpm,
-        End::Closed(-100_000.0),
-        End::Closed(100_000.0),
-        "rpm",
-    );
-
-    // --- solver ---
-    let dt_ok = c.range(
         "solver.time_step_s",
-        file.solver.time_step_s,
-        End::Open(0.0),
-        End::Closed(1e-3),
-        "s",
-    );
+    ] {
+        c.key(file, key, d);
+    }
 
     // --- defects ---
     let mut defects = Vec::new();
-    for (i, d) in file.defects.iter().enumerate() {
-        let k = |f: &str| format!("defect.{i}.{f}");
-        let mut ok = c.range(
-            &k("angle_deg"),
-            d.angle_deg,
-            End::Closed(-360.0),
-            End::Closed(360.0),
-            "degrees",
-        );
-        ok &= c.range(
-            &k("width_deg"),
-            d.width_deg,
-            End::Open(0.0),
-            End::Closed(90.0),
-            "degrees",
-        );
-        if d_ok {
-            ok &= c.range(
-                &k("depth_m"),
-                d.depth_m,
-                End::Open(0.0),
-                End::Closed(0.1 * g.ball_diameter_m),
-                "m (at most a tenth of the ball diameter)",
-            );
-        } else {
-            ok &= c.range(
-                &k("depth_m"),
-                d.depth_m,
-                End::Open(0.0),
-                End::Unbounded,
-                "m",
-            );
+    for (i, df) in file.defects.iter().enumerate() {
+        let prefix = format!("defect.{i}.");
+        let mut ok = true;
+        for p in params::DEFECT {
+            ok &= c.param(&prefix, p, df, d);
         }
-        let ball = match (d.kind, d.ball) {
+        let ball = match (df.kind, df.ball) {
             (DefectKind::Ball, Some(b)) => {
                 if b < 0 || (z_ok && b >= g.ball_count) {
                     c.push(
-                        &k("ball"),
+                        &format!("{prefix}ball"),
                         b,
                         format!("must be a ball index in [0, {}]", g.ball_count.max(1) - 1),
                     );
@@ -530,7 +324,7 @@ pub(super) fn validate(
             (DefectKind::Ball, None) => 0,
             (_, Some(b)) => {
                 c.push(
-                    &k("ball"),
+                    &format!("{prefix}ball"),
                     b,
                     "applies only to kind = \"ball\"; remove it for a race defect",
                 );
@@ -541,11 +335,11 @@ pub(super) fn validate(
         };
         if ok {
             defects.push(Defect {
-                kind: d.kind,
-                angle_rad: d.angle_deg.to_radians(),
-                width_rad: d.width_deg.to_radians(),
-                depth_m: d.depth_m,
-                profile: d.profile,
+                kind: df.kind,
+                angle_rad: df.angle_deg.to_radians(),
+                width_rad: df.width_deg.to_radians(),
+                depth_m: df.depth_m,
+                profile: df.profile,
                 ball,
             });
         }
@@ -557,69 +351,53 @@ pub(super) fn validate(
     if !c.out.is_empty() {
         return Err(c.out);
     }
-
-    let scenario = Scenario {
+    let s = &file.shaft;
+    let o = &file.operation;
+    Ok(Scenario {
         name: file.name.clone(),
-        geometry: Geometry {
-            ball_diameter_m: g.ball_diameter_m,
-            pitch_diameter_m: g.pitch_diameter_m,
-            inner_groove_radius_m: g.inner_groove_radius_m,
-            outer_groove_radius_m: g.outer_groove_radius_m,
-            ball_count: g.ball_count as usize,
-            contact_angle_rad: g.contact_angle_deg.to_radians(),
-            radial_clearance_m: g.radial_clearance_m,
-            bore_diameter_m: g.bore_diameter_m,
-            outside_diameter_m: g.outside_diameter_m,
-            width_m: g.width_m,
+        description: file.description.clone(),
+        assembly: Assembly {
+            geometry: Geometry {
+                ball_diameter_m: g.ball_diameter_m,
+                pitch_diameter_m: g.pitch_diameter_m,
+                inner_groove_radius_m: g.inner_groove_radius_m,
+                outer_groove_radius_m: g.outer_groove_radius_m,
+                ball_count: g.ball_count as usize,
+                contact_angle_rad: g.contact_angle_deg.to_radians(),
+                radial_clearance_m: g.radial_clearance_m,
+                bore_diameter_m: g.bore_diameter_m,
+                outside_diameter_m: g.outside_diameter_m,
+                width_m: g.width_m,
+            },
+            materials: MaterialSet {
+                inner_race: inner,
+                outer_race: outer,
+                ball,
+            },
+            contact_model: file.contact.model,
+            defects,
+            shaft: Shaft {
+                mass_kg: s.mass_kg,
+                damping_n_s_per_m: s.damping_n_s_per_m,
+                load_x_n: s.load_x_n,
+                load_y_n: s.load_y_n,
+                gravity_m_s2: s.gravity_m_s2,
+            },
+            outer_race_speed_rpm: o.outer_race_speed_rpm,
+            time_step_s: file.solver.time_step_s,
         },
-        materials: MaterialSet {
-            inner_race: inner,
-            outer_race: outer,
-            ball,
-        },
-        mass_kg: s.mass_kg,
-        damping_n_s_per_m: s.damping_n_s_per_m,
-        load_x_n: s.load_x_n,
-        load_y_n: s.load_y_n,
-        gravity_m_s2: s.gravity_m_s2,
         shaft_speed_rpm: o.shaft_speed_rpm,
-        outer_race_speed_rpm: o.outer_race_speed_rpm,
-        contact_model: file.contact.model,
-        time_step_s: file.solver.time_step_s,
-        defects,
-        file,
-    };
-
-    if dt_ok {
-        check_time_step(&mut c, &scenario);
-    }
-    if c.out.is_empty() {
-        Ok(scenario)
-    } else {
-        Err(c.out)
-    }
+    })
 }
 
 /// Optional raceway diameters must agree with d_m, D and c_r (physics.md §2: the literal Table 1
 /// has d_o − d_i = 4.83 mm where two balls need 8.52 mm).
-fn check_raceways(c: &mut Checker, g: &super::GeometryFile) {
+fn check_raceways(c: &mut Checker, g: &GeometryFile) {
     let di_expected = g.pitch_diameter_m - g.ball_diameter_m - g.radial_clearance_m;
     let do_expected = g.pitch_diameter_m + g.ball_diameter_m + g.radial_clearance_m;
-    let mut finite = true;
-    for (key, v) in [
-        (
-            "geometry.inner_raceway_diameter_m",
-            g.inner_raceway_diameter_m,
-        ),
-        (
-            "geometry.outer_raceway_diameter_m",
-            g.outer_raceway_diameter_m,
-        ),
-    ] {
-        if let Some(v) = v {
-            finite &= c.range(key, v, End::Open(0.0), End::Unbounded, "m");
-        }
-    }
+    let finite = [g.inner_raceway_diameter_m, g.outer_raceway_diameter_m]
+        .iter()
+        .all(|v| v.is_none_or(|v| v.is_finite() && v > 0.0));
     if !finite {
         return;
     }
@@ -673,47 +451,37 @@ fn check_raceways(c: &mut Checker, g: &super::GeometryFile) {
     }
 }
 
-/// The RK4 step must resolve the linearised natural period at static equilibrium.
-fn check_time_step(c: &mut Checker, scenario: &Scenario) {
-    let model = match crate::physics::BearingModel::new(scenario) {
-        Ok(m) => m,
-        Err(e) => {
-            c.push("", "", format!("the bearing model cannot be built: {e}"));
-            return;
-        }
-    };
-    let f_max_hz = match crate::physics::modal::analyse_at(&model, 0.0) {
-        Ok(m) => m.natural_frequencies_hz.x.max(m.natural_frequencies_hz.y),
-        Err(crate::physics::PhysicsError::Overload(msg)) => {
-            let (key, v) = if scenario.load_y_n.abs() > scenario.force_x_n().abs() {
-                ("shaft.load_y_n", scenario.load_y_n)
+/// The keys behind a failed feasibility check, with the check's numbers.
+pub(super) fn feasibility_violations(e: &PhysicsError, s: &Scenario) -> Vec<Violation> {
+    let shaft = &s.assembly.shaft;
+    match e {
+        PhysicsError::Overload { .. } => {
+            let (key, v) = if shaft.load_y_n.abs() > shaft.force_x_n().abs() {
+                ("shaft.load_y_n", shaft.load_y_n)
             } else {
-                ("shaft.load_x_n", scenario.load_x_n)
+                ("shaft.load_x_n", shaft.load_x_n)
             };
-            c.push(key, fmt_num(v), msg);
-            return;
+            let text = e.to_string();
+            let detail = text.strip_prefix("overload: ").unwrap_or(&text);
+            vec![Violation::new(key, fmt_num(v), detail)]
         }
-        Err(e) => {
-            c.push("", "", format!("{e}"));
-            return;
-        }
-    };
-    if f_max_hz > 0.0 {
-        let period_s = 1.0 / f_max_hz;
-        let dt_max = period_s / STEPS_PER_PERIOD_MIN;
-        if scenario.time_step_s > dt_max {
-            c.push(
-                "solver.time_step_s",
-                fmt_num(scenario.time_step_s),
-                format!(
-                    "too coarse: the linearised natural period at static equilibrium is {} s \
-                     ({:.1} Hz); RK4 needs at least {STEPS_PER_PERIOD_MIN} steps per period, so \
-                     the step must be at most {} s",
-                    fmt_num(period_s),
-                    f_max_hz,
-                    fmt_num(dt_max)
-                ),
-            );
-        }
+        PhysicsError::TimeStepTooCoarse {
+            time_step_s,
+            max_s,
+            period_s,
+            natural_frequency_hz,
+            steps_per_period,
+        } => vec![Violation::new(
+            "solver.time_step_s",
+            fmt_num(*time_step_s),
+            format!(
+                "too coarse: the linearised natural period at static equilibrium is {} s \
+                 ({natural_frequency_hz:.1} Hz); RK4 needs at least {steps_per_period} steps per \
+                 period, so the step must be at most {} s",
+                fmt_num(*period_s),
+                fmt_num(*max_s)
+            ),
+        )],
+        other => vec![Violation::new("", "", other.to_string())],
     }
 }

@@ -6,7 +6,8 @@ use egui_plot::{
 };
 
 use super::{Axis, PanelData, UiState};
-use crate::live::{LiveSpectrum, Waterfall};
+use crate::analysis::spectrum::SpeedSpectrum;
+use crate::sim::Waterfall;
 
 /// Colour of x data.
 pub const X_COLOR: Color32 = Color32::from_rgb(80, 170, 255);
@@ -52,20 +53,18 @@ pub fn spectrum(ui: &mut egui::Ui, data: &PanelData, height: f32) {
         ui.label("The spectrum appears after the first half second.");
         return;
     };
-    let fmax = s.freq_hz.last().copied().unwrap_or(1000.0);
-    let top = s
-        .amplitude_x_m
-        .iter()
-        .chain(&s.amplitude_y_m)
-        .copied()
-        .fold(1e-12, f64::max);
+    let fmax = if s.is_empty() {
+        1000.0
+    } else {
+        s.max_freq_hz()
+    };
+    let top = s.x_m.iter().chain(&s.y_m).copied().fold(1e-12, f64::max);
     let ymax = log_amp(top) + 0.6;
     let ymin = ymax - 5.5;
-    let series = |amp: &[f64]| -> PlotPoints<'static> {
-        s.freq_hz
-            .iter()
-            .zip(amp)
-            .map(|(f, a)| [*f, log_amp(*a).max(ymin)])
+    let series = |sp: &SpeedSpectrum, amp: &[f64]| -> PlotPoints<'static> {
+        amp.iter()
+            .enumerate()
+            .map(|(k, a)| [sp.freq_hz(k), log_amp(*a).max(ymin)])
             .collect::<Vec<_>>()
             .into()
     };
@@ -83,30 +82,15 @@ pub fn spectrum(ui: &mut egui::Ui, data: &PanelData, height: f32) {
         .y_axis_formatter(log_axis)
         .show(ui, |p| {
             if let Some(h) = &data.healthy_spectrum {
-                let pts: PlotPoints = h
-                    .freq_hz
-                    .iter()
-                    .zip(&h.amplitude_x_m)
-                    .map(|(f, a)| [*f, log_amp(*a).max(ymin)])
-                    .collect::<Vec<_>>()
-                    .into();
                 p.line(
-                    Line::new("x healthy", pts)
+                    Line::new("x healthy", series(h, &h.x_m))
                         .color(Color32::from_gray(150))
                         .style(LineStyle::dotted_dense()),
                 );
             }
             // y first, so that x (the gravity axis, the paper's Fig. 6) is drawn on top.
-            p.line(
-                Line::new("y", series(&s.amplitude_y_m))
-                    .color(Y_COLOR)
-                    .width(1.5),
-            );
-            p.line(
-                Line::new("x", series(&s.amplitude_x_m))
-                    .color(X_COLOR)
-                    .width(1.5),
-            );
+            p.line(Line::new("y", series(s, &s.y_m)).color(Y_COLOR).width(1.5));
+            p.line(Line::new("x", series(s, &s.x_m)).color(X_COLOR).width(1.5));
             marker_lines(p, s, data, fmax, ymax);
         });
     resp.response.on_hover_text(
@@ -120,7 +104,7 @@ pub fn spectrum(ui: &mut egui::Ui, data: &PanelData, height: f32) {
 
 fn marker_lines(
     p: &mut egui_plot::PlotUi,
-    s: &LiveSpectrum,
+    s: &SpeedSpectrum,
     data: &PanelData,
     fmax: f64,
     ymax: f64,
@@ -148,7 +132,7 @@ fn marker_lines(
                 .anchor(egui::Align2::LEFT_CENTER),
         );
     }
-    if let Some(d) = &data.derived {
+    if let (Some(d), Some(c)) = (&data.summary, &data.frequencies) {
         for (name, f) in [
             ("f_x", d.natural_frequencies_hz.x),
             ("f_y", d.natural_frequencies_hz.y),
@@ -169,7 +153,6 @@ fn marker_lines(
             }
         }
         if data.has_defects {
-            let c = &d.frequencies;
             for (name, f) in [
                 ("BPFO", c.bpfo_hz),
                 ("BPFI", c.bpfi_hz),
@@ -209,18 +192,9 @@ fn marker_lines(
     }
 }
 
-/// Colour map for the waterfall: black → blue → magenta → orange → white.
+/// Colour map for the waterfall ([`crate::view::heat_color`]).
 fn heat(t: f32) -> Color32 {
-    let c = crate::live::color_ramp(
-        &[
-            (0.0, [0.02, 0.02, 0.06]),
-            (0.3, [0.10, 0.15, 0.55]),
-            (0.55, [0.65, 0.15, 0.60]),
-            (0.8, [0.98, 0.55, 0.15]),
-            (1.0, [1.0, 0.98, 0.85]),
-        ],
-        t,
-    );
+    let c = crate::view::heat_color(t);
     let b = |k: usize| (c[k] * 255.0) as u8;
     Color32::from_rgb(b(0), b(1), b(2))
 }
@@ -230,7 +204,7 @@ fn heat(t: f32) -> Color32 {
 /// over 4.5 decades below the maximum. Returns the image and its (rpm, Hz) extent.
 pub fn waterfall_image(w: &Waterfall, axis: Axis) -> Option<(ColorImage, [f64; 4])> {
     let (first, last) = (w.rows.first()?, w.rows.last()?);
-    let nf = w.freq_hz.len();
+    let nf = w.bins();
     if nf < 2 {
         return None;
     }
@@ -247,9 +221,9 @@ pub fn waterfall_image(w: &Waterfall, axis: Axis) -> Option<(ColorImage, [f64; 4
     let cols = (((r1 - r0) / spacing).round() as usize + 1).clamp(1, 400);
     let rows = nf.min(300);
     let stride = nf.div_ceil(rows);
-    let amp = |r: &crate::live::WaterfallRow, i: usize| match axis {
-        Axis::X => r.amplitude_x_m.get(i).copied().unwrap_or(0.0),
-        Axis::Y => r.amplitude_y_m.get(i).copied().unwrap_or(0.0),
+    let amp = |r: &SpeedSpectrum, i: usize| match axis {
+        Axis::X => r.x_m.get(i).copied().unwrap_or(0.0),
+        Axis::Y => r.y_m.get(i).copied().unwrap_or(0.0),
     };
     let top = w
         .rows
@@ -277,7 +251,7 @@ pub fn waterfall_image(w: &Waterfall, axis: Axis) -> Option<(ColorImage, [f64; 4
         }
     }
     let half = if cols > 1 { 0.5 * col_width } else { 25.0 };
-    let f_top = w.freq_hz[(rows * stride).min(nf) - 1];
+    let f_top = first.freq_hz((rows * stride).min(nf) - 1);
     Some((
         ColorImage::new([cols, rows], pixels),
         [r0 - half, r1 + half, 0.0, f_top],
@@ -312,8 +286,13 @@ pub fn waterfall(
         state.sweep_from_rpm,
         state.sweep_to_rpm.max(state.sweep_from_rpm + 1.0),
     );
-    let fmax = w.freq_hz.last().copied().unwrap_or(1200.0).max(100.0);
-    let derived = data.derived.clone();
+    let fmax = if w.rows.is_empty() {
+        1200.0
+    } else {
+        w.max_freq_hz()
+    }
+    .max(100.0);
+    let derived = data.summary.clone();
     let bpf_per_rpm = derived.as_ref().map(|d| d.bpf_hz_per_rpm).unwrap_or(0.0);
     let resp = Plot::new(("waterfall", axis == Axis::X))
         .show_background(false)

@@ -1,13 +1,17 @@
 //! One frame of the whole program (3D view and panels) drawn into a texture view: the path the
 //! window and the headless renderer share. The window feeds it winit's input and a surface
-//! texture; the headless renderer feeds it a fixed-size input and an offscreen texture.
+//! texture; the headless renderer ([`headless`]) feeds it a fixed-size input and an offscreen
+//! texture; [`job`] renders a scenario's frames offscreen (`ballpass render`).
 
 use egui_wgpu::wgpu;
 
-use crate::live::{Derived, LiveSim, Waterfall};
 use crate::render::bridge;
-use crate::scenario::MaterialTable;
 use crate::ui::{self, PanelData, PlotCache, UiAction, UiState};
+
+pub mod headless;
+pub mod job;
+
+pub use headless::Headless;
 
 /// egui and its wgpu renderer, with the scene renderer installed as a paint callback resource.
 pub struct FrameRenderer {
@@ -142,47 +146,5 @@ impl FrameRenderer {
             self.renderer.free_texture(id);
         }
         index
-    }
-}
-
-impl PanelData {
-    /// The panels' data from a running simulation (the analysis and the animation are the same
-    /// simulation here; the app uses two).
-    pub fn from_live(
-        live: &mut LiveSim,
-        state: &UiState,
-        derived: Option<Derived>,
-        waterfall: &std::sync::Arc<Waterfall>,
-    ) -> Self {
-        let materials = MaterialTable::builtin()
-            .map(|t| t.all().iter().map(|m| m.name.clone()).collect())
-            .unwrap_or_default();
-        let spectrum = live.spectrum();
-        let contacts = live.contacts();
-        let scene = live.scene_snapshot(&state.view_options, &contacts);
-        Self {
-            scenario_name: live.scenario().name.clone(),
-            rpm_now: live.sim().shaft_speed_rpm(),
-            sim_time_s: live.sim().time_s(),
-            spectrum: Some(spectrum),
-            healthy_spectrum: None,
-            waterfall: std::sync::Arc::clone(waterfall),
-            signal: live.recent(0.1),
-            contacts,
-            derived,
-            scene: Some(scene),
-            sweep_progress: None,
-            fps: None,
-            force_scale_n: live.force_scale_n(),
-            materials,
-            presets: crate::scenario::PRESETS
-                .iter()
-                .map(|(n, _)| (*n).to_string())
-                .collect(),
-            has_defects: !state.scenario.defects.is_empty(),
-            contact_model: live.scenario().contact_model.as_str().to_string(),
-            error: None,
-            status: None,
-        }
     }
 }

@@ -1,0 +1,138 @@
+//! The window's wgpu surface and its lifecycle, as wgpu's example framework keeps it: created
+//! with the device, reconfigured on resize, skipped while minimised, reconfigured when outdated
+//! and recreated when lost, so that a frame asks only for the next texture.
+
+use std::sync::Arc;
+
+use egui_wgpu::wgpu;
+use winit::event_loop::ActiveEventLoop;
+use winit::window::Window;
+
+use crate::render::{Gpu, RenderError};
+
+/// A window, its device and its configured surface.
+pub struct WindowSurface {
+    /// The window.
+    pub window: Arc<Window>,
+    /// Adapter, device and queue.
+    pub gpu: Gpu,
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+}
+
+impl WindowSurface {
+    /// Opens a 1280×720 window titled `title` with a surface in a gamma-space (non-sRGB)
+    /// format, as egui wants.
+    pub fn open(el: &ActiveEventLoop, title: &str) -> anyhow::Result<Self> {
+        let attrs = Window::default_attributes()
+            .with_title(title)
+            .with_inner_size(winit::dpi::LogicalSize::new(1280.0, 720.0));
+        let window = Arc::new(el.create_window(attrs)?);
+        let instance = wgpu::Instance::new(
+            wgpu::InstanceDescriptor::new_with_display_handle(Box::new(el.owned_display_handle()))
+                .with_env(),
+        );
+        let surface = instance
+            .create_surface(Arc::clone(&window))
+            .map_err(|e| RenderError::NoAdapter(format!("cannot create a surface: {e}")))?;
+        let gpu = Gpu::from_instance(instance, Some(&surface))?;
+        let caps = surface.get_capabilities(&gpu.adapter);
+        let format = caps
+            .formats
+            .iter()
+            .copied()
+            .find(|f| !f.is_srgb())
+            .or_else(|| caps.formats.first().copied())
+            .ok_or_else(|| RenderError::NoAdapter("the surface supports no format".into()))?;
+        let size = window.inner_size();
+        let config = wgpu::SurfaceConfiguration {
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            format,
+            width: size.width.max(1),
+            height: size.height.max(1),
+            present_mode: present_mode(),
+            desired_maximum_frame_latency: 2,
+            alpha_mode: caps
+                .alpha_modes
+                .first()
+                .copied()
+                .unwrap_or(wgpu::CompositeAlphaMode::Auto),
+            view_formats: vec![],
+            color_space: wgpu::SurfaceColorSpace::Auto,
+        };
+        surface.configure(&gpu.device, &config);
+        Ok(Self {
+            window,
+            gpu,
+            surface,
+            config,
+        })
+    }
+
+    /// The surface's texture format.
+    pub fn format(&self) -> wgpu::TextureFormat {
+        self.config.format
+    }
+
+    /// The surface's size, pixels.
+    pub fn size(&self) -> [u32; 2] {
+        [self.config.width, self.config.height]
+    }
+
+    /// Whether the window has no area (minimised): nothing is drawn.
+    pub fn is_minimised(&self) -> bool {
+        self.config.width == 0 || self.config.height == 0
+    }
+
+    /// Follows a window resize (a zero size pauses drawing).
+    pub fn resize(&mut self, width: u32, height: u32) {
+        self.config.width = width;
+        self.config.height = height;
+        if !self.is_minimised() {
+            self.surface.configure(&self.gpu.device, &self.config);
+        }
+    }
+
+    /// The next texture to draw into; None when this frame is to be skipped (minimised, the
+    /// surface outdated and now reconfigured, lost and now recreated, a timeout). An error is a
+    /// surface that could not be recreated.
+    pub fn acquire(&mut self) -> Result<Option<wgpu::SurfaceTexture>, String> {
+        if self.is_minimised() {
+            return Ok(None);
+        }
+        match self.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(t)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(t) => Ok(Some(t)),
+            wgpu::CurrentSurfaceTexture::Outdated => {
+                self.surface.configure(&self.gpu.device, &self.config);
+                Ok(None)
+            }
+            wgpu::CurrentSurfaceTexture::Lost => {
+                let s = self
+                    .gpu
+                    .instance
+                    .create_surface(Arc::clone(&self.window))
+                    .map_err(|e| format!("the window surface was lost: {e}"))?;
+                s.configure(&self.gpu.device, &self.config);
+                self.surface = s;
+                Ok(None)
+            }
+            _ => Ok(None),
+        }
+    }
+
+    /// Shows a drawn texture.
+    pub fn present(&self, texture: wgpu::SurfaceTexture) {
+        self.gpu.queue.present(texture);
+    }
+}
+
+/// AutoNoVsync unless `BALLPASS_VSYNC=1`: on a software rasteriser, vsync rounds a 25 ms
+/// frame up to 33 ms and a 35 ms one to 50 ms.
+fn present_mode() -> wgpu::PresentMode {
+    if std::env::var("BALLPASS_VSYNC").as_deref() == Ok("1") {
+        wgpu::PresentMode::AutoVsync
+    } else {
+        wgpu::PresentMode::AutoNoVsync
+    }
+}

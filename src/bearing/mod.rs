@@ -1,0 +1,176 @@
+//! Plain descriptions of a bearing case: geometry, materials, defects, the contact law, the
+//! shaft it carries. SI units, angles in radians. The leaf of the crate: [`crate::scenario`]
+//! (TOML, presets, validation) produces these, [`crate::physics`] consumes them, and neither
+//! knows the other's types.
+
+pub mod materials;
+
+use serde::{Deserialize, Serialize};
+
+pub use materials::{Material, MaterialProps, MaterialTable};
+
+/// Bearing geometry, SI units (angles in radians).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Geometry {
+    /// Ball diameter D, m.
+    pub ball_diameter_m: f64,
+    /// Pitch diameter d_m, m.
+    pub pitch_diameter_m: f64,
+    /// Inner groove radius r_i, m.
+    pub inner_groove_radius_m: f64,
+    /// Outer groove radius r_o, m.
+    pub outer_groove_radius_m: f64,
+    /// Number of balls Z (≥ 3).
+    pub ball_count: usize,
+    /// Contact angle α, rad.
+    pub contact_angle_rad: f64,
+    /// Radial clearance c_r, m.
+    pub radial_clearance_m: f64,
+    /// Bore, m (drawing).
+    pub bore_diameter_m: f64,
+    /// Outside diameter, m (drawing).
+    pub outside_diameter_m: f64,
+    /// Width, m (drawing).
+    pub width_m: f64,
+}
+
+impl Geometry {
+    /// Inner raceway (groove bottom) diameter d_i = d_m − D − c_r, m (physics.md §2).
+    pub fn inner_raceway_diameter_m(&self) -> f64 {
+        self.pitch_diameter_m - self.ball_diameter_m - self.radial_clearance_m
+    }
+
+    /// Outer raceway diameter d_o = d_m + D + c_r, m.
+    pub fn outer_raceway_diameter_m(&self) -> f64 {
+        self.pitch_diameter_m + self.ball_diameter_m + self.radial_clearance_m
+    }
+
+    /// γ = (D / d_m) cos α (Eq. 8).
+    pub fn gamma(&self) -> f64 {
+        self.ball_diameter_m / self.pitch_diameter_m * self.contact_angle_rad.cos()
+    }
+}
+
+/// The three materials of the bearing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MaterialSet {
+    /// Inner ring.
+    pub inner_race: Material,
+    /// Outer ring.
+    pub outer_race: Material,
+    /// Balls.
+    pub ball: Material,
+}
+
+/// The contact law used in the dynamics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactModelKind {
+    /// Harris' elliptical Hertz contact, Q = K δ^{3/2} (the paper's simulations).
+    #[default]
+    Hertz,
+    /// Jackson & Green (2005) elasto-plastic loading law (physics.md §4).
+    JacksonGreen,
+    /// Kogut & Etsion (2002) elasto-plastic loading law (physics.md §4).
+    KogutEtsion,
+}
+
+impl ContactModelKind {
+    /// All variants, for menus.
+    pub const ALL: [ContactModelKind; 3] = [
+        ContactModelKind::Hertz,
+        ContactModelKind::JacksonGreen,
+        ContactModelKind::KogutEtsion,
+    ];
+
+    /// The TOML spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ContactModelKind::Hertz => "hertz",
+            ContactModelKind::JacksonGreen => "jackson-green",
+            ContactModelKind::KogutEtsion => "kogut-etsion",
+        }
+    }
+}
+
+/// Where a localised defect sits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DefectKind {
+    /// On the outer raceway (fixed, or turning with the outer race).
+    Outer,
+    /// On the inner raceway (turns with the shaft).
+    Inner,
+    /// On one ball (turns with the ball's spin).
+    Ball,
+}
+
+/// Depth profile of a defect across its width.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DefectProfile {
+    /// Full depth across the width.
+    #[default]
+    Rectangular,
+    /// β = depth · sin(π s / width), s across the defect.
+    HalfSine,
+}
+
+/// A localised defect, SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Defect {
+    /// Which surface.
+    pub kind: DefectKind,
+    /// Position at t = 0, rad.
+    pub angle_rad: f64,
+    /// Angular extent, rad.
+    pub width_rad: f64,
+    /// Nominal depth, m.
+    pub depth_m: f64,
+    /// Profile.
+    pub profile: DefectProfile,
+    /// Ball index for ball defects (0 otherwise).
+    pub ball: usize,
+}
+
+/// The rigid shaft the bearing carries and the static loads on it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shaft {
+    /// Mass M, kg.
+    pub mass_kg: f64,
+    /// Viscous damping c, N·s/m.
+    pub damping_n_s_per_m: f64,
+    /// P_x, N (+x = down, the gravity direction).
+    pub load_x_n: f64,
+    /// P_y, N.
+    pub load_y_n: f64,
+    /// Gravity along +x, m/s².
+    pub gravity_m_s2: f64,
+}
+
+impl Shaft {
+    /// Total static force along +x on the shaft, M g + P_x, N.
+    pub fn force_x_n(&self) -> f64 {
+        self.mass_kg * self.gravity_m_s2 + self.load_x_n
+    }
+}
+
+/// Everything the physics needs to build a model: the bearing, its contact law and defects, the
+/// shaft it carries, how the outer race is driven, and the integration step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Assembly {
+    /// Geometry, SI.
+    pub geometry: Geometry,
+    /// Materials, resolved.
+    pub materials: MaterialSet,
+    /// Contact law.
+    pub contact_model: ContactModelKind,
+    /// Localised defects (none: a healthy bearing).
+    pub defects: Vec<Defect>,
+    /// The shaft.
+    pub shaft: Shaft,
+    /// Outer race speed, rpm (0: fixed, as in the paper).
+    pub outer_race_speed_rpm: f64,
+    /// Fixed RK4 step, s.
+    pub time_step_s: f64,
+}

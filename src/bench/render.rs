@@ -1,0 +1,131 @@
+//! Headless frame times and the live spectrum's latency after a speed change.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use anyhow::Result;
+use serde::Serialize;
+
+use crate::frame::Headless;
+use crate::frame::job::ui_state_for;
+use crate::physics::BearingModel;
+use crate::render::renderer::Msaa;
+use crate::scenario::{DEFAULT_PRESET, Scenario, ScenarioFile};
+use crate::sim::{LiveSettings, LiveSim, ModalSummary};
+use crate::ui::PanelData;
+use crate::view::BallColoring;
+
+/// One rendering measurement.
+#[derive(Debug, Clone, Serialize)]
+pub struct FrameTiming {
+    /// What was rendered.
+    pub case: String,
+    /// The first frame (pipeline and shader compilation included), ms.
+    pub first_ms: f64,
+    /// Mean of the following frames, ms.
+    pub steady_ms: f64,
+}
+
+/// Times `frames` headless frames of the default preset at `size` (physics advanced 1/30 s
+/// between frames, frames read back to the CPU as `render` does, PNG encoding not included).
+pub fn frame_timing(
+    case: &str,
+    size: [u32; 2],
+    panels: bool,
+    msaa: Msaa,
+    frames: usize,
+) -> Result<FrameTiming> {
+    let file = ScenarioFile::default_preset()?;
+    let s = Scenario::from_file(file.clone(), "the default preset")?;
+    let model = Arc::new(BearingModel::new(&s.assembly)?);
+    let mut live = LiveSim::at_equilibrium(
+        Arc::clone(&model),
+        s.shaft_speed_rpm,
+        LiveSettings::default(),
+    )?;
+    live.advance(0.6)?;
+    let summary = ModalSummary::compute(&model)
+        .ok()
+        .map(|m| m.with_range(&model));
+    let mut state = ui_state_for(
+        &file,
+        crate::render::View::Front,
+        BallColoring::Regime,
+        40.0,
+    );
+    let waterfall: Arc<crate::sim::Waterfall> = Arc::default();
+    let mut hl = Headless::new(size, panels, msaa)?;
+    let mut first_ms = 0.0;
+    let mut total = 0.0;
+    for i in 0..frames.max(2) {
+        live.advance(1.0 / 30.0)?;
+        let published = live.publish(Arc::clone(&waterfall));
+        let data = PanelData::assemble(
+            &live,
+            published,
+            summary.as_ref(),
+            &state,
+            &s.name,
+            DEFAULT_PRESET,
+        );
+        let t0 = Instant::now();
+        std::hint::black_box(hl.render(&mut state, &data)?);
+        let ms = t0.elapsed().as_secs_f64() * 1e3;
+        if i == 0 {
+            first_ms = ms;
+        } else {
+            total += ms;
+        }
+    }
+    Ok(FrameTiming {
+        case: format!("{case}, MSAA {}×", hl.msaa_samples()),
+        first_ms,
+        steady_ms: total / (frames.max(2) - 1) as f64,
+    })
+}
+
+/// The four headless cases of `ballpass bench --render` at 1280×720: with and without panels,
+/// without and with 4× MSAA, `frames` frames each.
+pub fn frames(frames: usize) -> Result<Vec<FrameTiming>> {
+    let size = [1280, 720];
+    let mut t = Vec::new();
+    for (case, panels, msaa) in [
+        ("1280x720, 3D and panels", true, Msaa::Off),
+        ("1280x720, 3D and panels", true, Msaa::X4),
+        ("1280x720, 3D only", false, Msaa::Off),
+        ("1280x720, 3D only", false, Msaa::X4),
+    ] {
+        t.push(frame_timing(case, size, panels, msaa, frames)?);
+    }
+    Ok(t)
+}
+
+/// Time from a speed change (3050 → 2500 rpm) until the live spectrum's strongest x line is
+/// within 2 Hz of the new BPF: (from the change, from the end of the ramp), s of simulated time,
+/// which the app's analysis thread runs in real time.
+pub fn spectrum_latency_s() -> Result<(f64, f64)> {
+    let s = Scenario::from_preset(DEFAULT_PRESET, &[])?;
+    let model = Arc::new(BearingModel::new(&s.assembly)?);
+    let mut live = LiveSim::at_equilibrium(model, s.shaft_speed_rpm, LiveSettings::default())?;
+    live.advance(1.0)?;
+    live.set_target_rpm(2500.0);
+    let t0 = live.sim().time_s();
+    let bpf = live.model().kinematics.frequencies(2500.0, 0.0).bpf_hz;
+    let mut ramp_end = None;
+    for _ in 0..300 {
+        live.advance(0.01)?;
+        let t = live.sim().time_s();
+        if ramp_end.is_none() && (live.sim().shaft_speed_rpm() - 2500.0).abs() < 0.5 {
+            ramp_end = Some(t);
+        }
+        if let Some(te) = ramp_end
+            && live
+                .spectrum()
+                .strongest_x_hz()
+                .is_some_and(|f| (f - bpf).abs() <= 2.0)
+        {
+            return Ok((t - t0, t - te));
+        }
+    }
+    anyhow::bail!("the spectrum did not follow the speed change within 3 s")
+}

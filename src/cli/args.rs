@@ -1,0 +1,358 @@
+//! Every command-line argument, in one place: clap parses them into these raw forms; each
+//! subcommand's module validates them into the program's own types (ranges named by their
+//! flags) before any work.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+use crate::render::View;
+use crate::render::renderer::Msaa;
+
+/// The paper's headline numbers (seed, Section 4), printed beside the model's.
+pub mod paper {
+    /// Natural frequency along x, Hz.
+    pub const FX_HZ: f64 = 212.40;
+    /// Natural frequency along y, Hz.
+    pub const FY_HZ: f64 = 179.95;
+    /// Resonance speed in x, rpm.
+    pub const RESONANCE_X_RPM: f64 = 3050.0;
+    /// Resonance speed in y ("about"), rpm.
+    pub const RESONANCE_Y_RPM: f64 = 2500.0;
+}
+
+/// ballpass: a polymer hybrid ball bearing and its shaft, simulated and shown in 3D.
+///
+/// Without a subcommand, opens the interactive window on the default preset.
+#[derive(Debug, Parser)]
+#[command(name = "ballpass", version, about, long_about = None)]
+pub struct Cli {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// Which bearing case.
+#[derive(Debug, Clone, Args, Default)]
+pub struct ScenarioArgs {
+    /// A shipped preset (see `ballpass presets`). Default: 6203-polymer-hybrid.
+    #[arg(long, global = true, value_name = "NAME", conflicts_with = "scenario")]
+    pub preset: Option<String>,
+    /// A scenario TOML file.
+    #[arg(long, global = true, value_name = "FILE")]
+    pub scenario: Option<PathBuf>,
+    /// Override a key, e.g. --set geometry.radial_clearance_m=5e-6 --set materials.ball=Si3N4
+    #[arg(long = "set", global = true, value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Open the interactive window (the default).
+    App(AppArgs),
+    /// List the shipped presets.
+    Presets,
+    /// List the material table with sources.
+    Materials,
+    /// List every scenario key with its unit, default and allowed range.
+    Keys {
+        /// Print the README's validation table (Markdown).
+        #[arg(long)]
+        markdown: bool,
+    },
+    /// Hertz contact of both raceways, critical interference and regime at a ball load.
+    Contact {
+        /// Ball load Q, N. Default: the most loaded ball at static equilibrium.
+        #[arg(long)]
+        load_n: Option<f64>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Cage speed, BPF, BPFO, BPFI, BSF and FTF at a speed.
+    Kinematics {
+        /// Shaft speed, rpm. Default: the scenario's.
+        #[arg(long)]
+        rpm: Option<f64>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Static equilibrium and natural frequencies (linearised, and from a free vibration).
+    Modal {
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The shaft mass that puts the x natural frequency at a target.
+    Calibrate {
+        /// Target x natural frequency, Hz (the paper: 212.40).
+        #[arg(long, default_value_t = paper::FX_HZ)]
+        fx_hz: f64,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Vibration spectrum at one speed (settle, then record).
+    Spectrum(SpectrumArgs),
+    /// Time history to CSV: time, x, y and every ball's force.
+    Simulate(SimulateArgs),
+    /// Speed sweep: the waterfall and the resonance speeds.
+    Sweep(SweepArgs),
+    /// Run-up: one transient ramp from A to B rpm, as a spectrogram.
+    Runup(RunupArgs),
+    /// Render the app's frame offscreen to PNG (3D view and panels).
+    Render(RenderArgs),
+    /// Benchmarks of the numeric core (steps per second, the paper sweep's time).
+    Bench {
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+        /// A shorter run (for a smoke test).
+        #[arg(long)]
+        quick: bool,
+        /// Time headless rendering instead of the numeric core.
+        #[arg(long, conflicts_with = "ui")]
+        render: bool,
+        /// Time the app's UI thread while a slider is dragged.
+        #[arg(long)]
+        ui: bool,
+    },
+}
+
+/// `ballpass app`.
+#[derive(Debug, Clone, Args, Default)]
+pub struct AppArgs {
+    /// Start at this shaft speed, rpm.
+    #[arg(long)]
+    pub rpm: Option<f64>,
+    /// Scripted run: after this many seconds, set the speed to --script-rpm, then write a
+    /// screenshot to --screenshot and exit (for smoke tests).
+    #[arg(long)]
+    pub script_after_s: Option<f64>,
+    /// Speed the scripted run changes to, rpm.
+    #[arg(long)]
+    pub script_rpm: Option<f64>,
+    /// Screenshot file of the scripted run.
+    #[arg(long)]
+    pub screenshot: Option<PathBuf>,
+    /// Do not restore or save the last session's settings.
+    #[arg(long)]
+    pub no_persist: bool,
+}
+
+/// `ballpass spectrum`.
+#[derive(Debug, Clone, Args)]
+pub struct SpectrumArgs {
+    /// Shaft speed, rpm.
+    #[arg(long)]
+    pub rpm: f64,
+    /// Settling time before recording, s.
+    #[arg(long, default_value_t = 0.5)]
+    pub settle: f64,
+    /// Recorded time, s (resolution 1/record Hz).
+    #[arg(long, default_value_t = 1.0)]
+    pub record: f64,
+    /// Highest frequency printed, Hz.
+    #[arg(long, default_value_t = 1000.0)]
+    pub max_freq_hz: f64,
+    /// Envelope spectrum of the acceleration instead (band-pass, Hilbert envelope, spectrum).
+    #[arg(long)]
+    pub envelope: bool,
+    /// Envelope band, lower edge, Hz.
+    #[arg(long, default_value_t = 2000.0)]
+    pub band_lo_hz: f64,
+    /// Envelope band, upper edge, Hz.
+    #[arg(long, default_value_t = 10000.0)]
+    pub band_hi_hz: f64,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Spectrum CSV (freq_hz, amplitude_x, amplitude_y).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// `ballpass simulate`.
+#[derive(Debug, Clone, Args)]
+pub struct SimulateArgs {
+    /// Shaft speed, rpm. Default: the scenario's.
+    #[arg(long)]
+    pub rpm: Option<f64>,
+    /// Simulated time, s.
+    #[arg(long, default_value_t = 0.1)]
+    pub duration: f64,
+    /// Output CSV file.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Write every N-th step.
+    #[arg(long, default_value_t = 1)]
+    pub every: usize,
+    /// Start from the static equilibrium instead of the centre.
+    #[arg(long)]
+    pub from_equilibrium: bool,
+}
+
+/// `ballpass sweep`.
+#[derive(Debug, Clone, Args)]
+pub struct SweepArgs {
+    /// First speed, rpm.
+    #[arg(long, default_value_t = 500.0)]
+    pub from: f64,
+    /// Last speed, rpm.
+    #[arg(long, default_value_t = 5000.0)]
+    pub to: f64,
+    /// Speed step, rpm.
+    #[arg(long, default_value_t = 50.0)]
+    pub step: f64,
+    /// Settling time at each speed, s.
+    #[arg(long, default_value_t = 0.5)]
+    pub settle: f64,
+    /// Recorded time at each speed, s.
+    #[arg(long, default_value_t = 1.0)]
+    pub record: f64,
+    /// Highest frequency in the waterfall, Hz.
+    #[arg(long, default_value_t = 1000.0)]
+    pub max_freq_hz: f64,
+    /// Worker threads. Default: all cores.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Waterfall CSV (rpm, freq_hz, amplitude_x_m, amplitude_y_m).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// A second scenario file swept on the same speeds (healthy against faulty).
+    #[arg(long, value_name = "FILE", conflicts_with = "compare_preset")]
+    pub compare: Option<PathBuf>,
+    /// A second preset swept on the same speeds.
+    #[arg(long, value_name = "NAME")]
+    pub compare_preset: Option<String>,
+}
+
+/// `ballpass runup`.
+#[derive(Debug, Clone, Args)]
+pub struct RunupArgs {
+    /// Start speed, rpm.
+    #[arg(long, default_value_t = 500.0)]
+    pub from: f64,
+    /// End speed, rpm.
+    #[arg(long, default_value_t = 5000.0)]
+    pub to: f64,
+    /// Ramp duration, s.
+    #[arg(long, default_value_t = 20.0)]
+    pub duration: f64,
+    /// Settling time at the start speed, s.
+    #[arg(long, default_value_t = 0.5)]
+    pub settle: f64,
+    /// Short-time frame, s.
+    #[arg(long, default_value_t = 0.1)]
+    pub frame: f64,
+    /// Highest frequency kept, Hz.
+    #[arg(long, default_value_t = 1000.0)]
+    pub max_freq_hz: f64,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Spectrogram CSV (time_s, rpm, freq_hz, amplitude_x_m, amplitude_y_m).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// The camera of `render --view`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+pub enum ViewArg {
+    /// Along the shaft axis.
+    #[default]
+    Front,
+    /// Isometric.
+    Iso,
+    /// Oblique, the rings cut open.
+    Section,
+}
+
+impl From<ViewArg> for View {
+    fn from(v: ViewArg) -> Self {
+        match v {
+            ViewArg::Front => View::Front,
+            ViewArg::Iso => View::Iso,
+            ViewArg::Section => View::Section,
+        }
+    }
+}
+
+/// `render --msaa`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+pub enum MsaaArg {
+    /// 4× on a hardware GPU, off on a software rasteriser.
+    #[default]
+    Auto,
+    /// No multisampling.
+    #[value(name = "off", alias = "1")]
+    Off,
+    /// 4× where the adapter supports it.
+    #[value(name = "4")]
+    X4,
+}
+
+impl From<MsaaArg> for Msaa {
+    fn from(m: MsaaArg) -> Self {
+        match m {
+            MsaaArg::Auto => Msaa::Auto,
+            MsaaArg::Off => Msaa::Off,
+            MsaaArg::X4 => Msaa::X4,
+        }
+    }
+}
+
+/// `ballpass render`.
+#[derive(Debug, Clone, Args)]
+pub struct RenderArgs {
+    /// Shaft speed, rpm. Default: the scenario's.
+    #[arg(long)]
+    pub rpm: Option<f64>,
+    /// Simulated time of the (first) frame, s.
+    #[arg(long, default_value_t = 1.0)]
+    pub time: f64,
+    /// Image size, WIDTHxHEIGHT pixels.
+    #[arg(long, default_value = "1280x720")]
+    pub size: String,
+    /// Output PNG (one frame).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Number of frames of a sequence (written as DIR/frame_0000.png …).
+    #[arg(long)]
+    pub frames: Option<usize>,
+    /// Frames per second of simulated time in a sequence.
+    #[arg(long, default_value_t = 30.0)]
+    pub fps: f64,
+    /// Folder of a sequence.
+    #[arg(long)]
+    pub out_dir: Option<PathBuf>,
+    /// Camera.
+    #[arg(long, value_enum, default_value_t = ViewArg::Front)]
+    pub view: ViewArg,
+    /// The 3D view alone, without the panels.
+    #[arg(long)]
+    pub no_panels: bool,
+    /// Colour balls by "regime" or "force".
+    #[arg(long, default_value = "regime")]
+    pub color_by: String,
+    /// Displacement magnification.
+    #[arg(long, default_value_t = 40.0)]
+    pub magnification: f32,
+    /// Fill the waterfall panel first with a sweep 500–5000 rpm in steps of this many rpm
+    /// (0.3 s settle, 0.5 s record each); 0: only the current speed.
+    #[arg(long, default_value_t = 0.0)]
+    pub waterfall_step: f64,
+    /// UI scale (pixels per point), e.g. 1.5 for a projector.
+    #[arg(long, default_value_t = 1.0)]
+    pub ui_scale: f32,
+    /// Multisampling of the 3D view: auto (4× on a GPU, off on a software rasteriser, where it
+    /// halves the frame rate), off, or 4 (4× wherever the adapter supports it).
+    #[arg(long, value_enum, default_value_t = MsaaArg::Auto)]
+    pub msaa: MsaaArg,
+}

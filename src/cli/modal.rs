@@ -1,0 +1,246 @@
+//! `contact`, `modal` and `calibrate`: the Hertz contacts, the static equilibrium and natural
+//! frequencies, and the mass that puts f_x at a target.
+
+use std::process::ExitCode;
+
+use anyhow::Result;
+use serde_json::json;
+
+use super::args::paper;
+use super::{check_range, print_json};
+use crate::analysis;
+use crate::physics::BearingModel;
+use crate::physics::hertz::HertzContact;
+use crate::physics::modal;
+use crate::physics::plastic::{Regime, YieldOnset};
+use crate::scenario::Scenario;
+
+fn contact_json(c: &HertzContact, y: &YieldOnset, load_n: f64) -> serde_json::Value {
+    let (a, b) = c.semi_axes_m(load_n);
+    let d = c.deflection_m(load_n);
+    let ratio = d / y.critical_interference_m;
+    json!({
+        "kappa": c.kappa,
+        "delta_star": c.delta_star,
+        "a_star": c.a_star,
+        "b_star": c.b_star,
+        "elliptic_k": c.elliptic_k,
+        "elliptic_e": c.elliptic_e,
+        "curvature_sum_per_m": c.curvature.sum_per_m(),
+        "curvature_difference": c.curvature.difference(),
+        "stiffness_n_per_m1_5": c.stiffness_n_per_m1_5,
+        "equivalent_modulus_pa": c.equivalent_modulus_pa(),
+        "semi_major_axis_m": a,
+        "semi_minor_axis_m": b,
+        "max_pressure_pa": c.max_pressure_pa(load_n),
+        "deflection_m": d,
+        "critical_interference_m": y.critical_interference_m,
+        "critical_load_n": y.critical_load_n,
+        "critical_pressure_pa": y.critical_pressure_pa,
+        "equivalent_radius_m": y.equivalent_radius_m,
+        "yielding_body": y.yielding_body,
+        "yielding_material": y.yielding_material,
+        "plastic_model": y.model.as_str(),
+        "delta_ratio": ratio,
+        "regime": Regime::of_ratio(ratio),
+        "kogut_etsion_critical_interference_m": y.kogut_etsion_critical_interference_m,
+    })
+}
+
+pub(super) fn contact(s: &Scenario, load_n: Option<f64>, json_out: bool) -> Result<ExitCode> {
+    let model = BearingModel::new(&s.assembly)?;
+    let q = match load_n {
+        Some(q) => {
+            check_range("--load-n", q, 0.0, 1e6, "N")?;
+            q
+        }
+        None => modal::analyse_at(&model, 0.0)?
+            .most_loaded_ball
+            .map(|b| b.load_n)
+            .unwrap_or(0.0),
+    };
+    let c = &model.contacts;
+    let (gov, gy) = c.governing();
+    let gov_name = match gov {
+        crate::physics::hertz::Race::Inner => "inner",
+        crate::physics::hertz::Race::Outer => "outer",
+    };
+    if json_out {
+        return print_json(&json!({
+            "scenario": s.name,
+            "load_n": q,
+            "inner": contact_json(&c.inner, &c.inner_yield, q),
+            "outer": contact_json(&c.outer, &c.outer_yield, q),
+            "stiffness_n_per_m1_5": c.stiffness_n_per_m1_5,
+            "radial_stiffness_n_per_m1_5": model.law.radial_stiffness,
+            "critical_interference_m": gy.critical_interference_m,
+            "critical_load_n": gy.critical_load_n,
+            "governing_contact": gov_name,
+        }));
+    }
+    println!("{}", s.name);
+    println!(
+        "Ball load Q = {q:.3} N{}",
+        if load_n.is_none() {
+            " (the most loaded ball at static equilibrium)"
+        } else {
+            ""
+        }
+    );
+    println!(
+        "{:<34} {:>14} {:>14}",
+        "Harris elliptical Hertz contact", "inner", "outer"
+    );
+    let row = |name: &str, f: &dyn Fn(&HertzContact, &YieldOnset) -> String| {
+        println!(
+            "{:<34} {:>14} {:>14}",
+            name,
+            f(&c.inner, &c.inner_yield),
+            f(&c.outer, &c.outer_yield)
+        );
+    };
+    row("Σρ (1/m)", &|h, _| {
+        format!("{:.2}", h.curvature.sum_per_m())
+    });
+    row("F(ρ)", &|h, _| format!("{:.5}", h.curvature.difference()));
+    row("κ = a/b", &|h, _| format!("{:.4}", h.kappa));
+    row("a*", &|h, _| format!("{:.4}", h.a_star));
+    row("b*", &|h, _| format!("{:.4}", h.b_star));
+    row("δ*", &|h, _| format!("{:.4}", h.delta_star));
+    row("K_p (N/m^1.5)", &|h, _| {
+        format!("{:.4e}", h.stiffness_n_per_m1_5)
+    });
+    row("contact ellipse a × b (µm)", &|h, _| {
+        let (a, b) = h.semi_axes_m(q);
+        format!("{:.1} × {:.1}", a * 1e6, b * 1e6)
+    });
+    row("max pressure p0 (MPa)", &|h, _| {
+        format!("{:.2}", h.max_pressure_pa(q) / 1e6)
+    });
+    row("deflection (µm)", &|h, _| {
+        format!("{:.3}", h.deflection_m(q) * 1e6)
+    });
+    row("yields first", &|_, y| y.yielding_material.clone());
+    row("model", &|_, y| y.model.as_str().to_string());
+    row("critical pressure C·S_y (MPa)", &|_, y| {
+        format!("{:.1}", y.critical_pressure_pa / 1e6)
+    });
+    row("critical load P_c (N)", &|_, y| {
+        format!("{:.3}", y.critical_load_n)
+    });
+    row("critical interference δc (µm)", &|_, y| {
+        format!("{:.3}", y.critical_interference_m * 1e6)
+    });
+    row("equivalent radius R_eq (mm)", &|_, y| {
+        format!("{:.3}", y.equivalent_radius_m * 1e3)
+    });
+    row("δ/δc", &|h, y| {
+        format!("{:.3}", h.deflection_m(q) / y.critical_interference_m)
+    });
+    row("regime", &|h, y| {
+        Regime::of_ratio(h.deflection_m(q) / y.critical_interference_m)
+            .label()
+            .to_string()
+    });
+    println!(
+        "Series stiffness K = {:.4e} N/m^1.5 (radial {:.4e}); the {gov_name} contact yields first, at a ball load of {:.3} N.",
+        c.stiffness_n_per_m1_5, model.law.radial_stiffness, gy.critical_load_n
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Free-vibration record length used by `modal`, s (0.5 Hz resolution before refinement).
+const FREE_VIBRATION_S: f64 = 2.0;
+
+pub(super) fn modal(s: &Scenario, json_out: bool) -> Result<ExitCode> {
+    let model = BearingModel::new(&s.assembly)?;
+    let p = modal::analyse_at(&model, 0.0)?;
+    let (lo, hi) = modal::range_over_ball_pass(&model, 72)?;
+    let free = analysis::free_vibration_hz(&model, FREE_VIBRATION_S)?;
+    let k = &model.kinematics;
+    let f = p.natural_frequencies_hz;
+    if json_out {
+        return print_json(&json!({
+            "scenario": s.name,
+            "natural_frequencies_hz": f,
+            "static_deflection_m": p.static_deflection_m,
+            "stiffness_n_per_m": p.stiffness_n_per_m,
+            "damping_ratio": p.damping_ratio,
+            "natural_frequency_range_hz": {
+                "x": [lo.x, hi.x],
+                "y": [lo.y, hi.y],
+            },
+            "free_vibration_hz": free,
+            "bpf_crossing_rpm": {"x": k.rpm_for_bpf(f.x), "y": k.rpm_for_bpf(f.y)},
+            "most_loaded_ball": p.most_loaded_ball,
+            "paper": {"natural_frequencies_hz": {"x": paper::FX_HZ, "y": paper::FY_HZ}},
+        }));
+    }
+    println!("{}", s.name);
+    println!(
+        "Static equilibrium, ball 0 at the bottom (M g + P_x = {:.3} N, P_y = {:.3} N):",
+        model.force_x_n, model.force_y_n
+    );
+    println!(
+        "  deflection   x = {:.4} µm   y = {:.4} µm",
+        p.static_deflection_m.x * 1e6,
+        p.static_deflection_m.y * 1e6
+    );
+    if let Some(b) = p.most_loaded_ball {
+        println!(
+            "  most loaded ball: Q = {:.3} N, δ = {:.3} µm, δ/δc = {:.3} ({})",
+            b.load_n,
+            b.deflection_m * 1e6,
+            b.ratio,
+            b.regime.label()
+        );
+    }
+    println!("Natural frequencies (linearised at that equilibrium, undamped):");
+    println!(
+        "  x {:8.2} Hz   ζ = {:.2} %   BPF crosses it at {:.0} rpm   (paper {:.2} Hz, {:.0} rpm)",
+        f.x,
+        100.0 * p.damping_ratio.x,
+        k.rpm_for_bpf(f.x),
+        paper::FX_HZ,
+        paper::RESONANCE_X_RPM
+    );
+    println!(
+        "  y {:8.2} Hz   ζ = {:.2} %   BPF crosses it at {:.0} rpm   (paper {:.2} Hz, about {:.0} rpm)",
+        f.y,
+        100.0 * p.damping_ratio.y,
+        k.rpm_for_bpf(f.y),
+        paper::FY_HZ,
+        paper::RESONANCE_Y_RPM
+    );
+    println!(
+        "  over one ball-pass period: x {:.2}–{:.2} Hz, y {:.2}–{:.2} Hz",
+        lo.x, hi.x, lo.y, hi.y
+    );
+    println!(
+        "Free vibration (the paper's way: {FREE_VIBRATION_S} s from a 1 % offset, spectrum peak): x {:.2} Hz, y {:.2} Hz",
+        free.x, free.y
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+pub(super) fn calibrate(s: &Scenario, fx_hz: f64, json_out: bool) -> Result<ExitCode> {
+    check_range("--fx-hz", fx_hz, 1.0, 100_000.0, "Hz")?;
+    let mass = analysis::calibrate_mass_kg(s, fx_hz)?;
+    let mut shaft = s.assembly.shaft;
+    shaft.mass_kg = mass;
+    let model = BearingModel::new(&s.assembly)?.with_shaft(&shaft);
+    let p = modal::analyse_at(&model, 0.0)?;
+    if json_out {
+        return print_json(&json!({
+            "target_fx_hz": fx_hz,
+            "mass_kg": mass,
+            "natural_frequencies_hz": p.natural_frequencies_hz,
+        }));
+    }
+    println!(
+        "mass_kg = {mass:.6}  gives f_x = {:.4} Hz, f_y = {:.4} Hz (ball at the bottom)",
+        p.natural_frequencies_hz.x, p.natural_frequencies_hz.y
+    );
+    println!("Use it with --set shaft.mass_kg={mass:.6}");
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,165 @@
+//! `ballpass render`: the app's frame offscreen to PNG, alone or as a numbered sequence.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result, bail};
+
+use super::args::RenderArgs;
+use super::{ScenarioArgs, UsageError, check_range, check_rpm};
+use crate::export::png::write_png;
+use crate::frame::job::{self, RenderJob};
+use crate::scenario::Scenario;
+use crate::view::BallColoring;
+
+/// Parses "WxH".
+pub fn parse_size(s: &str) -> Result<[u32; 2]> {
+    let bad = || {
+        UsageError(format!(
+            "--size = {s}: expected WIDTHxHEIGHT, each 16 to 8192 pixels, e.g. 1280x720"
+        ))
+    };
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let w: u32 = w.trim().parse().map_err(|_| bad())?;
+    let h: u32 = h.trim().parse().map_err(|_| bad())?;
+    if !(16..=8192).contains(&w) || !(16..=8192).contains(&h) {
+        return Err(bad().into());
+    }
+    Ok([w, h])
+}
+
+pub(super) fn run(sargs: &ScenarioArgs, a: &RenderArgs) -> Result<ExitCode> {
+    let size = parse_size(&a.size)?;
+    check_range("--time", a.time, 0.0, 1000.0, "s")?;
+    check_range("--fps", a.fps, 0.1, 1000.0, "frames/s")?;
+    check_range("--magnification", f64::from(a.magnification), 1.0, 1e5, "")?;
+    check_range("--ui-scale", f64::from(a.ui_scale), 0.5, 3.0, "")?;
+    if a.waterfall_step != 0.0 {
+        check_range("--waterfall-step", a.waterfall_step, 10.0, 4500.0, "rpm")?;
+    }
+    let coloring = match a.color_by.as_str() {
+        "regime" => BallColoring::Regime,
+        "force" => BallColoring::Force,
+        other => bail!(UsageError(format!(
+            "--color-by = {other}: must be regime or force"
+        ))),
+    };
+    let sequence = match (a.frames, &a.out_dir, &a.out) {
+        (Some(n), Some(dir), None) => {
+            if n == 0 || n > 100_000 {
+                bail!(UsageError(format!(
+                    "--frames = {n}: must be in [1, 100000]"
+                )));
+            }
+            Some((n, dir.clone()))
+        }
+        (None, None, Some(_)) => None,
+        (Some(_), None, _) | (None, Some(_), _) => {
+            bail!(UsageError(
+                "--frames and --out-dir go together (a sequence)".into()
+            ))
+        }
+        (Some(_), Some(_), Some(_)) => {
+            bail!(UsageError(
+                "give either --out (one frame) or --frames with --out-dir".into()
+            ))
+        }
+        (None, None, None) => bail!(UsageError(
+            "--out FILE.png (or --frames N --out-dir DIR) is required".into()
+        )),
+    };
+    let (mut file, origin) = sargs.load_file()?;
+    if let Some(rpm) = a.rpm {
+        check_rpm("--rpm", rpm)?;
+        file.operation.shaft_speed_rpm = rpm;
+    }
+    let scenario = Scenario::from_file(file.clone(), &origin)?;
+    let preset_label = match sargs.preset_name() {
+        Some(p) if file.matches_preset(&p) => p,
+        _ => "custom".into(),
+    };
+    let job = RenderJob {
+        file,
+        scenario,
+        preset_label,
+        size,
+        time_s: a.time,
+        frames: sequence.as_ref().map_or(1, |(n, _)| *n),
+        fps: a.fps,
+        view: a.view.into(),
+        panels: !a.no_panels,
+        coloring,
+        magnification: a.magnification,
+        waterfall_step_rpm: (a.waterfall_step > 0.0).then_some(a.waterfall_step),
+        ui_scale: a.ui_scale,
+        msaa: a.msaa.into(),
+    };
+    match sequence {
+        None => {
+            let out = a.out.clone().unwrap_or_else(|| PathBuf::from("frame.png"));
+            let stats = job::render(&job, &mut |_, px| {
+                write_png(&out, size, &px).map_err(|e| e.into())
+            })?;
+            println!(
+                "{} at {:.0} rpm, t = {} s: wrote {} ({}x{}, {} view{}, MSAA {}×) in {:.0} ms on {}",
+                job.scenario.name,
+                stats.rpm,
+                a.time,
+                out.display(),
+                size[0],
+                size[1],
+                job.view.label(),
+                if a.no_panels {
+                    ", 3D only"
+                } else {
+                    ", with panels"
+                },
+                stats.msaa_samples,
+                stats.total_s * 1e3,
+                stats.adapter
+            );
+        }
+        Some((n, dir)) => {
+            if !dir.is_dir() {
+                std::fs::create_dir_all(&dir)
+                    .with_context(|| format!("cannot create --out-dir {}", dir.display()))?;
+            }
+            // Encode PNGs on a second thread while the next frame renders.
+            let (tx, rx) = std::sync::mpsc::sync_channel::<(PathBuf, Vec<u8>)>(2);
+            let writer = std::thread::spawn(move || -> Result<()> {
+                for (path, px) in rx {
+                    write_png(&path, size, &px)?;
+                }
+                Ok(())
+            });
+            let t0 = std::time::Instant::now();
+            let rendered = job::render(&job, &mut |i, px| {
+                tx.send((dir.join(format!("frame_{i:04}.png")), px))
+                    .map_err(|_| "the PNG writer stopped".into())
+            });
+            drop(tx);
+            let written = writer
+                .join()
+                .map_err(|_| anyhow::anyhow!("the PNG writer thread panicked"))?;
+            let stats = match (rendered, written) {
+                (_, Err(e)) => return Err(e),
+                (Err(e), Ok(())) => return Err(e.into()),
+                (Ok(s), Ok(())) => s,
+            };
+            let total = t0.elapsed().as_secs_f64();
+            println!(
+                "{}: wrote {n} frames ({}x{}, MSAA {}×) to {} in {:.2} s: {:.1} frames/s (first frame {:.0} ms) on {}",
+                job.scenario.name,
+                size[0],
+                size[1],
+                stats.msaa_samples,
+                dir.display(),
+                total,
+                n as f64 / total,
+                stats.first_ms,
+                stats.adapter
+            );
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,149 @@
+//! `ballpass sweep`: the waterfall and the resonance speeds, optionally of two bearings.
+
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+use anyhow::Result;
+use serde_json::json;
+
+use super::args::{SweepArgs, paper};
+use super::{Progress, ScenarioArgs, check_range, print_json, usage};
+use crate::analysis::sweep::{
+    MAX_SPEEDS, SweepConfig, SweepResult, default_threads, run_sweep, speed_count,
+};
+use crate::export::{csv, write_atomic_with};
+use crate::physics::BearingModel;
+use crate::scenario::Scenario;
+
+fn sweep_one(s: &Scenario, cfg: &SweepConfig, label: &str) -> Result<SweepResult> {
+    let model = Arc::new(BearingModel::new(&s.assembly)?);
+    let progress = Progress::new(label);
+    let cancel = AtomicBool::new(false);
+    Ok(run_sweep(
+        &model,
+        cfg,
+        &|d, t| progress.update(d, t),
+        &cancel,
+    )?)
+}
+
+fn sweep_json(r: &SweepResult) -> serde_json::Value {
+    json!({
+        "rpm": r.points.iter().map(|p| p.rpm).collect::<Vec<_>>(),
+        "bpf_hz": r.points.iter().map(|p| p.bpf_hz).collect::<Vec<_>>(),
+        "amplitude_at_bpf_m": {
+            "x": r.points.iter().map(|p| p.amplitude_at_bpf_m.x).collect::<Vec<_>>(),
+            "y": r.points.iter().map(|p| p.amplitude_at_bpf_m.y).collect::<Vec<_>>(),
+        },
+        "resonance_rpm": r.resonance_rpm,
+        "peak_amplitude_m": r.peak_amplitude_m,
+    })
+}
+
+/// The sweep's speeds, the flags checked first (their names in the messages).
+pub(super) fn speeds(from: f64, to: f64, step: f64) -> Result<Vec<f64>> {
+    if !(from.is_finite() && to.is_finite() && step.is_finite()) {
+        return usage("--from, --to and --step must be finite numbers of rpm");
+    }
+    if !(step > 0.0) {
+        return usage(format!("--step = {step}: must be positive (rpm)"));
+    }
+    let (lo, hi) = crate::scenario::params::speed_range_rpm();
+    if !(lo..=hi).contains(&from) || !(lo..=hi).contains(&to) {
+        return usage(format!(
+            "--from = {from}, --to = {to}: speeds must be in [{lo}, {hi}] rpm"
+        ));
+    }
+    if to < from {
+        return usage(format!("--to = {to} must be at least --from = {from}"));
+    }
+    let n = speed_count(from, to, step);
+    if n > MAX_SPEEDS {
+        return usage(format!(
+            "--from/--to/--step give {n} speeds: at most {MAX_SPEEDS}"
+        ));
+    }
+    Ok(SweepConfig::speeds(from, to, step)?)
+}
+
+pub(super) fn run(sargs: &ScenarioArgs, a: &SweepArgs) -> Result<ExitCode> {
+    let s = sargs.load()?;
+    let speeds = speeds(a.from, a.to, a.step)?;
+    check_range("--settle", a.settle, 0.0, 1000.0, "s")?;
+    check_range("--record", a.record, 0.01, 1000.0, "s")?;
+    check_range("--max-freq-hz", a.max_freq_hz, 1.0, 1e6, "Hz")?;
+    let threads = a.threads.unwrap_or_else(default_threads);
+    if threads == 0 || threads > 1024 {
+        return usage(format!("--threads = {threads}: must be in [1, 1024]"));
+    }
+    let other = match (&a.compare, &a.compare_preset) {
+        (Some(p), _) => Some(Scenario::from_path(p, &[])?),
+        (None, Some(n)) => Some(Scenario::from_preset(n, &[])?),
+        _ => None,
+    };
+    let cfg = SweepConfig {
+        speeds_rpm: speeds,
+        settle_s: a.settle,
+        record_s: a.record,
+        max_freq_hz: a.max_freq_hz,
+        threads,
+    };
+    let t0 = std::time::Instant::now();
+    let r = sweep_one(&s, &cfg, "sweep")?;
+    let r2 = match &other {
+        Some(o) => Some(sweep_one(o, &cfg, "compare")?),
+        None => None,
+    };
+    let elapsed = t0.elapsed().as_secs_f64();
+    if let Some(out) = &a.out {
+        write_atomic_with(out, |w| -> std::io::Result<()> {
+            csv::waterfall_header(w, r2.is_some())?;
+            match &r2 {
+                None => csv::waterfall_rows(w, &r.points, None),
+                Some(r2) => {
+                    csv::waterfall_rows(w, &r.points, Some("main"))?;
+                    csv::waterfall_rows(w, &r2.points, Some("compare"))
+                }
+            }
+        })?;
+    }
+    if a.json {
+        let mut v = sweep_json(&r);
+        if let (Some(r2), Some(o)) = (&r2, &other) {
+            v["compare"] = sweep_json(r2);
+            v["compare"]["scenario"] = json!(o.name);
+        }
+        v["scenario"] = json!(s.name);
+        v["elapsed_s"] = json!(elapsed);
+        return print_json(&v);
+    }
+    let print_result = |name: &str, r: &SweepResult| {
+        println!(
+            "{name}: {} speeds {}–{} rpm, {} s settle + {} s record each",
+            r.points.len(),
+            a.from,
+            a.to,
+            a.settle,
+            a.record
+        );
+        println!(
+            "  resonance (peak amplitude at the BPF): x at {:.0} rpm ({:.3e} m), y at {:.0} rpm ({:.3e} m)",
+            r.resonance_rpm.x, r.peak_amplitude_m.x, r.resonance_rpm.y, r.peak_amplitude_m.y
+        );
+    };
+    print_result(&s.name, &r);
+    println!(
+        "  paper: x at {:.0} rpm, y at about {:.0} rpm",
+        paper::RESONANCE_X_RPM,
+        paper::RESONANCE_Y_RPM
+    );
+    if let (Some(r2), Some(o)) = (&r2, &other) {
+        print_result(&o.name, r2);
+    }
+    println!("  computed in {elapsed:.2} s on {threads} threads");
+    if let Some(out) = &a.out {
+        println!("  wrote {}", out.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,141 @@
+//! An offscreen renderer of whole frames (3D view and panels, or the 3D view alone) into a
+//! texture read back to the CPU.
+
+use egui_wgpu::wgpu;
+
+use super::FrameRenderer;
+use crate::render::readback::{Readback, target_texture};
+use crate::render::renderer::{
+    COLOR_FORMAT, COLOR_FORMAT_RAW, DrawTarget, Msaa, default_msaa_4x, supports_msaa_4x,
+};
+use crate::render::{Gpu, RenderError, SceneRenderer};
+use crate::ui::{PanelData, UiState};
+
+/// An offscreen renderer of whole frames.
+pub struct Headless {
+    gpu: Gpu,
+    size: [u32; 2],
+    texture: wgpu::Texture,
+    view: wgpu::TextureView,
+    readback: Readback,
+    frame: Option<FrameRenderer>,
+    scene: Option<SceneRenderer>,
+    msaa_4x: bool,
+}
+
+impl Headless {
+    /// A renderer of `size` pixels, with the panels or the 3D view alone.
+    pub fn new(size: [u32; 2], panels: bool, msaa: Msaa) -> Result<Self, RenderError> {
+        let gpu = Gpu::headless()?;
+        let msaa = match msaa {
+            Msaa::Auto => default_msaa_4x(&gpu.adapter),
+            Msaa::Off => false,
+            Msaa::X4 => supports_msaa_4x(&gpu.adapter),
+        };
+        // egui draws into a gamma-space target; the 3D view alone into an sRGB one. Both read
+        // back as sRGB-encoded RGBA8, what a PNG holds.
+        let format = if panels {
+            COLOR_FORMAT_RAW
+        } else {
+            COLOR_FORMAT
+        };
+        let texture = target_texture(&gpu.device, size, format);
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let readback = Readback::new(&gpu.device, size);
+        let (frame, scene) = if panels {
+            (
+                Some(FrameRenderer::new(&gpu.device, COLOR_FORMAT_RAW, msaa)),
+                None,
+            )
+        } else {
+            (None, Some(SceneRenderer::new(&gpu.device, msaa)))
+        };
+        Ok(Self {
+            gpu,
+            size,
+            texture,
+            view,
+            readback,
+            frame,
+            scene,
+            msaa_4x: msaa,
+        })
+    }
+
+    /// The adapter in use.
+    pub fn adapter_summary(&self) -> String {
+        self.gpu.adapter_summary()
+    }
+
+    /// Renders `data` with `state` and returns the RGBA8 pixels (rows top to bottom).
+    pub fn render(
+        &mut self,
+        state: &mut UiState,
+        data: &PanelData,
+    ) -> Result<Vec<u8>, RenderError> {
+        let scope = self
+            .gpu
+            .device
+            .push_error_scope(wgpu::ErrorFilter::Validation);
+        let [w, h] = self.size;
+        if let Some(frame) = &mut self.frame {
+            let ppp = state.ui_scale.clamp(0.5, 3.0);
+            let input = egui::RawInput {
+                screen_rect: Some(egui::Rect::from_min_size(
+                    egui::Pos2::ZERO,
+                    egui::vec2(w as f32 / ppp, h as f32 / ppp),
+                )),
+                max_texture_side: Some(8192),
+                time: Some(data.sim_time_s),
+                ..Default::default()
+            };
+            let (out, _actions) = frame.layout(input, state, data);
+            let readback = &self.readback;
+            let texture = &self.texture;
+            frame.paint(
+                &self.gpu.device,
+                &self.gpu.queue,
+                &self.view,
+                self.size,
+                out,
+                Some(&mut |enc: &mut wgpu::CommandEncoder| readback.copy(enc, texture)),
+            );
+        } else if let (Some(scene), Some(snapshot)) = (&mut self.scene, &data.scene) {
+            let mut enc = self
+                .gpu
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                    label: Some("ballpass 3d"),
+                });
+            scene.render(
+                &self.gpu.device,
+                &self.gpu.queue,
+                &mut enc,
+                DrawTarget {
+                    view: &self.view,
+                    size: self.size,
+                },
+                snapshot,
+                &state.camera,
+            );
+            self.readback.copy(&mut enc, &self.texture);
+            self.gpu.queue.submit(std::iter::once(enc.finish()));
+        } else {
+            return Err(RenderError::Gpu("nothing to render".into()));
+        }
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(RenderError::Gpu(e.to_string()));
+        }
+        self.readback.read(&self.gpu.device)
+    }
+
+    /// Size, pixels.
+    pub fn size(&self) -> [u32; 2] {
+        self.size
+    }
+
+    /// MSAA samples of the 3D view.
+    pub fn msaa_samples(&self) -> u32 {
+        if self.msaa_4x { 4 } else { 1 }
+    }
+}

@@ -1,0 +1,253 @@
+//! The file form of a scenario: the plain serde structures of the TOML, with units in every key
+//! name. This is what the app edits and saves; [`super::Scenario`] is its validated form.
+
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+
+use super::params;
+use crate::bearing::{ContactModelKind, DefectKind, DefectProfile, MaterialProps};
+
+/// A scenario as written in TOML. Keys carry their units; omitted optional keys take the default
+/// stated on each field.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Display name.
+    pub name: String,
+    /// Free text shown in `ballpass presets` and the app. Default: empty.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub description: String,
+    /// Bearing geometry.
+    pub geometry: GeometryFile,
+    /// Race and ball materials.
+    pub materials: MaterialsFile,
+    /// The rigid shaft carried by the bearing.
+    pub shaft: ShaftFile,
+    /// Speeds.
+    #[serde(default)]
+    pub operation: OperationFile,
+    /// Contact law.
+    #[serde(default)]
+    pub contact: ContactFile,
+    /// Integrator settings.
+    #[serde(default)]
+    pub solver: SolverFile,
+    /// Localised defects (`[[defect]]` tables). Default: none (a healthy bearing).
+    #[serde(default, rename = "defect", skip_serializing_if = "Vec::is_empty")]
+    pub defects: Vec<DefectFile>,
+}
+
+/// `[geometry]`: sizes in metres, angles in degrees.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeometryFile {
+    /// Ball diameter D, m.
+    pub ball_diameter_m: f64,
+    /// Pitch diameter d_m, m (for Table 1, (23.58 + 28.41)/2 mm: physics.md §2).
+    pub pitch_diameter_m: f64,
+    /// Inner race groove (cross-section) radius r_i, m.
+    pub inner_groove_radius_m: f64,
+    /// Outer race groove radius r_o, m.
+    pub outer_groove_radius_m: f64,
+    /// Number of balls Z.
+    pub ball_count: i64,
+    /// Nominal contact angle α, degrees. Default 0 (deep groove, Eq. 8).
+    #[serde(default)]
+    pub contact_angle_deg: f64,
+    /// Radial clearance c_r, m (half the diametral clearance). Default 0.
+    #[serde(default)]
+    pub radial_clearance_m: f64,
+    /// Inner ring bore, m (drawing only).
+    pub bore_diameter_m: f64,
+    /// Outer ring outside diameter, m (drawing only).
+    pub outside_diameter_m: f64,
+    /// Ring width, m (drawing only).
+    pub width_m: f64,
+    /// Optional inner raceway diameter d_i, m. Normally derived (d_m − D − c_r); when given it
+    /// must agree with the other dimensions (this is how the literal Table 1 is caught).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inner_raceway_diameter_m: Option<f64>,
+    /// Optional outer raceway diameter d_o, m; normally derived (d_m + D + c_r).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outer_raceway_diameter_m: Option<f64>,
+}
+
+/// A material: a name from the table or inline properties.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum MaterialSpec {
+    /// A name from `assets/materials.toml` (case-insensitive).
+    Named(String),
+    /// Properties typed into the scenario.
+    Inline(MaterialProps),
+}
+
+impl<'de> Deserialize<'de> for MaterialSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = MaterialSpec;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str(
+                    "a material name (see `ballpass materials`) or an inline table \
+                     { youngs_modulus_pa, poisson_ratio, yield_strength_pa, density_kg_m3 }",
+                )
+            }
+            fn visit_str<E: serde::de::Error>(self, s: &str) -> Result<MaterialSpec, E> {
+                Ok(MaterialSpec::Named(s.to_string()))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<MaterialSpec, A::Error> {
+                MaterialProps::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(MaterialSpec::Inline)
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+impl fmt::Display for MaterialSpec {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            MaterialSpec::Named(n) => f.write_str(n),
+            MaterialSpec::Inline(p) => write!(
+                f,
+                "inline (E = {:.3e} Pa, ν = {}, S_y = {:.3e} Pa)",
+                p.youngs_modulus_pa, p.poisson_ratio, p.yield_strength_pa
+            ),
+        }
+    }
+}
+
+/// `[materials]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialsFile {
+    /// Inner ring.
+    pub inner_race: MaterialSpec,
+    /// Outer ring.
+    pub outer_race: MaterialSpec,
+    /// Balls.
+    pub ball: MaterialSpec,
+}
+
+/// `[shaft]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShaftFile {
+    /// Shaft mass M carried by the bearing, kg.
+    pub mass_kg: f64,
+    /// Viscous damping c, N·s/m (the paper states none). Default 30.
+    #[serde(default = "default_damping")]
+    pub damping_n_s_per_m: f64,
+    /// External force P_x on the shaft along +x (the gravity direction, down), N, added to M g.
+    /// Default 0.
+    #[serde(default)]
+    pub load_x_n: f64,
+    /// External force P_y on the shaft along +y, N. Default 0.
+    #[serde(default)]
+    pub load_y_n: f64,
+    /// Gravitational acceleration along +x, m/s². Default 9.81.
+    #[serde(default = "default_gravity")]
+    pub gravity_m_s2: f64,
+}
+
+fn default_damping() -> f64 {
+    params::DEFAULT_DAMPING_N_S_PER_M
+}
+fn default_gravity() -> f64 {
+    params::DEFAULT_GRAVITY_M_S2
+}
+
+/// `[operation]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OperationFile {
+    /// Shaft (inner race) speed, rpm. Default 3050 (the paper's x resonance).
+    #[serde(default = "default_speed")]
+    pub shaft_speed_rpm: f64,
+    /// Outer race speed, rpm (Eq. 7). Default 0 (fixed outer race, as in the paper).
+    #[serde(default)]
+    pub outer_race_speed_rpm: f64,
+}
+
+fn default_speed() -> f64 {
+    params::DEFAULT_SHAFT_SPEED_RPM
+}
+
+impl Default for OperationFile {
+    fn default() -> Self {
+        Self {
+            shaft_speed_rpm: default_speed(),
+            outer_race_speed_rpm: 0.0,
+        }
+    }
+}
+
+/// `[contact]`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactFile {
+    /// Default `"hertz"`.
+    #[serde(default)]
+    pub model: ContactModelKind,
+}
+
+/// `[solver]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverFile {
+    /// Fixed RK4 time step, s. Default 1e-5. Must be at most 1/20 of the linearised natural
+    /// period.
+    #[serde(default = "default_dt")]
+    pub time_step_s: f64,
+}
+
+fn default_dt() -> f64 {
+    params::DEFAULT_TIME_STEP_S
+}
+
+impl Default for SolverFile {
+    fn default() -> Self {
+        Self {
+            time_step_s: default_dt(),
+        }
+    }
+}
+
+/// One `[[defect]]` table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DefectFile {
+    /// Which surface carries the defect.
+    pub kind: DefectKind,
+    /// Angular position at t = 0, degrees. Outer and inner: from +x (0 = bottom, the loaded
+    /// zone). Ball: the spin angle of the defect on the ball, 0 = facing the outer race.
+    /// Default 0.
+    #[serde(default)]
+    pub angle_deg: f64,
+    /// Angular extent on its raceway (about the bearing axis) or on the ball (about the ball's
+    /// centre), degrees. Default 2.
+    #[serde(default = "default_defect_width")]
+    pub width_deg: f64,
+    /// Depth, m. The drop a ball actually makes is limited by the defect's length and the ball's
+    /// curvature. Default 20e-6.
+    #[serde(default = "default_defect_depth")]
+    pub depth_m: f64,
+    /// Default `"rectangular"`.
+    #[serde(default)]
+    pub profile: DefectProfile,
+    /// For `kind = "ball"`: the ball's index, 0-based (ball 0 starts at the bottom).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ball: Option<i64>,
+}
+
+fn default_defect_width() -> f64 {
+    params::DEFAULT_DEFECT_WIDTH_DEG
+}
+fn default_defect_depth() -> f64 {
+    params::DEFAULT_DEFECT_DEPTH_M
+}

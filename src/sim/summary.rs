@@ -1,0 +1,86 @@
+//! What the app shows about a model besides the running state: contact stiffness, natural
+//! frequencies, static deflection, critical speeds and loads. Computed once per model (one static
+//! equilibrium, which validation has usually solved already); the speed-dependent quantities are
+//! cheap functions of the speed ([`crate::physics::kinematics::Kinematics::frequencies`]).
+
+use crate::physics::modal::{self, ModalPoint, Xy};
+use crate::physics::{BallContact, BearingModel, PhysicsError};
+
+/// Samples of the cage angle over one ball-pass period for the natural frequencies' range.
+pub const RANGE_SAMPLES: usize = 24;
+
+/// Modal and contact quantities of one model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModalSummary {
+    /// Series contact stiffness K, N/m^1.5.
+    pub stiffness_n_per_m1_5: f64,
+    /// Natural frequencies with a ball at the bottom, Hz.
+    pub natural_frequencies_hz: Xy,
+    /// Their ranges over one ball-pass period (min, max), Hz; None until
+    /// [`ModalSummary::with_range`] has computed them (24 more equilibria).
+    pub range_hz: Option<(Xy, Xy)>,
+    /// Static deflection, m.
+    pub static_deflection_m: Xy,
+    /// Most loaded ball at static equilibrium.
+    pub most_loaded: Option<BallContact>,
+    /// Speeds at which the BPF crosses the natural frequencies, rpm.
+    pub critical_rpm: Xy,
+    /// BPF per rpm of shaft speed with the outer race fixed, Hz/rpm.
+    pub bpf_hz_per_rpm: f64,
+    /// Critical loads of the inner (x) and outer (y) contacts, N.
+    pub critical_load_n: Xy,
+    /// "indentation" or "flattening" per contact (inner, outer).
+    pub plastic_model: (String, String),
+}
+
+impl ModalSummary {
+    /// From an equilibrium already solved for `model` (no new solve).
+    pub fn from_equilibrium(model: &BearingModel, p: &ModalPoint) -> Self {
+        let k = &model.kinematics;
+        let f = p.natural_frequencies_hz;
+        Self {
+            stiffness_n_per_m1_5: model.contacts.stiffness_n_per_m1_5,
+            natural_frequencies_hz: f,
+            range_hz: None,
+            static_deflection_m: p.static_deflection_m,
+            most_loaded: p.most_loaded_ball,
+            critical_rpm: Xy {
+                x: k.rpm_for_bpf(f.x),
+                y: k.rpm_for_bpf(f.y),
+            },
+            bpf_hz_per_rpm: k.frequencies(1.0, 0.0).bpf_hz,
+            critical_load_n: Xy {
+                x: model.contacts.inner_yield.critical_load_n,
+                y: model.contacts.outer_yield.critical_load_n,
+            },
+            plastic_model: (
+                model.contacts.inner_yield.model.as_str().to_string(),
+                model.contacts.outer_yield.model.as_str().to_string(),
+            ),
+        }
+    }
+
+    /// Solves the equilibrium (ball at the bottom) and summarises it.
+    pub fn compute(model: &BearingModel) -> Result<Self, PhysicsError> {
+        Ok(Self::from_equilibrium(
+            model,
+            &modal::analyse_at(model, 0.0)?,
+        ))
+    }
+
+    /// Adds the natural frequencies' range over a ball-pass period ([`RANGE_SAMPLES`]
+    /// equilibria).
+    pub fn with_range(mut self, model: &BearingModel) -> Self {
+        self.range_hz = modal::range_over_ball_pass(model, RANGE_SAMPLES).ok();
+        self
+    }
+
+    /// The force at the top of the force colour scale: twice the static most loaded ball's load,
+    /// N (1 N without a loaded ball).
+    pub fn force_scale_n(&self) -> f64 {
+        self.most_loaded
+            .map(|b| 2.0 * b.load_n)
+            .filter(|f| *f > 0.0)
+            .unwrap_or(1.0)
+    }
+}

@@ -1,0 +1,100 @@
+//! What the panels show in one frame: plain data, assembled in one place from the animated
+//! simulation, the analysis' latest publication and the model's summary.
+
+use std::sync::Arc;
+
+use super::UiState;
+use crate::analysis::spectrum::SpeedSpectrum;
+use crate::physics::BallContact;
+use crate::physics::kinematics::CharacteristicFrequencies;
+use crate::render::SceneSnapshot;
+use crate::sim::{LiveSim, ModalSummary, Published, Waterfall};
+
+/// What the simulation shows this frame.
+#[derive(Debug, Clone, Default)]
+pub struct PanelData {
+    /// Scenario display name.
+    pub scenario_name: String,
+    /// What the preset selector shows: the running preset's name, or "custom" once a key
+    /// other than the speed differs from it.
+    pub preset_label: String,
+    /// The live spectrum.
+    pub spectrum: Option<SpeedSpectrum>,
+    /// The same bearing without its defects, for comparison (when defects are on).
+    pub healthy_spectrum: Option<SpeedSpectrum>,
+    /// The waterfall accumulated so far.
+    pub waterfall: Arc<Waterfall>,
+    /// Recent (t, x, y), s and m.
+    pub signal: Vec<[f64; 3]>,
+    /// Per-ball contacts (of the animated state).
+    pub contacts: Vec<BallContact>,
+    /// The model's modal and contact quantities.
+    pub summary: Option<ModalSummary>,
+    /// Characteristic frequencies at the target speed.
+    pub frequencies: Option<CharacteristicFrequencies>,
+    /// The 3D view's snapshot.
+    pub scene: Option<SceneSnapshot>,
+    /// Simulated time of the physics feeding the spectrum, s.
+    pub sim_time_s: f64,
+    /// Speed now, rpm.
+    pub rpm_now: f64,
+    /// Full sweep progress (done, total).
+    pub sweep_progress: Option<(usize, usize)>,
+    /// Frames per second of the window (None headless).
+    pub fps: Option<f32>,
+    /// Force at the top of the colour scale, N.
+    pub force_scale_n: f64,
+    /// Whether the scenario has defects.
+    pub has_defects: bool,
+    /// Contact model name.
+    pub contact_model: String,
+    /// An error to show (invalid scenario, divergence, export failure).
+    pub error: Option<String>,
+    /// A status message (last export etc.).
+    pub status: Option<String>,
+}
+
+impl PanelData {
+    /// The panels' data: `display` is the animated simulation (3D view, contact table),
+    /// `analysis` what the analysis published (spectra, waterfall, signal; the headless renderer
+    /// publishes `display` itself), `summary` the running model's quantities.
+    pub fn assemble(
+        display: &LiveSim,
+        analysis: Published,
+        summary: Option<&ModalSummary>,
+        state: &UiState,
+        scenario_name: &str,
+        preset_label: &str,
+    ) -> Self {
+        let contacts = display.contacts();
+        let force_scale_n = summary.map_or(1.0, ModalSummary::force_scale_n);
+        let scene =
+            crate::view::scene_snapshot(display, &state.view_options, &contacts, force_scale_n);
+        let model = display.model();
+        Self {
+            scenario_name: scenario_name.to_string(),
+            preset_label: preset_label.to_string(),
+            spectrum: analysis.spectrum,
+            healthy_spectrum: analysis.healthy_spectrum,
+            waterfall: analysis.waterfall,
+            signal: analysis.signal,
+            contacts,
+            summary: summary.cloned(),
+            frequencies: Some(
+                model
+                    .kinematics
+                    .frequencies(state.target_rpm(), model.outer_rpm()),
+            ),
+            scene: Some(scene),
+            sim_time_s: analysis.sim_time_s,
+            rpm_now: analysis.rpm_now,
+            sweep_progress: None,
+            fps: None,
+            force_scale_n,
+            has_defects: !state.scenario.defects.is_empty(),
+            contact_model: model.contact_model().as_str().to_string(),
+            error: analysis.error,
+            status: None,
+        }
+    }
+}

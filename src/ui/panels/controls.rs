@@ -1,0 +1,391 @@
+//! The left panel's controls (speed, bearing, view, waterfall) and the derived quantities. The
+//! bearing editors take their labels, ranges, steps and tooltips from the parameter table
+//! ([`crate::scenario::params`]).
+
+use egui::{Color32, RichText};
+
+use super::super::{PanelData, UiAction, UiState};
+use crate::bearing::{ContactModelKind, MaterialTable};
+use crate::render::View;
+use crate::scenario::params;
+use crate::scenario::{MaterialSpec, PRESETS, ScenarioFile};
+use crate::view::BallColoring;
+
+/// The controls, in sections.
+pub fn controls(
+    ui: &mut egui::Ui,
+    state: &mut UiState,
+    data: &PanelData,
+    actions: &mut Vec<UiAction>,
+) {
+    speed(ui, state, actions);
+    ui.separator();
+    bearing(ui, state, data, actions);
+    ui.separator();
+    view(ui, state);
+    ui.separator();
+    waterfall(ui, state, data, actions);
+    if let Some(e) = &data.error {
+        ui.colored_label(Color32::from_rgb(255, 110, 110), e);
+    }
+    if let Some(s) = &data.status {
+        ui.label(RichText::new(s).small());
+    }
+}
+
+fn speed(ui: &mut egui::Ui, state: &mut UiState, actions: &mut Vec<UiAction>) {
+    ui.strong("Speed");
+    if let Some(p) = params::scenario_param("operation.shaft_speed_rpm")
+        && let Some(e) = p.editor
+    {
+        let speed = ui
+            .add(
+                egui::Slider::new(&mut state.scenario.operation.shaft_speed_rpm, e.lo..=e.hi)
+                    .text(e.label)
+                    .suffix(format!(" {}", e.unit))
+                    .step_by(e.speed),
+            )
+            .on_hover_text(format!(
+                "{} ({}–{} rpm; type a value to set it exactly.)",
+                p.tip, e.lo, e.hi
+            ));
+        if speed.changed() {
+            actions.push(UiAction::SetTargetRpm(state.target_rpm()));
+        }
+    }
+    ui.horizontal(|ui| {
+        let r = ui
+            .add(
+                egui::DragValue::new(&mut state.ramp_rpm_per_s)
+                    .range(10.0..=20000.0)
+                    .suffix(" rpm/s"),
+            )
+            .on_hover_text(
+                "How fast the speed follows the slider (a ramp, so the balls never jump).",
+            );
+        if r.changed() {
+            actions.push(UiAction::SetRamp(state.ramp_rpm_per_s));
+        }
+        ui.label("ramp");
+    });
+    ui.horizontal(|ui| {
+        ui.add(
+            egui::Slider::new(&mut state.slow_motion, 0.001..=1.0)
+                .logarithmic(true)
+                .text("slow motion"),
+        )
+        .on_hover_text(
+            "Animation speed as a fraction of real time: at 3050 rpm the shaft turns 50 times a \
+             second, too fast to follow. The physics behind the spectrum keeps running at full \
+             rate.",
+        );
+    });
+    ui.horizontal(|ui| {
+        let label = if state.paused { "run" } else { "pause" };
+        if ui
+            .button(label)
+            .on_hover_text("Pause or resume the animation.")
+            .clicked()
+        {
+            state.paused = !state.paused;
+        }
+        if ui
+            .add_enabled(state.paused, egui::Button::new("step"))
+            .on_hover_text("Advance the paused animation by one frame.")
+            .clicked()
+        {
+            actions.push(UiAction::Step);
+        }
+        if ui
+            .button("reset")
+            .on_hover_text("Restart from the static equilibrium.")
+            .clicked()
+        {
+            actions.push(UiAction::Reset);
+        }
+    });
+}
+
+fn material_combo(ui: &mut egui::Ui, id: &str, spec: &mut MaterialSpec, tip: &str) -> bool {
+    let current = spec.to_string();
+    let mut changed = false;
+    egui::ComboBox::from_id_salt(id)
+        .selected_text(current.clone())
+        .width(130.0)
+        .show_ui(ui, |ui| {
+            if let Ok(table) = MaterialTable::builtin() {
+                for m in table.all() {
+                    let n = &m.name;
+                    if ui.selectable_label(current == *n, n).clicked() && current != *n {
+                        *spec = MaterialSpec::Named(n.clone());
+                        changed = true;
+                    }
+                }
+            }
+        })
+        .response
+        .on_hover_text(tip);
+    changed
+}
+
+/// A drag value for the scenario key `key`, as its table entry describes it; one grid row.
+fn param_row(ui: &mut egui::Ui, file: &mut ScenarioFile, key: &str) -> bool {
+    let Some(p) = params::scenario_param(key) else {
+        return false;
+    };
+    let Some(e) = p.editor else { return false };
+    let (lo, hi) = e.range(file.geometry.ball_diameter_m);
+    let mut v = (p.get)(file).unwrap_or(0.0) * e.scale;
+    ui.label(e.label);
+    let changed = ui
+        .add(
+            egui::DragValue::new(&mut v)
+                .range(lo..=hi)
+                .speed(e.speed)
+                .suffix(format!(" {}", e.unit)),
+        )
+        .on_hover_text(p.tip)
+        .changed();
+    ui.end_row();
+    if changed {
+        (p.set)(file, v / e.scale);
+    }
+    changed
+}
+
+fn bearing(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &mut Vec<UiAction>) {
+    ui.strong("Bearing");
+    let mut apply = false;
+    ui.horizontal(|ui| {
+        ui.label("preset");
+        egui::ComboBox::from_id_salt("preset")
+            .selected_text(data.preset_label.clone())
+            .width(170.0)
+            .show_ui(ui, |ui| {
+                for (p, _) in PRESETS {
+                    if ui.selectable_label(data.preset_label == *p, *p).clicked() {
+                        state.preset = (*p).to_string();
+                        actions.push(UiAction::LoadPreset((*p).to_string()));
+                    }
+                }
+            })
+            .response
+            .on_hover_text(
+                "A shipped bearing case (assets/presets); \"custom\" once a value other than \
+                 the speed has been edited.",
+            );
+    });
+    let sc = &mut state.scenario;
+    egui::Grid::new("bearing").num_columns(2).show(ui, |ui| {
+        ui.label("balls");
+        apply |= material_combo(ui, "ball", &mut sc.materials.ball, "Ball material (steel, glass, polymer): its modulus sets the contact stiffness K, its yield strength the critical interference δc.");
+        ui.end_row();
+        ui.label("inner race");
+        apply |= material_combo(ui, "inner", &mut sc.materials.inner_race, "Inner race material.");
+        ui.end_row();
+        ui.label("outer race");
+        apply |= material_combo(ui, "outer", &mut sc.materials.outer_race, "Outer race material.");
+        ui.end_row();
+        for key in [
+            "geometry.radial_clearance_m",
+            "shaft.load_x_n",
+            "shaft.load_y_n",
+            "shaft.mass_kg",
+            "shaft.damping_n_s_per_m",
+        ] {
+            apply |= param_row(ui, sc, key);
+        }
+        ui.label("contact law");
+        let before = sc.contact.model;
+        egui::ComboBox::from_id_salt("contact")
+            .selected_text(before.as_str())
+            .show_ui(ui, |ui| {
+                for m in ContactModelKind::ALL {
+                    ui.selectable_value(&mut sc.contact.model, m, m.as_str());
+                }
+            })
+            .response
+            .on_hover_text("hertz: Q = K δ^1.5 (the paper's simulations). jackson-green, kogut-etsion: elasto-plastic laws that soften the contact beyond the critical interference δc.");
+        apply |= sc.contact.model != before;
+        ui.end_row();
+    });
+    if data.has_defects
+        && ui
+            .checkbox(&mut state.defects_enabled, "defects on")
+            .on_hover_text("Switch the scenario's localised defects on or off, live: compare the faulty bearing's spectrum with the healthy one's (dotted).")
+            .changed()
+    {
+        apply = true;
+    }
+    if apply {
+        actions.push(UiAction::ScenarioEdited);
+    }
+    ui.horizontal(|ui| {
+        let l = ui.label("file");
+        ui.add(egui::TextEdit::singleline(&mut state.scenario_path).desired_width(95.0))
+            .labelled_by(l.id)
+            .on_hover_text("Scenario file (TOML) to open or save.");
+        if ui.button("open").clicked() {
+            actions.push(UiAction::OpenScenario(state.scenario_path.clone()));
+        }
+        if ui
+            .button("save")
+            .on_hover_text("Write the running scenario, its current target speed included.")
+            .clicked()
+        {
+            actions.push(UiAction::SaveScenario(state.scenario_path.clone()));
+        }
+    });
+}
+
+fn view(ui: &mut egui::Ui, state: &mut UiState) {
+    ui.strong("View");
+    ui.horizontal(|ui| {
+        for v in View::ALL {
+            if ui
+                .selectable_label(state.view == v, v.label())
+                .on_hover_text(match v {
+                    View::Front => {
+                        "Along the shaft axis: the ball pass and the orbit are clearest."
+                    }
+                    View::Iso => "Isometric view.",
+                    View::Section => "Rings cut open: the groove profiles and the balls in them.",
+                })
+                .clicked()
+            {
+                state.set_view(v);
+            }
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.label("balls by");
+        ui.selectable_value(&mut state.view_options.coloring, BallColoring::Regime, "regime")
+            .on_hover_text("Colour each ball by its contact regime, δ/δc (Kogut–Etsion's thresholds as the paper states them).");
+        ui.selectable_value(&mut state.view_options.coloring, BallColoring::Force, "force")
+            .on_hover_text("Colour each ball by its contact force.");
+    });
+    ui.add(
+        egui::Slider::new(&mut state.view_options.magnification, 1.0..=2000.0)
+            .logarithmic(true)
+            .text("displacement ×"),
+    )
+    .on_hover_text("Visual magnification of the shaft's displacement (micrometres in reality).");
+    ui.add(
+        egui::Slider::new(&mut state.view_options.orbit_magnification, 10.0..=50000.0)
+            .logarithmic(true)
+            .text("orbit ×"),
+    )
+    .on_hover_text("Magnification of the orbit trail about the shaft's mean position.");
+}
+
+fn waterfall(
+    ui: &mut egui::Ui,
+    state: &mut UiState,
+    data: &PanelData,
+    actions: &mut Vec<UiAction>,
+) {
+    ui.strong("Waterfall");
+    let (lo, hi) = params::speed_editor_range_rpm();
+    ui.horizontal(|ui| {
+        ui.add(
+            egui::DragValue::new(&mut state.sweep_from_rpm)
+                .range(lo..=hi)
+                .suffix(" rpm"),
+        );
+        ui.label("to");
+        ui.add(
+            egui::DragValue::new(&mut state.sweep_to_rpm)
+                .range(lo..=hi)
+                .suffix(" rpm"),
+        );
+        ui.label("step");
+        ui.add(
+            egui::DragValue::new(&mut state.sweep_step_rpm)
+                .range(10.0..=1000.0)
+                .suffix(" rpm"),
+        );
+    });
+    ui.horizontal(|ui| {
+        match data.sweep_progress {
+            Some((d, t)) => {
+                ui.add(
+                    egui::ProgressBar::new(d as f32 / t.max(1) as f32)
+                        .desired_width(150.0)
+                        .text(format!("{d}/{t}")),
+                );
+                if ui.button("cancel").on_hover_text("Stop the full sweep.").clicked() {
+                    actions.push(UiAction::CancelSweep);
+                }
+            }
+            None => {
+                if ui
+                    .button("full sweep")
+                    .on_hover_text("Compute the whole waterfall in the background, every speed settled 0.5 s and recorded 1 s (the paper's sweep), on all cores. The UI stays responsive; cancel any time.")
+                    .clicked()
+                {
+                    actions.push(UiAction::StartSweep {
+                        from_rpm: state.sweep_from_rpm,
+                        to_rpm: state.sweep_to_rpm,
+                        step_rpm: state.sweep_step_rpm,
+                    });
+                }
+                if ui.button("clear").on_hover_text("Forget the waterfall.").clicked() {
+                    actions.push(UiAction::ClearWaterfall);
+                }
+            }
+        }
+    });
+    ui.horizontal(|ui| {
+        let l = ui.label("csv");
+        ui.add(egui::TextEdit::singleline(&mut state.export_path).desired_width(95.0))
+            .labelled_by(l.id)
+            .on_hover_text("CSV file for the waterfall export.");
+        if ui
+            .button("export CSV")
+            .on_hover_text("Write the waterfall as CSV (rpm, freq_hz, amplitude_x_m, amplitude_y_m), as `ballpass sweep --out` does.")
+            .clicked()
+        {
+            actions.push(UiAction::ExportWaterfall(state.export_path.clone()));
+        }
+        if ui
+            .button("screenshot")
+            .on_hover_text("Write the current frame to PNG (the headless path); key F12.")
+            .clicked()
+        {
+            actions.push(UiAction::Screenshot);
+        }
+    });
+}
+
+/// The derived quantities of the running model and speed.
+pub fn derived(ui: &mut egui::Ui, data: &PanelData) {
+    ui.strong("Derived quantities");
+    let (Some(d), Some(f)) = (&data.summary, &data.frequencies) else {
+        ui.label("—");
+        return;
+    };
+    egui::Grid::new("derived").num_columns(2).striped(true).show(ui, |ui| {
+        let row = |ui: &mut egui::Ui, k: &str, v: String, tip: &str| {
+            ui.label(k).on_hover_text(tip);
+            ui.label(v).on_hover_text(tip);
+            ui.end_row();
+        };
+        row(ui, "contact stiffness K", format!("{:.3e} N/m^1.5", d.stiffness_n_per_m1_5), "Series Hertz stiffness of a ball's inner and outer contacts (Harris, exact elliptic integrals): Q = K δ^1.5.");
+        row(ui, "natural freq. f_x", format!("{:.2} Hz", d.natural_frequencies_hz.x), "Linearised at the static equilibrium with a ball at the bottom (the paper: 212.40 Hz).");
+        row(ui, "natural freq. f_y", format!("{:.2} Hz", d.natural_frequencies_hz.y), "The paper: 179.95 Hz. Lower than f_x: gravity loads the contacts along x, and Hertz contacts stiffen with load.");
+        let range = match d.range_hz {
+            Some((lo, hi)) => format!("{:.1}–{:.1} Hz", lo.y, hi.y),
+            None => "…".into(),
+        };
+        row(ui, "f_y over a ball pass", range, "The stiffness varies as the balls move: the range over one ball-pass period.");
+        row(ui, "BPF", format!("{:.2} Hz", f.bpf_hz), "Ball pass frequency at the target speed, Z·f_cage (Eq. 6–8).");
+        row(ui, "critical speeds", format!("x {:.0}, y {:.0} rpm", d.critical_rpm.x, d.critical_rpm.y), "Speeds at which the BPF equals f_x and f_y.");
+        row(ui, "static deflection", format!("{:.3} µm", d.static_deflection_m.x * 1e6), "Shaft deflection under M g + P_x at static equilibrium.");
+        if let Some(b) = &d.most_loaded {
+            row(ui, "most loaded ball", format!("{:.2} N, δ/δc = {:.2}", b.load_n, b.ratio), "Load and δ/δc of the most loaded ball at static equilibrium; δc is the critical interference (Eq. 1) where yield begins.");
+            row(ui, "its regime", b.regime.label().to_string(), "≤ 1 elastic; 1–6 a plastic zone below the surface; 6–68 elastic-plastic; > 68 fully plastic (Kogut & Etsion, as the paper states).");
+        }
+        row(ui, "yield model", format!("inner {}, outer {}", d.plastic_model.0, d.plastic_model.1), "Indentation: a harder ball presses into a softer race (it yields first). Flattening: a softer ball flattens on a harder race.");
+        row(ui, "critical loads P_c", format!("{:.1} / {:.1} N", d.critical_load_n.x, d.critical_load_n.y), "Ball load at which the inner / outer contact starts to yield (maximum Hertz pressure = C·S_y).");
+    });
+}

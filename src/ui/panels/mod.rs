@@ -1,0 +1,179 @@
+//! The panels: top bar, controls (left), spectrum and waterfall (right), time signal, orbit and
+//! contact table (bottom), and the 3D view in the centre.
+
+mod controls;
+mod view3d;
+
+use egui::{Color32, RichText, Sense};
+
+use super::plots::{self, PlotCache};
+use super::{Axis, PanelData, UiAction, UiState};
+use crate::view::regime_color;
+
+pub use view3d::central_view;
+
+fn c32(c: [f32; 4]) -> Color32 {
+    Color32::from_rgb(
+        (c[0] * 255.0) as u8,
+        (c[1] * 255.0) as u8,
+        (c[2] * 255.0) as u8,
+    )
+}
+
+/// Title, status and the current speed.
+pub fn top_bar(ui: &mut egui::Ui, state: &UiState, data: &PanelData) {
+    egui::Panel::top("top").show(ui, |ui| {
+        ui.horizontal(|ui| {
+            ui.heading("ballpass");
+            ui.label(RichText::new(&data.scenario_name).strong());
+            ui.separator();
+            let bpf = data.spectrum.as_ref().map(|s| s.bpf_hz).unwrap_or(0.0);
+            ui.label(format!(
+                "speed {:.0} rpm (target {:.0})  ·  BPF {:.1} Hz  ·  t = {:.2} s",
+                data.rpm_now,
+                state.target_rpm(),
+                bpf,
+                data.sim_time_s
+            ))
+            .on_hover_text(
+                "Shaft speed now and the target it ramps to; the ball pass frequency \
+                 BPF = Z·f_cage (Eq. 6) at that speed; simulated time of the physics that feeds \
+                 the spectrum.",
+            );
+            if let Some(fps) = data.fps {
+                ui.separator();
+                ui.label(format!("{fps:.0} fps"));
+            }
+            if let Some((d, t)) = data.sweep_progress {
+                ui.separator();
+                ui.label(format!("full sweep {d}/{t}"));
+            }
+        });
+    });
+}
+
+/// The controls and the derived quantities.
+pub fn left_panel(
+    ui: &mut egui::Ui,
+    state: &mut UiState,
+    data: &PanelData,
+    actions: &mut Vec<UiAction>,
+) {
+    let w = ui.ctx().content_rect().width();
+    egui::Panel::left("controls")
+        .exact_size((0.22 * w).clamp(180.0, 360.0))
+        .resizable(false)
+        .show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                controls::controls(ui, state, data, actions);
+                ui.separator();
+                controls::derived(ui, data);
+            });
+        });
+}
+
+/// Spectrum and waterfall.
+pub fn right_panel(
+    ui: &mut egui::Ui,
+    state: &mut UiState,
+    data: &PanelData,
+    cache: &mut PlotCache,
+) {
+    let w = ui.ctx().content_rect().width();
+    egui::Panel::right("plots")
+        .exact_size((0.34 * w).clamp(220.0, 640.0))
+        .resizable(false)
+        .show(ui, |ui| {
+            let h = ui.available_height();
+            ui.strong("Live spectrum")
+                .on_hover_text("The spectrum over the last half second, updated continuously.");
+            plots::spectrum(ui, data, (0.48 * h - 30.0).max(80.0));
+            ui.horizontal(|ui| {
+                ui.strong("Waterfall");
+                ui.selectable_value(&mut state.waterfall_axis, Axis::X, "x");
+                ui.selectable_value(&mut state.waterfall_axis, Axis::Y, "y");
+                ui.label(format!("{} speeds", data.waterfall.rows.len()));
+            });
+            plots::waterfall(
+                ui,
+                state,
+                data,
+                cache,
+                (ui.available_height() - 10.0).max(80.0),
+            );
+        });
+}
+
+/// Time signal, orbit and contact table.
+pub fn bottom_panel(ui: &mut egui::Ui, _state: &UiState, data: &PanelData) {
+    egui::Panel::bottom("bottom")
+        .exact_size((0.285 * ui.ctx().content_rect().height()).clamp(150.0, 320.0))
+        .resizable(false)
+        .show(ui, |ui| {
+            let h = (ui.available_height() - 22.0).max(60.0);
+            let w = ui.available_width();
+            ui.horizontal_top(|ui| {
+                for (i, frac) in [0.36f32, 0.26, 0.38].into_iter().enumerate() {
+                    ui.allocate_ui(egui::vec2(w * frac - 8.0, h + 20.0), |ui| {
+                        ui.vertical(|ui| match i {
+                            0 => {
+                                ui.strong("Time signal");
+                                plots::time_signal(ui, data, h);
+                            }
+                            1 => {
+                                ui.strong("Shaft orbit");
+                                plots::orbit(ui, data, h);
+                            }
+                            _ => {
+                                ui.strong("Contacts").on_hover_text(
+                                    "Each ball's radial deflection δ, load Q and δ/δc now (the \
+                                     animated state); the dot is coloured by its regime.",
+                                );
+                                contact_table(ui, data);
+                            }
+                        });
+                    });
+                }
+            });
+        });
+}
+
+fn contact_table(ui: &mut egui::Ui, data: &PanelData) {
+    egui::ScrollArea::vertical()
+        .id_salt("contacts")
+        .show(ui, |ui| {
+            ui.spacing_mut().item_spacing.y = 0.0;
+            ui.spacing_mut().interact_size.y = 13.0;
+            egui::Grid::new("contacts")
+                .striped(true)
+                .num_columns(4)
+                .spacing(egui::vec2(8.0, 0.0))
+                .show(ui, |ui| {
+                    for h in ["ball", "δ (µm)", "Q (N)", "δ/δc"] {
+                        ui.label(RichText::new(h).small().strong());
+                    }
+                    ui.end_row();
+                    for (j, b) in data.contacts.iter().enumerate() {
+                        let color = c32(regime_color(b.regime));
+                        ui.horizontal(|ui| {
+                            let (r, _) =
+                                ui.allocate_exact_size(egui::vec2(10.0, 10.0), Sense::hover());
+                            ui.painter().circle_filled(r.center(), 4.5, color);
+                            ui.label(RichText::new(format!("{j}")).small());
+                        })
+                        .response
+                        .on_hover_text(format!(
+                            "ball {j} at θ = {:.0}° from the bottom: {}",
+                            b.angle_rad.to_degrees(),
+                            b.regime.label()
+                        ));
+                        ui.label(
+                            RichText::new(format!("{:.2}", b.deflection_m.max(0.0) * 1e6)).small(),
+                        );
+                        ui.label(RichText::new(format!("{:.2}", b.load_n)).small());
+                        ui.label(RichText::new(format!("{:.2}", b.ratio)).small());
+                        ui.end_row();
+                    }
+                });
+        });
+}

@@ -1,0 +1,188 @@
+//! The 3D view in the centre: the scene as an egui_wgpu paint callback, its overlay (view name,
+//! magnification, legend, gravity) and the camera controls.
+
+use egui::{Align2, Color32, FontId, RichText, Sense, Stroke};
+
+use super::super::{PanelData, UiState};
+use super::c32;
+use crate::physics::plastic::Regime;
+use crate::render::bridge::SceneCallback;
+use crate::view::{BallColoring, force_color, regime_color};
+
+/// The 3D view with its overlay (view name, magnification, legend, gravity) and the camera
+/// controls: drag to orbit, right-drag (or shift-drag) to pan, scroll to zoom.
+pub fn central_view(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData) {
+    egui::CentralPanel::no_frame().show(ui, |ui| {
+        let rect = ui.available_rect_before_wrap();
+        let resp = ui.allocate_rect(rect, Sense::click_and_drag());
+        if resp.dragged() {
+            let d = resp.drag_delta();
+            let pan = ui.input(|i| i.pointer.secondary_down() || i.modifiers.shift);
+            if pan {
+                state.camera.pan(d.x, d.y, rect.height());
+            } else {
+                state.camera.orbit(d.x, d.y);
+            }
+        }
+        if resp.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                state.camera.zoom((scroll * 0.003).exp());
+            }
+        }
+        let ppp = ui.ctx().pixels_per_point();
+        if let Some(scene) = &data.scene {
+            let size_px = [
+                (rect.width() * ppp).round().max(1.0) as u32,
+                (rect.height() * ppp).round().max(1.0) as u32,
+            ];
+            ui.painter().add(egui_wgpu::Callback::new_paint_callback(
+                rect,
+                SceneCallback {
+                    snapshot: scene.clone(),
+                    camera: state.camera,
+                    size_px,
+                },
+            ));
+        }
+        overlay(ui, state, data, resp.rect);
+        // The explanation sits on a small "?" in the header, not on the whole view.
+        let help = egui::Rect::from_min_size(
+            resp.rect.left_top() + egui::vec2(280.0, 8.0),
+            egui::vec2(18.0, 18.0),
+        );
+        ui.put(
+            help,
+            egui::Label::new(RichText::new("(?)").color(Color32::from_gray(200))),
+        )
+        .on_hover_text(
+            "The bearing, seen along the shaft in the front view. Balls turn with the cage \
+                 at f_cage; the shaft and inner ring are displaced by the simulated motion, \
+                 magnified; the cyan trail is the shaft centre's orbit about its mean. Gravity \
+                 (x) points down. Drag to orbit, right-drag to pan, scroll to zoom.",
+        );
+    });
+}
+
+fn overlay(ui: &egui::Ui, state: &UiState, data: &PanelData, rect: egui::Rect) {
+    let p = ui.painter_at(rect);
+    let shade = Color32::from_black_alpha(150);
+    p.rect_filled(
+        egui::Rect::from_min_size(
+            rect.left_top() + egui::vec2(4.0, 4.0),
+            egui::vec2(300.0, 40.0),
+        ),
+        4.0,
+        shade,
+    );
+    p.rect_filled(
+        egui::Rect::from_min_max(
+            egui::pos2(rect.left() + 4.0, rect.bottom() - 100.0),
+            egui::pos2(rect.left() + 168.0, rect.bottom() - 4.0),
+        ),
+        4.0,
+        shade,
+    );
+    let font = FontId::proportional(14.0);
+    let white = Color32::from_gray(230);
+    p.text(
+        rect.left_top() + egui::vec2(10.0, 8.0),
+        Align2::LEFT_TOP,
+        format!(
+            "{} view · displacement ×{:.0} · orbit ×{:.0}",
+            state.view.label(),
+            state.view_options.magnification,
+            data.scene
+                .as_ref()
+                .map_or(state.view_options.orbit_magnification, |s| s
+                    .orbit_magnification)
+        ),
+        font.clone(),
+        white,
+    );
+    p.text(
+        rect.left_top() + egui::vec2(10.0, 28.0),
+        Align2::LEFT_TOP,
+        format!("contact law: {}", data.contact_model),
+        FontId::proportional(12.0),
+        Color32::from_gray(180),
+    );
+    // Gravity arrow.
+    let g0 = rect.right_top() + egui::vec2(-30.0, 14.0);
+    let g1 = g0 + egui::vec2(0.0, 40.0);
+    p.arrow(g0, g1 - g0, Stroke::new(2.5, white));
+    p.text(
+        g0 + egui::vec2(-10.0, 18.0),
+        Align2::RIGHT_CENTER,
+        "g, x",
+        font.clone(),
+        white,
+    );
+    // Legend.
+    let mut y = rect.bottom() - 12.0;
+    match state.view_options.coloring {
+        BallColoring::Regime => {
+            for r in Regime::ALL.iter().rev() {
+                let c = c32(regime_color(*r));
+                p.circle_filled(egui::pos2(rect.left() + 15.0, y - 5.0), 5.0, c);
+                p.text(
+                    egui::pos2(rect.left() + 25.0, y - 5.0),
+                    Align2::LEFT_CENTER,
+                    r.label(),
+                    FontId::proportional(11.5),
+                    white,
+                );
+                y -= 15.0;
+            }
+            p.text(
+                egui::pos2(rect.left() + 10.0, y - 5.0),
+                Align2::LEFT_CENTER,
+                "ball contact regime, δ/δc",
+                FontId::proportional(11.5),
+                white,
+            );
+        }
+        BallColoring::Force => {
+            let w = 160.0;
+            let x0 = rect.left() + 12.0;
+            for i in 0..32 {
+                let t = i as f64 / 31.0;
+                let r = egui::Rect::from_min_size(
+                    egui::pos2(x0 + w * i as f32 / 32.0, y - 14.0),
+                    egui::vec2(w / 32.0 + 0.5, 12.0),
+                );
+                p.rect_filled(r, 0.0, c32(force_color(t)));
+            }
+            p.text(
+                egui::pos2(x0, y - 20.0),
+                Align2::LEFT_BOTTOM,
+                "0 N",
+                FontId::proportional(12.0),
+                white,
+            );
+            p.text(
+                egui::pos2(x0 + w, y - 20.0),
+                Align2::RIGHT_BOTTOM,
+                format!("{:.1} N", data.force_scale_n),
+                FontId::proportional(12.0),
+                white,
+            );
+            p.text(
+                egui::pos2(x0, y - 36.0),
+                Align2::LEFT_BOTTOM,
+                "ball contact force",
+                FontId::proportional(13.0),
+                white,
+            );
+        }
+    }
+    if data.scene.is_none() {
+        p.text(
+            rect.center(),
+            Align2::CENTER_CENTER,
+            "no bearing to show",
+            font,
+            white,
+        );
+    }
+}

@@ -1,0 +1,117 @@
+//! What the user edits in the app, saved between sessions.
+
+use serde::{Deserialize, Serialize};
+
+use crate::render::{Camera, View};
+use crate::scenario::ScenarioFile;
+use crate::view::ViewOptions;
+
+/// Which axis a waterfall shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Axis {
+    /// x (vertical, gravity).
+    #[default]
+    X,
+    /// y (horizontal).
+    Y,
+}
+
+/// Everything the user edits; saved between sessions. The scenario is the one home of every
+/// bearing value, the target speed included (`operation.shaft_speed_rpm`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct UiState {
+    /// The scenario being edited (applied on every change; shown even when validation refuses
+    /// it, while the last valid one runs).
+    pub scenario: ScenarioFile,
+    /// The preset last chosen.
+    pub preset: String,
+    /// Ramp rate for speed changes, rpm/s.
+    pub ramp_rpm_per_s: f64,
+    /// Animation speed as a fraction of real time (the physics feeding the spectrum runs at
+    /// full rate regardless).
+    pub slow_motion: f64,
+    /// Animation paused.
+    pub paused: bool,
+    /// The named view last chosen.
+    pub view: View,
+    /// The camera.
+    pub camera: Camera,
+    /// Magnification and colouring.
+    pub view_options: ViewOptions,
+    /// Which axis the waterfall shows.
+    pub waterfall_axis: Axis,
+    /// Full-sweep range and step, rpm.
+    pub sweep_from_rpm: f64,
+    /// Upper end.
+    pub sweep_to_rpm: f64,
+    /// Step.
+    pub sweep_step_rpm: f64,
+    /// Path for Open/Save of scenarios.
+    pub scenario_path: String,
+    /// Path for the sweep CSV export.
+    pub export_path: String,
+    /// The scenario's defects are switched on (off: the same bearing, healthy).
+    pub defects_enabled: bool,
+    /// UI scale (pixels per point) for projectors.
+    pub ui_scale: f32,
+}
+
+impl UiState {
+    /// The target shaft speed, rpm (the scenario's operating speed).
+    pub fn target_rpm(&self) -> f64 {
+        self.scenario.operation.shaft_speed_rpm
+    }
+
+    /// The state for a scenario file: its camera framing, defaults elsewhere.
+    pub fn for_scenario(scenario: ScenarioFile) -> Self {
+        let od_mm = (scenario.geometry.outside_diameter_m * 1e3) as f32;
+        Self {
+            scenario,
+            camera: Camera::for_view(View::Front, od_mm),
+            ..Self::default()
+        }
+    }
+
+    /// Chooses a named view: its camera and the section cut.
+    pub fn set_view(&mut self, view: View) {
+        self.view = view;
+        self.camera = Camera::for_view(
+            view,
+            (self.scenario.geometry.outside_diameter_m * 1e3) as f32,
+        );
+        self.view_options.section = view == View::Section;
+    }
+}
+
+impl Default for UiState {
+    fn default() -> Self {
+        let scenario = ScenarioFile::default_preset().unwrap_or_else(|_| fallback_scenario());
+        let od_mm = (scenario.geometry.outside_diameter_m * 1e3) as f32;
+        Self {
+            scenario,
+            preset: crate::scenario::DEFAULT_PRESET.to_string(),
+            ramp_rpm_per_s: crate::physics::dynamics::DEFAULT_RAMP_RPM_PER_S,
+            slow_motion: 0.02,
+            paused: false,
+            view: View::Front,
+            camera: Camera::for_view(View::Front, od_mm),
+            view_options: ViewOptions::default(),
+            waterfall_axis: Axis::X,
+            sweep_from_rpm: 500.0,
+            sweep_to_rpm: 5000.0,
+            sweep_step_rpm: 50.0,
+            scenario_path: "scenario.toml".into(),
+            export_path: "waterfall.csv".into(),
+            defects_enabled: true,
+            ui_scale: 1.0,
+        }
+    }
+}
+
+/// The default preset's text parsed without validation (only if the built-in preset failed,
+/// which a test rules out).
+fn fallback_scenario() -> ScenarioFile {
+    let text = crate::scenario::PRESETS[0].1;
+    toml::from_str(text).unwrap_or_else(|_| unreachable!("the default preset parses (tested)"))
+}

@@ -1,0 +1,148 @@
+//! The adapter between the simulation and the 3D view: how the running state becomes the
+//! renderer's plain [`SceneSnapshot`] (model axes to world axes, magnification, colours by
+//! regime or force), and the palette the panels share. Above [`crate::sim`], below
+//! [`crate::ui`]; the renderer knows none of it.
+
+pub mod palette;
+
+use crate::bearing::DefectKind;
+use crate::physics::BallContact;
+use crate::render::scene::{BearingDims, DefectMark, SceneSnapshot};
+use crate::sim::LiveSim;
+
+pub use palette::{color_ramp, force_color, heat_color, regime_color};
+
+/// How balls are coloured.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BallColoring {
+    /// By contact regime (δ/δc).
+    #[default]
+    Regime,
+    /// By contact force.
+    Force,
+}
+
+/// What the 3D view shows besides the state.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ViewOptions {
+    /// Magnification of the shaft's displacement (the motion is micrometres).
+    pub magnification: f32,
+    /// Magnification of the orbit trail about its mean.
+    pub orbit_magnification: f32,
+    /// Ball colouring.
+    pub coloring: BallColoring,
+    /// Cut the rings open.
+    pub section: bool,
+}
+
+impl Default for ViewOptions {
+    fn default() -> Self {
+        Self {
+            magnification: 40.0,
+            orbit_magnification: 3000.0,
+            coloring: BallColoring::Regime,
+            section: false,
+        }
+    }
+}
+
+/// The renderer's snapshot of `live` now. `contacts` are [`LiveSim::contacts`] (computed once
+/// per frame by the caller, who shows them in the contact table too); `force_scale_n` is the
+/// force at the top of the colour scale.
+pub fn scene_snapshot(
+    live: &LiveSim,
+    view: &ViewOptions,
+    contacts: &[BallContact],
+    force_scale_n: f64,
+) -> SceneSnapshot {
+    let model = live.model();
+    let g = &model.geometry;
+    let mm = |m: f64| (m * 1e3) as f32;
+    let ball_colors = contacts
+        .iter()
+        .map(|b| match view.coloring {
+            BallColoring::Regime => regime_color(b.regime),
+            BallColoring::Force => force_color(b.load_n / force_scale_n),
+        })
+        .collect();
+    // Model (x down, y right) → world (x = y, y = −x), mm, magnified.
+    let to_world = |x: f64, y: f64, mag: f32| [mm(y) * mag, -mm(x) * mag];
+    let [x, y, _, _] = live.sim().state();
+    let mean = live.mean_displacement_m();
+    let centre = to_world(mean[0], mean[1], view.magnification);
+    let recent = live.recent(live.settings().trail_s);
+    let orbit_mag =
+        orbit_magnification_used(view.orbit_magnification, &recent, mean, g.bore_diameter_m);
+    let trail = recent
+        .iter()
+        .map(|p| {
+            let d = to_world(p[1] - mean[0], p[2] - mean[1], orbit_mag);
+            [centre[0] + d[0], centre[1] + d[1]]
+        })
+        .collect();
+    let angles = live.sim().angles();
+    let defects = model
+        .defects
+        .iter()
+        .map(|d| match d.kind {
+            DefectKind::Outer => DefectMark::Outer {
+                angle_rad: d.angle_rad as f32,
+                width_rad: (2.0 * d.half_width_rad) as f32,
+            },
+            DefectKind::Inner => DefectMark::Inner {
+                angle_rad: d.angle_rad as f32,
+                width_rad: (2.0 * d.half_width_rad) as f32,
+            },
+            DefectKind::Ball => DefectMark::Ball {
+                ball: d.ball,
+                angle_rad: d.angle_rad as f32,
+            },
+        })
+        .collect();
+    SceneSnapshot {
+        dims: BearingDims {
+            ball_diameter: mm(g.ball_diameter_m),
+            pitch_diameter: mm(g.pitch_diameter_m),
+            inner_raceway_diameter: mm(g.inner_raceway_diameter_m()),
+            outer_raceway_diameter: mm(g.outer_raceway_diameter_m()),
+            inner_groove_radius: mm(g.inner_groove_radius_m),
+            outer_groove_radius: mm(g.outer_groove_radius_m),
+            bore_diameter: mm(g.bore_diameter_m),
+            outside_diameter: mm(g.outside_diameter_m),
+            width: mm(g.width_m),
+            ball_count: g.ball_count,
+        },
+        cage_angle_rad: angles.cage_rad as f32,
+        shaft_angle_rad: angles.shaft_rad as f32,
+        outer_angle_rad: angles.outer_rad as f32,
+        spin_angle_rad: angles.spin_rad as f32,
+        ball_colors,
+        shaft_offset_mm: to_world(x, y, view.magnification),
+        trail_mm: trail,
+        orbit_magnification: orbit_mag,
+        defects,
+        section: view.section,
+    }
+}
+
+/// The orbit magnification actually drawn: the requested one, reduced when the orbit would
+/// leave the shaft's end face (80 % of its radius), so a faulty bearing's large vibration stays
+/// on screen; the overlay shows the factor used.
+fn orbit_magnification_used(
+    requested: f32,
+    recent: &[[f64; 3]],
+    mean: [f64; 2],
+    bore_diameter_m: f64,
+) -> f32 {
+    let max_dev_m = recent
+        .iter()
+        .map(|p| (p[1] - mean[0]).hypot(p[2] - mean[1]))
+        .fold(0.0, f64::max);
+    let room_m = 0.8 * 0.5 * bore_diameter_m;
+    if max_dev_m * f64::from(requested) > room_m && max_dev_m > 0.0 {
+        (room_m / max_dev_m) as f32
+    } else {
+        requested
+    }
+}
