@@ -116,3 +116,89 @@ fn an_invalid_scenario_is_refused_in_the_ui() {
     h.step();
     assert!(h.query_by_label_contains("shaft.mass_kg = -1").is_some());
 }
+
+/// Save writes the scenario that runs, speed included (issue #9: it used to write the preset's
+/// speed), and opening that file runs it at that speed.
+#[test]
+fn save_round_trips_the_running_state() {
+    use ballpass::ui::UiAction;
+    let dir = std::env::temp_dir().join(format!("ballpass-save-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let path = dir.join("saved.toml");
+    let mut h = harness();
+    h.step();
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, "target speed")
+        .set_value_accesskit(2000.0);
+    h.step();
+    {
+        let c = &mut h.state_mut().0;
+        c.state.scenario.shaft.mass_kg = 0.7;
+        c.handle(UiAction::ScenarioEdited);
+        assert_eq!(c.scenario().assembly.shaft.mass_kg, 0.7, "the edit runs");
+        c.handle(UiAction::SaveScenario(path.display().to_string()));
+        assert!(c.error().is_none(), "{:?}", c.error());
+    }
+    let saved = ballpass::scenario::Scenario::from_path(&path, &[]).expect("saved file valid");
+    assert_eq!(saved.shaft_speed_rpm, 2000.0);
+    assert_eq!(saved.assembly.shaft.mass_kg, 0.7);
+
+    // A fresh app opening it runs that speed and mass.
+    let mut c = Controller::new(UiState::default(), false);
+    c.handle(UiAction::OpenScenario(path.display().to_string()));
+    assert!(c.error().is_none(), "{:?}", c.error());
+    assert_eq!(c.state.target_rpm(), 2000.0);
+    assert!((c.display().sim().target_shaft_speed_rpm() - 2000.0).abs() < 1e-9);
+    assert_eq!(c.scenario().assembly.shaft.mass_kg, 0.7);
+    // Saving again writes the same scenario.
+    let again = dir.join("again.toml");
+    c.handle(UiAction::SaveScenario(again.display().to_string()));
+    assert_eq!(
+        std::fs::read_to_string(&path).expect("a"),
+        std::fs::read_to_string(&again).expect("b")
+    );
+}
+
+/// An edit is carried out with the least work its kind needs: a speed change builds nothing and
+/// solves no equilibrium; a mass change builds nothing and solves one; a material change builds
+/// the model once (issue #9). Counted with the physics' work counters, analysis inline.
+#[test]
+fn edits_cost_what_their_kind_needs() {
+    use ballpass::physics::counters;
+    use ballpass::ui::UiAction;
+    let mut c = Controller::new(UiState::default(), false);
+    c.tick(0.05);
+    let count = |c: &mut Controller, f: &dyn Fn(&mut Controller)| {
+        let (b0, e0) = counters::snapshot();
+        f(c);
+        let (b1, e1) = counters::snapshot();
+        (b1 - b0, e1 - e0)
+    };
+    // Other tests in this binary run in parallel and count too: take the least of a few tries.
+    let least = |c: &mut Controller, f: &dyn Fn(&mut Controller)| {
+        (0..5).map(|_| count(c, f)).min().expect("tries")
+    };
+    let speed = least(&mut c, &|c| {
+        let rpm = if c.state.target_rpm() == 2000.0 {
+            2100.0
+        } else {
+            2000.0
+        };
+        c.handle(UiAction::SetTargetRpm(rpm));
+    });
+    assert_eq!(speed, (0, 0), "speed change: (model builds, equilibria)");
+    let mass = least(&mut c, &|c| {
+        c.state.scenario.shaft.mass_kg *= 1.001;
+        c.handle(UiAction::ScenarioEdited);
+    });
+    assert_eq!(mass, (0, 1), "mass change");
+    let material = least(&mut c, &|c| {
+        let next = if c.state.scenario.materials.ball.to_string() == "Si3N4" {
+            "AISI52100"
+        } else {
+            "Si3N4"
+        };
+        c.state.scenario.materials.ball = ballpass::scenario::MaterialSpec::Named(next.into());
+        c.handle(UiAction::ScenarioEdited);
+    });
+    assert_eq!(material, (1, 1), "material change");
+}

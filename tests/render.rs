@@ -54,10 +54,9 @@ fn live(preset: &str, rpm: f64, t: f64) -> (ScenarioFile, LiveSim) {
 fn panel_data(live: &mut LiveSim, state: &UiState, summary: bool) -> PanelData {
     let m = Arc::clone(live.model());
     let summary = summary.then(|| ModalSummary::compute(&m).expect("summary").with_range(&m));
-    let published = live.publish(Default::default());
-    PanelData::assemble(
+    PanelData::of_single(
         live,
-        published,
+        Default::default(),
         summary.as_ref(),
         state,
         "6203 polymer hybrid (seed Table 1)",

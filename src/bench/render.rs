@@ -59,10 +59,9 @@ pub fn frame_timing(
     let mut total = 0.0;
     for i in 0..frames.max(2) {
         live.advance(1.0 / 30.0)?;
-        let published = live.publish(Arc::clone(&waterfall));
-        let data = PanelData::assemble(
-            &live,
-            published,
+        let data = PanelData::of_single(
+            &mut live,
+            Arc::clone(&waterfall),
             summary.as_ref(),
             &state,
             &s.name,

@@ -153,10 +153,9 @@ pub fn render(
         if i > 0 {
             live.advance(1.0 / job.fps)?;
         }
-        let published = live.publish(Arc::clone(&waterfall));
-        let data = PanelData::assemble(
-            &live,
-            published,
+        let data = PanelData::of_single(
+            &mut live,
+            Arc::clone(&waterfall),
             summary.as_ref(),
             &state,
             &job.scenario.name,

@@ -93,3 +93,68 @@ fn set_in_value(
         other => Err(format!("`{name}` is a {}, not a table", other.type_str())),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table() -> toml::Table {
+        super::super::preset_text(super::super::DEFAULT_PRESET)
+            .expect("preset")
+            .1
+            .parse()
+            .expect("toml")
+    }
+
+    #[test]
+    fn dotted_keys_set_values_with_their_types() {
+        let mut t = table();
+        apply_override(&mut t, "geometry.radial_clearance_m=5e-6").expect("set");
+        apply_override(&mut t, "materials.ball=Si3N4").expect("set");
+        apply_override(&mut t, "geometry.ball_count = 9").expect("set");
+        assert_eq!(t["geometry"]["radial_clearance_m"].as_float(), Some(5e-6));
+        assert_eq!(t["materials"]["ball"].as_str(), Some("Si3N4"));
+        assert_eq!(t["geometry"]["ball_count"].as_integer(), Some(9));
+        // An inline table is a value too.
+        apply_override(
+            &mut t,
+            "materials.ball={ youngs_modulus_pa = 2e11, poisson_ratio = 0.3, yield_strength_pa = 2e9, density_kg_m3 = 7800 }",
+        )
+        .expect("inline");
+        assert!(t["materials"]["ball"].is_table());
+    }
+
+    /// `defect.N.key` with N = the number of defects appends one; N past it is refused with the
+    /// index to use.
+    #[test]
+    fn defect_indices_append_and_address() {
+        let mut t = table();
+        apply_override(&mut t, "defect.0.kind=outer").expect("append");
+        apply_override(&mut t, "defect.0.depth_m=1e-5").expect("address");
+        apply_override(&mut t, "defect.1.kind=ball").expect("append");
+        let d = t["defect"].as_array().expect("array");
+        assert_eq!(d.len(), 2);
+        assert_eq!(d[0]["kind"].as_str(), Some("outer"));
+        assert_eq!(d[0]["depth_m"].as_float(), Some(1e-5));
+        let e = apply_override(&mut t, "defect.5.kind=inner").expect_err("past the end");
+        let msg = e.to_string();
+        assert!(msg.contains("index 5") && msg.contains("use 2"), "{msg}");
+    }
+
+    #[test]
+    fn malformed_overrides_are_refused_with_the_key() {
+        let mut t = table();
+        for (spec, want) in [
+            ("geometry.ball_count", "expected KEY=VALUE"),
+            ("geometry..x=1", "empty key segment"),
+            ("name.x=1", "is a string, not a table"),
+            ("defect.x.kind=outer", "must be an index"),
+        ] {
+            if spec.starts_with("defect.x") {
+                apply_override(&mut t, "defect.0.kind=outer").expect("append");
+            }
+            let e = apply_override(&mut t, spec).expect_err(spec);
+            assert!(e.to_string().contains(want), "{spec}: {e}");
+        }
+    }
+}

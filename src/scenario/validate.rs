@@ -485,3 +485,124 @@ pub(super) fn feasibility_violations(e: &PhysicsError, s: &Scenario) -> Vec<Viol
         other => vec![Violation::new("", "", other.to_string())],
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn file() -> ScenarioFile {
+        ScenarioFile::default_preset().expect("preset")
+    }
+
+    fn violations(f: &ScenarioFile) -> Vec<Violation> {
+        let table = MaterialTable::builtin().expect("table");
+        validate_fields(f, &table).err().unwrap_or_default()
+    }
+
+    /// The shipped default preset is valid and maps to SI.
+    #[test]
+    fn the_default_preset_validates() {
+        let table = MaterialTable::builtin().expect("table");
+        let s = validate_fields(&file(), &table).expect("valid");
+        assert_eq!(s.assembly.geometry.ball_count, 10);
+        assert_eq!(s.assembly.geometry.contact_angle_rad, 0.0);
+        assert_eq!(s.shaft_speed_rpm, 3050.0);
+        assert_eq!(s.assembly.materials.ball.name, "AISI52100");
+    }
+
+    /// Each violation names its key, its value and the table's range.
+    #[test]
+    fn out_of_range_values_name_key_value_and_range() {
+        let mut f = file();
+        f.shaft.mass_kg = -1.0;
+        f.geometry.radial_clearance_m = 1e-3;
+        f.solver.time_step_s = f64::NAN;
+        let v = violations(&f);
+        let text: Vec<String> = v.iter().map(|v| v.to_string()).collect();
+        assert!(
+            text.contains(&"shaft.mass_kg = -1: must be in (0, 10000] kg".to_string()),
+            "{text:?}"
+        );
+        assert!(
+            text.contains(
+                &"geometry.radial_clearance_m = 0.001: must be in [0, 4.26e-4] m (at most a \
+                  tenth of the ball diameter)"
+                    .to_string()
+            ),
+            "{text:?}"
+        );
+        assert!(
+            text.contains(
+                &"solver.time_step_s = nan: must be a finite number in (0, 0.001] s".to_string()
+            ),
+            "{text:?}"
+        );
+        assert_eq!(v.len(), 3, "{text:?}");
+    }
+
+    /// A D-relative bound falls back when D itself is invalid, and is not reported twice.
+    #[test]
+    fn bounds_relative_to_an_invalid_ball_diameter() {
+        let mut f = file();
+        f.geometry.ball_diameter_m = 0.0;
+        let v = violations(&f);
+        assert!(v.iter().any(|v| v.key == "geometry.ball_diameter_m"));
+        // With D unknown, the grooves and clearance are only checked for sign: no violation.
+        assert!(
+            !v.iter()
+                .any(|v| v.key.contains("groove") || v.key.contains("clearance"))
+        );
+    }
+
+    #[test]
+    fn groove_tighter_than_the_ball_has_its_own_message() {
+        let mut f = file();
+        f.geometry.inner_groove_radius_m = 0.002;
+        let v = violations(&f);
+        assert_eq!(v.len(), 1);
+        assert!(
+            v[0].message
+                .contains("larger than the ball radius 0.00213 m"),
+            "{}",
+            v[0]
+        );
+    }
+
+    #[test]
+    fn defect_fields_are_checked_with_their_index() {
+        let mut f = file();
+        f.defects.push(crate::scenario::DefectFile {
+            kind: DefectKind::Outer,
+            angle_deg: 0.0,
+            width_deg: 200.0,
+            depth_m: 1e-5,
+            profile: Default::default(),
+            ball: Some(3),
+        });
+        let text: Vec<String> = violations(&f).iter().map(|v| v.to_string()).collect();
+        assert!(
+            text.iter()
+                .any(|t| t.starts_with("defect.0.width_deg = 200: must be in (0, 90]")),
+            "{text:?}"
+        );
+        assert!(
+            text.iter()
+                .any(|t| t.starts_with("defect.0.ball = 3: applies only to kind")),
+            "{text:?}"
+        );
+    }
+
+    #[test]
+    fn numbers_format_compactly() {
+        for (v, s) in [
+            (0.00426, "0.00426"),
+            (5e-6, "5e-6"),
+            (10000.0, "10000"),
+            (2.35405e-4, "2.35405e-4"),
+            (1e7, "1e7"),
+            (f64::INFINITY, "inf"),
+        ] {
+            assert_eq!(fmt_num(v), s);
+        }
+    }
+}

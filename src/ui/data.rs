@@ -55,6 +55,20 @@ pub struct PanelData {
 }
 
 impl PanelData {
+    /// The panels' data of a single simulation that is both the animation and the analysis (the
+    /// headless renderer): `live` publishes itself with `waterfall`.
+    pub fn of_single(
+        live: &mut LiveSim,
+        waterfall: Arc<Waterfall>,
+        summary: Option<&ModalSummary>,
+        state: &UiState,
+        scenario_name: &str,
+        preset_label: &str,
+    ) -> Self {
+        let published = live.publish(waterfall);
+        Self::assemble(live, published, summary, state, scenario_name, preset_label)
+    }
+
     /// The panels' data: `display` is the animated simulation (3D view, contact table),
     /// `analysis` what the analysis published (spectra, waterfall, signal; the headless renderer
     /// publishes `display` itself), `summary` the running model's quantities.
