@@ -440,3 +440,126 @@ fn runup_and_envelope_commands() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("envelope of the acceleration"), "{text}");
 }
+
+/// The paper's figures appear beside the model's only for a scenario that reproduces the paper
+/// (the seed's preset says so), not for every bearing (issue #14).
+#[test]
+fn paper_comparison_only_for_the_seed_case() {
+    let out = ballpass(&["modal"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}");
+    assert!(text.contains("(paper 212.40 Hz, 3050 rpm)"), "{text}");
+    let out = ballpass(&["--preset", "6201-polymer-hybrid", "modal"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}");
+    assert!(!text.contains("(paper "), "{text}");
+    let out = ballpass(&["--preset", "6201-polymer-hybrid", "modal", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert!(v.get("paper").is_none(), "{v}");
+}
+
+/// `spectrum --envelope` reports the envelope at the fault frequencies in m/s², not a
+/// displacement at the BPF (issue #14).
+#[test]
+fn envelope_reports_fault_lines_in_its_unit() {
+    let out = ballpass(&[
+        "--preset",
+        "6203-outer-race-fault",
+        "spectrum",
+        "--rpm",
+        "3050",
+        "--envelope",
+        "--settle",
+        "0.3",
+        "--record",
+        "0.5",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}");
+    assert!(
+        text.contains("envelope amplitude at the fault frequencies"),
+        "{text}"
+    );
+    assert!(text.contains("BPFO") && text.contains("m/s²"), "{text}");
+    assert!(!text.contains("amplitude at the BPF"), "{text}");
+    let out = ballpass(&[
+        "--preset",
+        "6203-outer-race-fault",
+        "spectrum",
+        "--rpm",
+        "3050",
+        "--envelope",
+        "--settle",
+        "0.3",
+        "--record",
+        "0.5",
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let lines = v["envelope_at_m_s2"].as_array().expect("lines");
+    let bpfo = lines.iter().find(|l| l["line"] == "BPFO").expect("BPFO");
+    let bpfi = lines.iter().find(|l| l["line"] == "BPFI").expect("BPFI");
+    // An outer-race spall: its line stands far above the inner race's.
+    assert!(
+        bpfo["x"].as_f64().expect("x") > 5.0 * bpfi["x"].as_f64().expect("x"),
+        "{lines:?}"
+    );
+    assert!(v.get("amplitude_at_bpf_m").is_none());
+}
+
+/// The drawing-only keys may be left out (defaults from the geometry); given, they are still
+/// checked (issue #14).
+#[test]
+fn drawing_keys_are_optional() {
+    let dir = std::env::temp_dir().join(format!("ballpass-drawing-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let text: String = ballpass::scenario::PRESETS[0]
+        .1
+        .lines()
+        .filter(|l| {
+            !(l.starts_with("bore_diameter_m")
+                || l.starts_with("outside_diameter_m")
+                || l.starts_with("width_m"))
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let path = dir.join("no-drawing.toml");
+    std::fs::write(&path, text).expect("write");
+    let out = ballpass(&[
+        "--scenario",
+        path.to_str().expect("utf8"),
+        "modal",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    rejects(
+        &["geometry.bore_diameter_m=0.03"],
+        &[
+            "geometry.bore_diameter_m = 0.03",
+            "smaller than the inner raceway",
+        ],
+    );
+}
+
+/// With no static load and no clearance a Hertz contact has no stiffness, so there is no
+/// linear natural frequency: `modal` says so instead of printing 0 Hz or a free-vibration peak
+/// that is not there (issues #8, #14).
+#[test]
+fn no_preload_means_no_natural_frequency_and_says_so() {
+    let out = ballpass(&["modal", "--set", "shaft.gravity_m_s2=0"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(text.contains("no static load"), "{text}");
+    assert!(text.contains("not found"), "{text}");
+    let out = ballpass(&["modal", "--set", "shaft.gravity_m_s2=0", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert!(v["free_vibration_hz"]["x"].is_null(), "{v}");
+}

@@ -8,7 +8,7 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
 use ballpass::analysis::sweep::{SweepConfig, run_sweep};
-use ballpass::analysis::{calibrate_mass_kg, free_vibration_hz};
+use ballpass::analysis::{calibrate_mass_kg, free_vibration};
 use ballpass::physics::BearingModel;
 use ballpass::physics::modal::{analyse_at, range_over_ball_pass};
 use ballpass::scenario::Scenario;
@@ -36,11 +36,11 @@ fn x_natural_frequency_is_the_papers() {
         (fx / PAPER_FX_HZ - 1.0).abs() < 1e-4,
         "linearised f_x = {fx}"
     );
-    let free = free_vibration_hz(&m, 2.0).expect("free vibration");
+    let free = free_vibration(&m, 2.0).expect("free vibration");
+    let free_x = free.x_hz.expect("an x line");
     assert!(
-        (free.x / PAPER_FX_HZ - 1.0).abs() < 0.01,
-        "free f_x = {}",
-        free.x
+        (free_x / PAPER_FX_HZ - 1.0).abs() < 0.01,
+        "free f_x = {free_x}"
     );
 }
 
@@ -56,8 +56,9 @@ fn y_natural_frequency_is_a_consequence() {
         (fy / PAPER_FY_HZ - 1.0).abs() < 0.005,
         "f_y = {fy} vs paper {PAPER_FY_HZ}"
     );
-    let free = free_vibration_hz(&m, 2.0).expect("free vibration");
-    assert!((free.y - fy).abs() < 0.1, "free f_y = {}", free.y);
+    let free = free_vibration(&m, 2.0).expect("free vibration");
+    let free_y = free.y_hz.expect("a y line");
+    assert!((free_y - fy).abs() < 0.1, "free f_y = {free_y}");
     // Over one ball-pass period the y stiffness swings widely: 153.2–179.3 Hz.
     let (lo, hi) = range_over_ball_pass(&m, 72).expect("range");
     assert!(

@@ -157,30 +157,80 @@ pub fn steady_record(
     Ok(rec)
 }
 
+/// Natural frequencies read off a free vibration, per linearised mode (None: no clear line was
+/// found; never reported as a number).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct FreeVibration {
+    /// Along each mode's principal direction, in the order of [`modal::ModalPoint::modes`],
+    /// Hz.
+    pub modes_hz: [Option<f64>; 2],
+    /// The mode leaning towards x (as `natural_frequencies_hz.x`), Hz.
+    pub x_hz: Option<f64>,
+    /// The mode leaning towards y, Hz.
+    pub y_hz: Option<f64>,
+    /// The band searched, Hz: from two bins to twice the highest linearised frequency (below
+    /// 0.8 of the Nyquist frequency of the step).
+    pub search_hz: (f64, f64),
+}
+
 /// Natural frequencies "the paper's way" (Section 3.2: "the system was solved with only the
 /// initial conditions"): a free, undamped vibration at zero speed (a ball at the bottom) from the
-/// static equilibrium offset by 1 % of the static deflection in x and in y, recorded for
-/// `record_s`, with the frequency of each axis read off the strongest line of its Hann spectrum
-/// (refined between bins). Returns Hz.
-pub fn free_vibration_hz(model: &BearingModel, record_s: f64) -> Result<Xy, AnalysisError> {
+/// static equilibrium offset by 1 % of the static deflection along both linearised modes'
+/// principal directions, recorded for `record_s`. The record is projected onto each mode's
+/// direction (the modes are orthogonal, so each projection holds one mode) and its frequency
+/// read off the strongest line of the Hann spectrum (refined between bins) within
+/// [`FreeVibration::search_hz`]; a strongest line at the edge of the band is no line (None).
+/// For a load along x the directions are x and y, the paper's axes.
+pub fn free_vibration(model: &BearingModel, record_s: f64) -> Result<FreeVibration, AnalysisError> {
     let mut m = model.clone();
     m.damping_n_s_per_m = 0.0;
+    m.support_damping_n_s_per_m = 0.0;
+    m.total_damping_n_s_per_m = 0.0;
     m.outer_speed_rad_s = 0.0;
     let m = Arc::new(m);
-    let ([x0, y0], _) = modal::static_equilibrium(&m, 0.0)?;
+    let lin = modal::analyse_at(&m, 0.0)?;
+    let Xy { x: x0, y: y0 } = lin.static_deflection_m;
     let r = (x0 * x0 + y0 * y0).sqrt().max(1e-9);
-    let mut sim = Simulation::with_displacement(Arc::clone(&m), x0 + 0.01 * r, y0 + 0.01 * r);
+    let dirs = lin.modes.map(|md| md.direction_rad.sin_cos());
+    let (ox, oy) = dirs
+        .iter()
+        .fold((0.0, 0.0), |(ax, ay), (s, c)| (ax + c, ay + s));
+    let mut sim =
+        Simulation::with_displacement(Arc::clone(&m), x0 + 0.01 * r * ox, y0 + 0.01 * r * oy);
     let mut xs = Vec::new();
     let mut ys = Vec::new();
     sim.record(steps_for(record_s, m.time_step_s), &mut xs, &mut ys)?;
+    let f_lin = lin.modes[0].frequency_hz.max(lin.modes[1].frequency_hz);
+    let nyquist = 0.5 / m.time_step_s;
     let mut an = SpectrumAnalyzer::new();
-    let fmax = 5000.0;
-    let sx = an.amplitude_spectrum(&xs, m.time_step_s, Window::Hann, true, Some(fmax));
-    let sy = an.amplitude_spectrum(&ys, m.time_step_s, Window::Hann, true, Some(fmax));
-    let lo = 2.0 * sx.resolution_hz();
-    Ok(Xy {
-        x: sx.peak_in(lo, fmax).map(|p| p.0).unwrap_or(0.0),
-        y: sy.peak_in(lo, fmax).map(|p| p.0).unwrap_or(0.0),
+    let mut modes_hz = [None; 2];
+    let mut search = (0.0, 0.0);
+    if f_lin > 0.0 {
+        let hi = (2.0 * f_lin).min(0.8 * nyquist);
+        for (k, (s, c)) in dirs.iter().enumerate() {
+            let proj: Vec<f64> = xs.iter().zip(&ys).map(|(x, y)| x * c + y * s).collect();
+            let sp = an.amplitude_spectrum(&proj, m.time_step_s, Window::Hann, true, Some(hi));
+            let df = sp.resolution_hz();
+            let lo = 2.0 * df;
+            search = (lo, hi);
+            modes_hz[k] = sp
+                .peak_in(lo, hi)
+                .filter(|&(f, a)| a > 0.0 && f > lo + df && f < hi - df)
+                .map(|p| p.0);
+        }
+    }
+    // The x/y labels of `natural_frequencies_hz`: the mode whose direction leans towards x.
+    let x_first = lin.modes[0].direction_rad.cos().abs() >= lin.modes[1].direction_rad.cos().abs();
+    let (x_hz, y_hz) = if x_first {
+        (modes_hz[0], modes_hz[1])
+    } else {
+        (modes_hz[1], modes_hz[0])
+    };
+    Ok(FreeVibration {
+        modes_hz,
+        x_hz,
+        y_hz,
+        search_hz: search,
     })
 }
 

@@ -146,6 +146,10 @@ pub struct Shaft {
     pub load_y_n: f64,
     /// Gravity along +x, m/s².
     pub gravity_m_s2: f64,
+    /// Stiffness k_s of a linear support in parallel with the bearing (isotropic), N/m; 0: none.
+    pub support_stiffness_n_per_m: f64,
+    /// Damping c_s of that support, N·s/m.
+    pub support_damping_n_s_per_m: f64,
 }
 
 impl Shaft {

@@ -13,7 +13,7 @@ use crate::physics::BearingModel;
 use crate::physics::hertz::HertzContact;
 use crate::physics::modal;
 use crate::physics::plastic::{Regime, YieldOnset};
-use crate::scenario::Scenario;
+use crate::scenario::{Reproduces, Scenario};
 
 fn contact_json(c: &HertzContact, y: &YieldOnset, load_n: f64) -> serde_json::Value {
     let (a, b) = c.semi_axes_m(load_n);
@@ -155,14 +155,39 @@ const FREE_VIBRATION_S: f64 = 2.0;
 pub(super) fn modal(s: &Scenario, json_out: bool) -> Result<ExitCode> {
     let model = BearingModel::new(&s.assembly)?;
     let p = modal::analyse_at(&model, 0.0)?;
-    let (lo, hi) = modal::range_over_ball_pass(&model, 72)?;
-    let free = analysis::free_vibration_hz(&model, FREE_VIBRATION_S)?;
+    let range = modal::ball_pass_range(&model, 72)?;
+    let (lo, hi) = (range.lo, range.hi);
+    let free = analysis::free_vibration(&model, FREE_VIBRATION_S)?;
     let k = &model.kinematics;
     let f = p.natural_frequencies_hz;
+    let labels = p.mode_labels();
+    let paper_case = s.reproduces == Some(Reproduces::SeedPaper);
     if json_out {
-        return print_json(&json!({
+        let modes: Vec<_> = p
+            .modes
+            .iter()
+            .zip(labels)
+            .zip(free.modes_hz)
+            .map(|((m, label), fv)| {
+                json!({
+                    "label": label,
+                    "frequency_hz": m.frequency_hz,
+                    "direction_deg": m.direction_rad.to_degrees(),
+                    "damping_ratio": m.damping_ratio,
+                    "bpf_crossing_rpm": k.rpm_for_bpf(m.frequency_hz),
+                    "free_vibration_hz": fv,
+                })
+            })
+            .collect();
+        let mut modes = modes;
+        for (m, r) in modes.iter_mut().zip(range.modes_hz) {
+            m["range_hz"] = json!([r.0, r.1]);
+        }
+        let mut v = json!({
             "scenario": s.name,
             "natural_frequencies_hz": f,
+            "modes": modes,
+            "load_direction_deg": p.load_direction_rad.map(f64::to_degrees),
             "static_deflection_m": p.static_deflection_m,
             "stiffness_n_per_m": p.stiffness_n_per_m,
             "damping_ratio": p.damping_ratio,
@@ -170,15 +195,27 @@ pub(super) fn modal(s: &Scenario, json_out: bool) -> Result<ExitCode> {
                 "x": [lo.x, hi.x],
                 "y": [lo.y, hi.y],
             },
-            "free_vibration_hz": free,
+            "free_vibration_hz": {"x": free.x_hz, "y": free.y_hz},
+            "free_vibration_search_hz": [free.search_hz.0, free.search_hz.1],
             "bpf_crossing_rpm": {"x": k.rpm_for_bpf(f.x), "y": k.rpm_for_bpf(f.y)},
             "most_loaded_ball": p.most_loaded_ball,
-            "paper": {"natural_frequencies_hz": {"x": paper::FX_HZ, "y": paper::FY_HZ}},
-        }));
+        });
+        if paper_case {
+            v["paper"] = json!({"natural_frequencies_hz": {"x": paper::FX_HZ, "y": paper::FY_HZ}});
+        }
+        return print_json(&v);
     }
     println!("{}", s.name);
+    let support = if model.support_stiffness_n_per_m > 0.0 {
+        format!(
+            ", support spring k_s = {:.4e} N/m",
+            model.support_stiffness_n_per_m
+        )
+    } else {
+        String::new()
+    };
     println!(
-        "Static equilibrium, ball 0 at the bottom (M g + P_x = {:.3} N, P_y = {:.3} N):",
+        "Static equilibrium, ball 0 at the bottom (M g + P_x = {:.3} N, P_y = {:.3} N{support}):",
         model.force_x_n, model.force_y_n
     );
     println!(
@@ -195,31 +232,74 @@ pub(super) fn modal(s: &Scenario, json_out: bool) -> Result<ExitCode> {
             b.regime.label()
         );
     }
-    println!("Natural frequencies (linearised at that equilibrium, undamped):");
+    if p.modes.iter().all(|m| m.frequency_hz == 0.0) {
+        println!(
+            "No natural frequency: there is no static load (M g + P_x = P_y = 0) to preload the \
+             contacts, and a Hertz contact (Q = K δ^1.5) has no stiffness at zero deflection; \
+             add gravity or a load, or a support spring. (Free vibration: not found.)"
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    match p.load_direction_rad {
+        Some(l) if labels[0].starts_with('a') => println!(
+            "Natural frequencies (linearised at that equilibrium, undamped; the load points {:.1}° from x, so the modes are named by it):",
+            l.to_degrees()
+        ),
+        _ => println!("Natural frequencies (linearised at that equilibrium, undamped):"),
+    }
+    // Highest first, as the paper lists x before y.
+    for (m, label) in p.modes.iter().zip(labels).rev() {
+        let rpm = k.rpm_for_bpf(m.frequency_hz);
+        let paper_note = match (paper_case, label) {
+            (true, "x") => format!(
+                "   (paper {:.2} Hz, {:.0} rpm)",
+                paper::FX_HZ,
+                paper::RESONANCE_X_RPM
+            ),
+            (true, "y") => format!(
+                "   (paper {:.2} Hz, about {:.0} rpm)",
+                paper::FY_HZ,
+                paper::RESONANCE_Y_RPM
+            ),
+            _ => String::new(),
+        };
+        println!(
+            "  {label} {:8.2} Hz   direction {:6.1}°   ζ = {:.2} %   BPF crosses it at {rpm:.0} rpm{paper_note}",
+            m.frequency_hz,
+            m.direction_rad.to_degrees(),
+            100.0 * m.damping_ratio,
+        );
+    }
+    let ranges: Vec<String> = labels
+        .iter()
+        .zip(range.modes_hz)
+        .rev()
+        .map(|(label, (a, b))| format!("{label} {a:.2}–{b:.2} Hz"))
+        .collect();
+    println!("  over one ball-pass period: {}", ranges.join(", "));
+    let found = |v: Option<f64>| match v {
+        Some(f) => format!("{f:.2} Hz"),
+        None => "not found".into(),
+    };
+    let readings: Vec<String> = p
+        .modes
+        .iter()
+        .zip(labels)
+        .zip(free.modes_hz)
+        .rev()
+        .map(|((_, label), fv)| format!("{label} {}", found(fv)))
+        .collect();
     println!(
-        "  x {:8.2} Hz   ζ = {:.2} %   BPF crosses it at {:.0} rpm   (paper {:.2} Hz, {:.0} rpm)",
-        f.x,
-        100.0 * p.damping_ratio.x,
-        k.rpm_for_bpf(f.x),
-        paper::FX_HZ,
-        paper::RESONANCE_X_RPM
+        "Free vibration (the paper's way: {FREE_VIBRATION_S} s from a 1 % offset, spectrum peak along each mode, searched {:.1}–{:.0} Hz): {}",
+        free.search_hz.0,
+        free.search_hz.1,
+        readings.join(", ")
     );
-    println!(
-        "  y {:8.2} Hz   ζ = {:.2} %   BPF crosses it at {:.0} rpm   (paper {:.2} Hz, about {:.0} rpm)",
-        f.y,
-        100.0 * p.damping_ratio.y,
-        k.rpm_for_bpf(f.y),
-        paper::FY_HZ,
-        paper::RESONANCE_Y_RPM
-    );
-    println!(
-        "  over one ball-pass period: x {:.2}–{:.2} Hz, y {:.2}–{:.2} Hz",
-        lo.x, hi.x, lo.y, hi.y
-    );
-    println!(
-        "Free vibration (the paper's way: {FREE_VIBRATION_S} s from a 1 % offset, spectrum peak): x {:.2} Hz, y {:.2} Hz",
-        free.x, free.y
-    );
+    if free.modes_hz.iter().any(Option::is_none) {
+        println!(
+            "  (not found: no line stands out in the searched band; the linearised frequency above is the model's)"
+        );
+    }
     Ok(ExitCode::SUCCESS)
 }
 

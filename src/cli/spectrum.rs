@@ -7,8 +7,8 @@ use anyhow::Result;
 use serde_json::json;
 
 use super::args::SpectrumArgs;
-use super::{check_range, check_rpm, print_json};
-use crate::analysis::envelope::{acceleration, envelope_spectrum};
+use super::{check_range, check_rpm, print_json, usage};
+use crate::analysis::envelope::{acceleration, envelope};
 use crate::analysis::spectrum::{Spectrum, SpectrumAnalyzer, Window, amplitude_at};
 use crate::analysis::steady_record;
 use crate::export::{csv, write_atomic_with};
@@ -21,62 +21,81 @@ pub(super) fn run(s: &Scenario, a: &SpectrumArgs) -> Result<ExitCode> {
     check_range("--settle", a.settle, 0.0, 1000.0, "s")?;
     check_range("--record", a.record, 0.01, 1000.0, "s")?;
     check_range("--max-freq-hz", a.max_freq_hz, 1.0, 1e6, "Hz")?;
-    if a.envelope {
-        check_range("--band-lo-hz", a.band_lo_hz, 0.0, 1e6, "Hz")?;
-        check_range(
-            "--band-hi-hz",
-            a.band_hi_hz,
-            a.band_lo_hz,
-            1e6,
-            "Hz (above --band-lo-hz)",
-        )?;
-    }
     let model = Arc::new(BearingModel::new(&s.assembly)?);
+    if a.envelope {
+        check_envelope_band(a.band_lo_hz, a.band_hi_hz, model.time_step_s)?;
+    }
     let rec = steady_record(&model, a.rpm, a.settle, a.record, None)?;
     let freqs = model
         .kinematics
         .frequencies(a.rpm, s.assembly.outer_race_speed_rpm);
-    let (sx, sy, unit) = if a.envelope {
+    let mut an = SpectrumAnalyzer::new();
+    // The envelope signals (envelope mode) or the displacements, and the lines read at their
+    // exact frequencies (no scalloping loss): the fault frequencies of the envelope, the BPF of
+    // the displacement.
+    let (sig_x, sig_y, unit) = if a.envelope {
         let ax = acceleration(&rec.vx_m_s, rec.dt_s);
         let ay = acceleration(&rec.vy_m_s, rec.dt_s);
         (
-            envelope_spectrum(&ax, rec.dt_s, a.band_lo_hz, a.band_hi_hz, a.max_freq_hz),
-            envelope_spectrum(&ay, rec.dt_s, a.band_lo_hz, a.band_hi_hz, a.max_freq_hz),
+            envelope(&ax, rec.dt_s, a.band_lo_hz, a.band_hi_hz),
+            envelope(&ay, rec.dt_s, a.band_lo_hz, a.band_hi_hz),
             "m/s²",
         )
     } else {
-        let mut an = SpectrumAnalyzer::new();
-        (
-            an.amplitude_spectrum(&rec.x_m, rec.dt_s, Window::Hann, true, Some(a.max_freq_hz)),
-            an.amplitude_spectrum(&rec.y_m, rec.dt_s, Window::Hann, true, Some(a.max_freq_hz)),
-            "m",
-        )
+        (rec.x_m.clone(), rec.y_m.clone(), "m")
     };
-    let at_bpf = Xy {
-        x: amplitude_at(&rec.x_m, rec.dt_s, freqs.bpf_hz, Window::Hann),
-        y: amplitude_at(&rec.y_m, rec.dt_s, freqs.bpf_hz, Window::Hann),
+    let sx = an.amplitude_spectrum(&sig_x, rec.dt_s, Window::Hann, true, Some(a.max_freq_hz));
+    let sy = an.amplitude_spectrum(&sig_y, rec.dt_s, Window::Hann, true, Some(a.max_freq_hz));
+    let at = |f: f64| Xy {
+        x: amplitude_at(&sig_x, rec.dt_s, f, Window::Hann),
+        y: amplitude_at(&sig_y, rec.dt_s, f, Window::Hann),
     };
+    let lines: Vec<(&str, f64)> = if a.envelope {
+        vec![
+            ("BPFO", freqs.bpfo_hz),
+            ("2×BPFO", 2.0 * freqs.bpfo_hz),
+            ("BPFI", freqs.bpfi_hz),
+            ("2×BPFI", 2.0 * freqs.bpfi_hz),
+            ("2·BSF", 2.0 * freqs.bsf_hz),
+            ("FTF", freqs.ftf_hz),
+            ("f_s", freqs.shaft_hz),
+        ]
+    } else {
+        vec![("BPF", freqs.bpf_hz)]
+    };
+    let line_values: Vec<(&str, f64, Xy)> = lines.iter().map(|&(n, f)| (n, f, at(f))).collect();
     if let Some(out) = &a.out {
+        let unit = if a.envelope { "m_s2" } else { "m" };
         write_atomic_with(out, |w| csv::spectrum(w, &sx, &sy, unit))?;
     }
     let lo = 2.0 * sx.resolution_hz();
     let px = sx.peak_in(lo, a.max_freq_hz);
     let py = sy.peak_in(lo, a.max_freq_hz);
     if a.json {
-        return print_json(&json!({
+        let mut v = json!({
             "rpm": a.rpm,
             "envelope": a.envelope,
             "unit": unit,
             "freq_hz": sx.freq_hz,
-            "amplitude_m": {"x": sx.amplitude, "y": sy.amplitude},
             "bpf_hz": freqs.bpf_hz,
             "frequencies_hz": freqs,
-            "amplitude_at_bpf_m": at_bpf,
             "peak": {
                 "x": px.map(|p| json!({"freq_hz": p.0, "amplitude": p.1})),
                 "y": py.map(|p| json!({"freq_hz": p.0, "amplitude": p.1})),
             },
-        }));
+        });
+        if a.envelope {
+            v["amplitude_m_s2"] = json!({"x": sx.amplitude, "y": sy.amplitude});
+            v["band_hz"] = json!([a.band_lo_hz, a.band_hi_hz]);
+            v["envelope_at_m_s2"] = line_values
+                .iter()
+                .map(|(n, f, xy)| json!({"line": n, "freq_hz": f, "x": xy.x, "y": xy.y}))
+                .collect();
+        } else {
+            v["amplitude_m"] = json!({"x": sx.amplitude, "y": sy.amplitude});
+            v["amplitude_at_bpf_m"] = json!(line_values[0].2);
+        }
+        return print_json(&v);
     }
     println!(
         "{} at {} rpm: settled {} s, recorded {} s ({:.2} Hz bins){}",
@@ -103,10 +122,15 @@ pub(super) fn run(s: &Scenario, a: &SpectrumArgs) -> Result<ExitCode> {
         freqs.ftf_hz,
         freqs.shaft_hz
     );
-    println!(
-        "  amplitude at the BPF: x {:.4e} m, y {:.4e} m",
-        at_bpf.x, at_bpf.y
-    );
+    if a.envelope {
+        println!("  envelope amplitude at the fault frequencies (exact-frequency DFT), m/s²:");
+        for (n, f, xy) in &line_values {
+            println!("    {n:<7} {f:8.2} Hz   x {:.4e}   y {:.4e}", xy.x, xy.y);
+        }
+    } else {
+        let xy = line_values[0].2;
+        println!("  amplitude at the BPF: x {:.4e} m, y {:.4e} m", xy.x, xy.y);
+    }
     let show = |axis: &str, s: &Spectrum| {
         let mut idx: Vec<usize> = (1..s.amplitude.len().saturating_sub(1))
             .filter(|&i| {
@@ -127,4 +151,29 @@ pub(super) fn run(s: &Scenario, a: &SpectrumArgs) -> Result<ExitCode> {
         println!("  wrote {}", out.display());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The envelope band must be a band (lo < hi) below the Nyquist frequency of the step.
+fn check_envelope_band(lo_hz: f64, hi_hz: f64, dt_s: f64) -> Result<()> {
+    let nyquist = 0.5 / dt_s;
+    check_range(
+        "--band-lo-hz",
+        lo_hz,
+        0.0,
+        nyquist,
+        "Hz (below the Nyquist frequency 1/(2 dt))",
+    )?;
+    check_range(
+        "--band-hi-hz",
+        hi_hz,
+        lo_hz,
+        nyquist,
+        "Hz (between --band-lo-hz and the Nyquist frequency 1/(2 dt))",
+    )?;
+    if !(hi_hz > lo_hz) {
+        return usage(format!(
+            "--band-hi-hz = {hi_hz}: must be above --band-lo-hz = {lo_hz} (a band of zero width holds no signal)"
+        ));
+    }
+    Ok(())
 }

@@ -14,7 +14,7 @@ use crate::analysis::sweep::{
 };
 use crate::export::{csv, write_atomic_with};
 use crate::physics::BearingModel;
-use crate::scenario::Scenario;
+use crate::scenario::{Reproduces, Scenario};
 
 fn sweep_one(s: &Scenario, cfg: &SweepConfig, label: &str) -> Result<SweepResult> {
     let model = Arc::new(BearingModel::new(&s.assembly)?);
@@ -133,11 +133,13 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &SweepArgs) -> Result<ExitCode> {
         );
     };
     print_result(&s.name, &r);
-    println!(
-        "  paper: x at {:.0} rpm, y at about {:.0} rpm",
-        paper::RESONANCE_X_RPM,
-        paper::RESONANCE_Y_RPM
-    );
+    if s.reproduces == Some(Reproduces::SeedPaper) {
+        println!(
+            "  paper: x at {:.0} rpm, y at about {:.0} rpm",
+            paper::RESONANCE_X_RPM,
+            paper::RESONANCE_Y_RPM
+        );
+    }
     if let (Some(r2), Some(o)) = (&r2, &other) {
         print_result(&o.name, r2);
     }

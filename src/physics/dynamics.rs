@@ -456,11 +456,12 @@ fn rhs<L: RadialLoad, const DEFECTS: bool>(
     let fxw = c * fx - s * fy;
     let fyw = s * fx + c * fy;
     let inv_m = 1.0 / m.mass_kg;
+    let (c, ks) = (m.total_damping_n_s_per_m, m.support_stiffness_n_per_m);
     [
         vx,
         vy,
-        (m.force_x_n - m.damping_n_s_per_m * vx - fxw) * inv_m,
-        (m.force_y_n - m.damping_n_s_per_m * vy - fyw) * inv_m,
+        (m.force_x_n - c * vx - fxw - ks * x) * inv_m,
+        (m.force_y_n - c * vy - fyw - ks * y) * inv_m,
     ]
 }
 

@@ -103,8 +103,14 @@ pub struct BearingModel {
     pub clearance_m: f64,
     /// Shaft mass, kg.
     pub mass_kg: f64,
-    /// Viscous damping, N·s/m.
+    /// Viscous damping of the shaft in the bearing, N·s/m.
     pub damping_n_s_per_m: f64,
+    /// Stiffness of the linear support in parallel with the bearing, N/m.
+    pub support_stiffness_n_per_m: f64,
+    /// Damping of that support, N·s/m.
+    pub support_damping_n_s_per_m: f64,
+    /// c + c_s, the damping the equations of motion see, N·s/m.
+    pub total_damping_n_s_per_m: f64,
     /// Static force on the shaft along +x, M g + P_x, N.
     pub force_x_n: f64,
     /// Static force along +y, P_y, N.
@@ -191,6 +197,9 @@ impl BearingModel {
             clearance_m: g.radial_clearance_m,
             mass_kg: 0.0,
             damping_n_s_per_m: 0.0,
+            support_stiffness_n_per_m: 0.0,
+            support_damping_n_s_per_m: 0.0,
+            total_damping_n_s_per_m: 0.0,
             force_x_n: 0.0,
             force_y_n: 0.0,
             law: Arc::new(law),
@@ -209,6 +218,9 @@ impl BearingModel {
     fn set_shaft(&mut self, shaft: &Shaft) {
         self.mass_kg = shaft.mass_kg;
         self.damping_n_s_per_m = shaft.damping_n_s_per_m;
+        self.support_stiffness_n_per_m = shaft.support_stiffness_n_per_m;
+        self.support_damping_n_s_per_m = shaft.support_damping_n_s_per_m;
+        self.total_damping_n_s_per_m = shaft.damping_n_s_per_m + shaft.support_damping_n_s_per_m;
         self.force_x_n = shaft.force_x_n();
         self.force_y_n = shaft.load_y_n;
         self.shaft = *shaft;
@@ -293,10 +305,10 @@ impl BearingModel {
         }
     }
 
-    /// Net contact force on the shaft (F_x, F_y), N, and its Jacobian ∂F/∂(x, y), N/m, at
-    /// displacement (x, y) and cage angle `cage_rad`, defects ignored (nominal geometry). The
-    /// force is the sum Σ Q_j (cos θ_j, sin θ_j) that the contacts push back with.
-    pub fn contact_force_and_stiffness(
+    /// The force the bearing and the support push the shaft back with, (F_x, F_y), N, and its
+    /// Jacobian ∂F/∂(x, y), N/m (the tangent stiffness), at displacement (x, y) and cage angle
+    /// `cage_rad`, defects ignored (nominal geometry): Σ Q_j (cos θ_j, sin θ_j) + k_s (x, y).
+    pub fn restoring_force_and_stiffness(
         &self,
         x_m: f64,
         y_m: f64,
@@ -319,6 +331,13 @@ impl BearingModel {
             k[0][0] += kq * cj * cj;
             k[0][1] += kq * cj * sj;
             k[1][1] += kq * sj * sj;
+        }
+        let ks = self.support_stiffness_n_per_m;
+        if ks > 0.0 {
+            f[0] += ks * x_m;
+            f[1] += ks * y_m;
+            k[0][0] += ks;
+            k[1][1] += ks;
         }
         k[1][0] = k[0][1];
         (f, k)

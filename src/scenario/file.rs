@@ -18,6 +18,10 @@ pub struct ScenarioFile {
     /// Free text shown in `ballpass presets` and the app. Default: empty.
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub description: String,
+    /// A published result this scenario reproduces: `"seed-paper"` for the seed paper's case
+    /// (its figures are printed beside the model's). Default: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reproduces: Option<Reproduces>,
     /// Bearing geometry.
     pub geometry: GeometryFile,
     /// Race and ball materials.
@@ -36,6 +40,14 @@ pub struct ScenarioFile {
     /// Localised defects (`[[defect]]` tables). Default: none (a healthy bearing).
     #[serde(default, rename = "defect", skip_serializing_if = "Vec::is_empty")]
     pub defects: Vec<DefectFile>,
+}
+
+/// A published result a scenario sets out to reproduce.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Reproduces {
+    /// The seed paper's 6203 polymer hybrid bearing (212.40 Hz, 3050 rpm, about 2500 rpm).
+    SeedPaper,
 }
 
 /// `[geometry]`: sizes in metres, angles in degrees.
@@ -58,12 +70,15 @@ pub struct GeometryFile {
     /// Radial clearance c_r, m (half the diametral clearance). Default 0.
     #[serde(default)]
     pub radial_clearance_m: f64,
-    /// Inner ring bore, m (drawing only).
-    pub bore_diameter_m: f64,
-    /// Outer ring outside diameter, m (drawing only).
-    pub outside_diameter_m: f64,
-    /// Ring width, m (drawing only).
-    pub width_m: f64,
+    /// Inner ring bore, m (drawing only). Default: d_i − D ([`GeometryFile::bore_or_default_m`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bore_diameter_m: Option<f64>,
+    /// Outer ring outside diameter, m (drawing only). Default: d_o + 1.5 D.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outside_diameter_m: Option<f64>,
+    /// Ring width, m (drawing only). Default: 2.5 D.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width_m: Option<f64>,
     /// Optional inner raceway diameter d_i, m. Normally derived (d_m − D − c_r); when given it
     /// must agree with the other dimensions (this is how the literal Table 1 is caught).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -71,6 +86,36 @@ pub struct GeometryFile {
     /// Optional outer raceway diameter d_o, m; normally derived (d_m + D + c_r).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub outer_raceway_diameter_m: Option<f64>,
+}
+
+impl GeometryFile {
+    /// d_i = d_m − D − c_r, m.
+    pub fn inner_raceway_m(&self) -> f64 {
+        self.pitch_diameter_m - self.ball_diameter_m - self.radial_clearance_m
+    }
+
+    /// d_o = d_m + D + c_r, m.
+    pub fn outer_raceway_m(&self) -> f64 {
+        self.pitch_diameter_m + self.ball_diameter_m + self.radial_clearance_m
+    }
+
+    /// The bore drawn: as given, else d_i − D (a ring section of D/2 under the raceway, about a
+    /// deep groove bearing's proportion), m.
+    pub fn bore_or_default_m(&self) -> f64 {
+        self.bore_diameter_m
+            .unwrap_or(self.inner_raceway_m() - self.ball_diameter_m)
+    }
+
+    /// The outside diameter drawn: as given, else d_o + 1.5 D, m.
+    pub fn outside_or_default_m(&self) -> f64 {
+        self.outside_diameter_m
+            .unwrap_or(self.outer_raceway_m() + 1.5 * self.ball_diameter_m)
+    }
+
+    /// The ring width drawn: as given, else 2.5 D, m.
+    pub fn width_or_default_m(&self) -> f64 {
+        self.width_m.unwrap_or(2.5 * self.ball_diameter_m)
+    }
 }
 
 /// A material: a name from the table or inline properties.
@@ -153,6 +198,16 @@ pub struct ShaftFile {
     /// Gravitational acceleration along +x, m/s². Default 9.81.
     #[serde(default = "default_gravity")]
     pub gravity_m_s2: f64,
+    /// Stiffness of a linear support in parallel with the bearing, N/m. Default 0 (none).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub support_stiffness_n_per_m: f64,
+    /// Damping of that support, N·s/m. Default 0.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub support_damping_n_s_per_m: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 fn default_damping() -> f64 {

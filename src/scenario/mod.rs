@@ -24,7 +24,7 @@ use std::path::Path;
 use thiserror::Error;
 
 pub use file::{
-    ContactFile, DefectFile, GeometryFile, MaterialSpec, MaterialsFile, OperationFile,
+    ContactFile, DefectFile, GeometryFile, MaterialSpec, MaterialsFile, OperationFile, Reproduces,
     ScenarioFile, ShaftFile, SolverFile,
 };
 pub use overrides::apply_override;
@@ -102,6 +102,9 @@ pub struct Scenario {
     pub assembly: Assembly,
     /// The operating shaft speed (the app's target speed), rpm.
     pub shaft_speed_rpm: f64,
+    /// The published result it reproduces, if it says so (its figures are printed beside the
+    /// model's).
+    pub reproduces: Option<Reproduces>,
 }
 
 /// A scenario validated together with the model its feasibility check built or patched, and that

@@ -370,7 +370,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
         )
     },
     Param {
-        rule: "< d_i = d_m − D − c_r",
+        rule: "optional, default d_i − D; < d_i = d_m − D − c_r",
         ..p(
             "geometry.bore_diameter_m",
             "m",
@@ -378,12 +378,13 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
             Open(0.0),
             Unbounded,
             Change::Model,
-            "Inner ring bore (drawing only).",
-            field!(geometry.bore_diameter_m),
+            "Inner ring bore (drawing only; default d_i − D, a ring section of D/2 under the \
+             raceway).",
+            opt_field!(geometry.bore_diameter_m),
         )
     },
     Param {
-        rule: "> d_o = d_m + D + c_r",
+        rule: "optional, default d_o + 1.5 D; > d_o = d_m + D + c_r",
         ..p(
             "geometry.outside_diameter_m",
             "m",
@@ -391,12 +392,13 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
             Open(0.0),
             Unbounded,
             Change::Model,
-            "Outer ring outside diameter (drawing only).",
-            field!(geometry.outside_diameter_m),
+            "Outer ring outside diameter (drawing only; default d_o + 1.5 D).",
+            opt_field!(geometry.outside_diameter_m),
         )
     },
     Param {
         note: "(at least the ball diameter)",
+        rule: "optional, default 2.5 D",
         ..p(
             "geometry.width_m",
             "m",
@@ -404,8 +406,8 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
             ClosedD(1.0),
             Closed(10.0),
             Change::Model,
-            "Ring width (drawing only).",
-            field!(geometry.width_m),
+            "Ring width (drawing only; default 2.5 D).",
+            opt_field!(geometry.width_m),
         )
     },
     Param {
@@ -527,6 +529,27 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
         Change::Shaft,
         "Gravitational acceleration along +x.",
         field!(shaft.gravity_m_s2),
+    ),
+    p(
+        "shaft.support_stiffness_n_per_m",
+        "N/m",
+        Some(0.0),
+        Closed(0.0),
+        Closed(1e12),
+        Change::Shaft,
+        "Stiffness k_s of a linear support in parallel with the bearing (a housing or a second \
+         bearing, isotropic): it carries part of the load and stiffens both modes.",
+        field!(shaft.support_stiffness_n_per_m),
+    ),
+    p(
+        "shaft.support_damping_n_s_per_m",
+        "N·s/m",
+        Some(0.0),
+        Closed(0.0),
+        Closed(1e6),
+        Change::Shaft,
+        "Damping c_s of that support, adding to c.",
+        field!(shaft.support_damping_n_s_per_m),
     ),
     Param {
         editor: Some(Editor {

@@ -247,20 +247,24 @@ pub(super) fn validate_fields(
     if geometry_ok {
         let di = g.pitch_diameter_m - g.ball_diameter_m - g.radial_clearance_m;
         let do_ = g.pitch_diameter_m + g.ball_diameter_m + g.radial_clearance_m;
-        if bore_ok && g.bore_diameter_m >= di {
+        if let (true, Some(bore)) = (bore_ok, g.bore_diameter_m)
+            && bore >= di
+        {
             c.push(
                 "geometry.bore_diameter_m",
-                fmt_num(g.bore_diameter_m),
+                fmt_num(bore),
                 format!(
                     "must be smaller than the inner raceway diameter d_m − D − c_r = {} m",
                     fmt_num(di)
                 ),
             );
         }
-        if od_ok && g.outside_diameter_m <= do_ {
+        if let (true, Some(od)) = (od_ok, g.outside_diameter_m)
+            && od <= do_
+        {
             c.push(
                 "geometry.outside_diameter_m",
-                fmt_num(g.outside_diameter_m),
+                fmt_num(od),
                 format!(
                     "must be larger than the outer raceway diameter d_m + D + c_r = {} m",
                     fmt_num(do_)
@@ -292,6 +296,8 @@ pub(super) fn validate_fields(
         "shaft.load_x_n",
         "shaft.load_y_n",
         "shaft.gravity_m_s2",
+        "shaft.support_stiffness_n_per_m",
+        "shaft.support_damping_n_s_per_m",
         "operation.shaft_speed_rpm",
         "operation.outer_race_speed_rpm",
         "solver.time_step_s",
@@ -365,9 +371,9 @@ pub(super) fn validate_fields(
                 ball_count: g.ball_count as usize,
                 contact_angle_rad: g.contact_angle_deg.to_radians(),
                 radial_clearance_m: g.radial_clearance_m,
-                bore_diameter_m: g.bore_diameter_m,
-                outside_diameter_m: g.outside_diameter_m,
-                width_m: g.width_m,
+                bore_diameter_m: g.bore_or_default_m(),
+                outside_diameter_m: g.outside_or_default_m(),
+                width_m: g.width_or_default_m(),
             },
             materials: MaterialSet {
                 inner_race: inner,
@@ -382,11 +388,14 @@ pub(super) fn validate_fields(
                 load_x_n: s.load_x_n,
                 load_y_n: s.load_y_n,
                 gravity_m_s2: s.gravity_m_s2,
+                support_stiffness_n_per_m: s.support_stiffness_n_per_m,
+                support_damping_n_s_per_m: s.support_damping_n_s_per_m,
             },
             outer_race_speed_rpm: o.outer_race_speed_rpm,
             time_step_s: file.solver.time_step_s,
         },
         shaft_speed_rpm: o.shaft_speed_rpm,
+        reproduces: file.reproduces,
     })
 }
 

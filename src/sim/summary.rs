@@ -3,7 +3,7 @@
 //! equilibrium, which validation has usually solved already); the speed-dependent quantities are
 //! cheap functions of the speed ([`crate::physics::kinematics::Kinematics::frequencies`]).
 
-use crate::physics::modal::{self, ModalPoint, Xy};
+use crate::physics::modal::{self, BallPassRange, ModalPoint, Mode, Xy};
 use crate::physics::{BallContact, BearingModel, PhysicsError};
 
 /// Samples of the cage angle over one ball-pass period for the natural frequencies' range.
@@ -16,9 +16,13 @@ pub struct ModalSummary {
     pub stiffness_n_per_m1_5: f64,
     /// Natural frequencies with a ball at the bottom, Hz.
     pub natural_frequencies_hz: Xy,
-    /// Their ranges over one ball-pass period (min, max), Hz; None until
+    /// The two modes (lower first) with their principal directions.
+    pub modes: [Mode; 2],
+    /// Their names: "x"/"y" where the load is along x, else "along/across the load".
+    pub mode_labels: [&'static str; 2],
+    /// The frequencies' ranges over one ball-pass period; None until
     /// [`ModalSummary::with_range`] has computed them (24 more equilibria).
-    pub range_hz: Option<(Xy, Xy)>,
+    pub range: Option<BallPassRange>,
     /// Static deflection, m.
     pub static_deflection_m: Xy,
     /// Most loaded ball at static equilibrium.
@@ -41,7 +45,9 @@ impl ModalSummary {
         Self {
             stiffness_n_per_m1_5: model.contacts.stiffness_n_per_m1_5,
             natural_frequencies_hz: f,
-            range_hz: None,
+            modes: p.modes,
+            mode_labels: p.mode_labels(),
+            range: None,
             static_deflection_m: p.static_deflection_m,
             most_loaded: p.most_loaded_ball,
             critical_rpm: Xy {
@@ -71,8 +77,13 @@ impl ModalSummary {
     /// Adds the natural frequencies' range over a ball-pass period ([`RANGE_SAMPLES`]
     /// equilibria).
     pub fn with_range(mut self, model: &BearingModel) -> Self {
-        self.range_hz = modal::range_over_ball_pass(model, RANGE_SAMPLES).ok();
+        self.range = modal::ball_pass_range(model, RANGE_SAMPLES).ok();
         self
+    }
+
+    /// Whether the modes are named x and y (the load along x).
+    pub fn axis_modes(&self) -> bool {
+        self.mode_labels[0].len() == 1
     }
 
     /// The force at the top of the force colour scale: twice the static most loaded ball's load,

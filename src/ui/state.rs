@@ -65,7 +65,7 @@ impl UiState {
 
     /// The state for a scenario file: its camera framing, defaults elsewhere.
     pub fn for_scenario(scenario: ScenarioFile) -> Self {
-        let od_mm = (scenario.geometry.outside_diameter_m * 1e3) as f32;
+        let od_mm = (scenario.geometry.outside_or_default_m() * 1e3) as f32;
         Self {
             scenario,
             camera: Camera::for_view(View::Front, od_mm),
@@ -78,7 +78,7 @@ impl UiState {
         self.view = view;
         self.camera = Camera::for_view(
             view,
-            (self.scenario.geometry.outside_diameter_m * 1e3) as f32,
+            (self.scenario.geometry.outside_or_default_m() * 1e3) as f32,
         );
         self.view_options.section = view == View::Section;
     }
@@ -87,7 +87,7 @@ impl UiState {
 impl Default for UiState {
     fn default() -> Self {
         let scenario = ScenarioFile::default_preset().unwrap_or_else(|_| fallback_scenario());
-        let od_mm = (scenario.geometry.outside_diameter_m * 1e3) as f32;
+        let od_mm = (scenario.geometry.outside_or_default_m() * 1e3) as f32;
         Self {
             scenario,
             preset: crate::scenario::DEFAULT_PRESET.to_string(),

@@ -371,13 +371,23 @@ pub fn derived(ui: &mut egui::Ui, data: &PanelData) {
             ui.end_row();
         };
         row(ui, "contact stiffness K", format!("{:.3e} N/m^1.5", d.stiffness_n_per_m1_5), "Series Hertz stiffness of a ball's inner and outer contacts (Harris, exact elliptic integrals): Q = K δ^1.5.");
-        row(ui, "natural freq. f_x", format!("{:.2} Hz", d.natural_frequencies_hz.x), "Linearised at the static equilibrium with a ball at the bottom (the paper: 212.40 Hz).");
-        row(ui, "natural freq. f_y", format!("{:.2} Hz", d.natural_frequencies_hz.y), "The paper: 179.95 Hz. Lower than f_x: gravity loads the contacts along x, and Hertz contacts stiffen with load.");
-        let range = match d.range_hz {
-            Some((lo, hi)) => format!("{:.1}–{:.1} Hz", lo.y, hi.y),
-            None => "…".into(),
-        };
-        row(ui, "f_y over a ball pass", range, "The stiffness varies as the balls move: the range over one ball-pass period.");
+        if d.axis_modes() {
+            row(ui, "natural freq. f_x", format!("{:.2} Hz", d.natural_frequencies_hz.x), "Linearised at the static equilibrium with a ball at the bottom (the paper: 212.40 Hz).");
+            row(ui, "natural freq. f_y", format!("{:.2} Hz", d.natural_frequencies_hz.y), "The paper: 179.95 Hz. Lower than f_x: gravity loads the contacts along x, and Hertz contacts stiffen with load.");
+            let range = match d.range {
+                Some(r) => format!("{:.1}–{:.1} Hz", r.lo.y, r.hi.y),
+                None => "…".into(),
+            };
+            row(ui, "f_y over a ball pass", range, "The stiffness varies as the balls move: the range over one ball-pass period.");
+        } else {
+            for (k, (m, label)) in d.modes.iter().zip(d.mode_labels).enumerate().rev() {
+                let range = d.range.map_or_else(
+                    String::new,
+                    |r| format!(" ({:.0}–{:.0} over a ball pass)", r.modes_hz[k].0, r.modes_hz[k].1),
+                );
+                row(ui, &format!("mode {label}"), format!("{:.1} Hz at {:.0}°{range}", m.frequency_hz, m.direction_rad.to_degrees()), "The load is not along x: the modes lie along and across it (the tangent stiffness's principal directions, angle from x).");
+            }
+        }
         row(ui, "BPF", format!("{:.2} Hz", f.bpf_hz), "Ball pass frequency at the target speed, Z·f_cage (Eq. 6–8).");
         row(ui, "critical speeds", format!("x {:.0}, y {:.0} rpm", d.critical_rpm.x, d.critical_rpm.y), "Speeds at which the BPF equals f_x and f_y.");
         row(ui, "static deflection", format!("{:.3} µm", d.static_deflection_m.x * 1e6), "Shaft deflection under M g + P_x at static equilibrium.");
