@@ -20,6 +20,8 @@ fn restore_sigpipe() {}
 
 fn main() -> ExitCode {
     restore_sigpipe();
+    // SIGINT and SIGTERM remove unfinished output files before the process ends.
+    ballpass::export::interrupt::install();
     let cli = match ballpass::cli::Cli::try_parse() {
         Ok(c) => c,
         // clap prints help and usage errors itself; usage errors exit with 2.

@@ -109,7 +109,7 @@ fn an_invalid_scenario_is_refused_in_the_ui() {
     h.step();
     let err = h.state().0.error().expect("an error is shown").to_string();
     assert!(err.contains("shaft.mass_kg = -1"), "{err}");
-    assert!(err.contains("(0, 10000] kg"), "{err}");
+    assert!(err.contains("[1e-6, 10000] kg"), "{err}");
     // The running bearing is unchanged.
     assert_eq!(h.state().0.scenario().assembly.shaft.mass_kg, 0.61458);
     // And the message is on screen.
@@ -159,8 +159,10 @@ fn save_round_trips_the_running_state() {
 }
 
 /// An edit is carried out with the least work its kind needs: a speed change builds nothing and
-/// solves no equilibrium; a mass change builds nothing and solves one; a material change builds
-/// the model once (issue #9). Counted with the physics' work counters, analysis inline.
+/// solves no equilibrium; a mass change builds nothing and solves the static equilibria of the
+/// feasibility check (a ball at the bottom, then 13 positions over half a ball pass, each
+/// started from its neighbour); a material change builds the model once (issues #9, #8).
+/// Counted with the physics' work counters, analysis inline.
 #[test]
 fn edits_cost_what_their_kind_needs() {
     use ballpass::physics::counters;
@@ -190,7 +192,9 @@ fn edits_cost_what_their_kind_needs() {
         c.state.scenario.shaft.mass_kg *= 1.001;
         c.handle(UiAction::ScenarioEdited);
     });
-    assert_eq!(mass, (0, 1), "mass change");
+    // The static equilibrium with a ball at the bottom (the modal analysis) and the 13 of the
+    // feasibility check's scan of a ball pass, which the derived panel's range reuses.
+    assert_eq!(mass, (0, 14), "mass change");
     let material = least(&mut c, &|c| {
         let next = if c.state.scenario.materials.ball.to_string() == "Si3N4" {
             "AISI52100"
@@ -200,5 +204,5 @@ fn edits_cost_what_their_kind_needs() {
         c.state.scenario.materials.ball = ballpass::scenario::MaterialSpec::Named(next.into());
         c.handle(UiAction::ScenarioEdited);
     });
-    assert_eq!(material, (1, 1), "material change");
+    assert_eq!(material, (1, 14), "material change");
 }

@@ -63,7 +63,7 @@ fn unknown_material() {
 fn non_finite_numbers() {
     rejects(
         &["shaft.mass_kg=nan"],
-        &["shaft.mass_kg = nan", "finite", "(0, 10000] kg"],
+        &["shaft.mass_kg = nan", "finite", "[1e-6, 10000] kg"],
     );
     rejects(&["shaft.load_x_n=inf"], &["shaft.load_x_n = inf", "finite"]);
     rejects(
@@ -92,7 +92,7 @@ fn overlapping_balls() {
 fn non_positive_sizes() {
     rejects(
         &["geometry.ball_diameter_m=0"],
-        &["geometry.ball_diameter_m = 0", "(0, 1] m"],
+        &["geometry.ball_diameter_m = 0", "[1e-4, 1] m"],
     );
     rejects(
         &["geometry.pitch_diameter_m=-0.02"],
@@ -131,7 +131,10 @@ fn non_positive_modulus() {
                   yield_strength_pa = 7e7, density_kg_m3 = 1410 }";
     rejects(
         &[inline],
-        &["materials.outer_race.youngs_modulus_pa = 0", "(0, 1e13] Pa"],
+        &[
+            "materials.outer_race.youngs_modulus_pa = 0",
+            "[1e6, 1e13] Pa",
+        ],
     );
 }
 
@@ -139,7 +142,7 @@ fn non_positive_modulus() {
 fn bad_time_step() {
     rejects(
         &["solver.time_step_s=0"],
-        &["solver.time_step_s = 0", "(0, 0.001] s"],
+        &["solver.time_step_s = 0", "[1e-8, 0.001] s"],
     );
     rejects(
         &["solver.time_step_s=-1e-5"],
@@ -161,15 +164,30 @@ fn bad_time_step() {
 fn negative_mass() {
     rejects(
         &["shaft.mass_kg=-1"],
-        &["shaft.mass_kg = -1", "(0, 10000] kg"],
+        &["shaft.mass_kg = -1", "[1e-6, 10000] kg"],
     );
 }
 
+/// A wrong type is named in words, not Rust's (issue #8: "expected f64", "struct
+/// GeometryFile").
 #[test]
 fn wrong_type() {
     rejects(
         &["shaft.mass_kg=abc"],
-        &["shaft.mass_kg", "invalid type", "expected f64"],
+        &["shaft.mass_kg", "invalid type", "expected a number"],
+    );
+    rejects(&["geometry=3"], &["geometry", "expected a table of keys"]);
+    let out = ballpass(&[
+        "modal",
+        "--set",
+        "shaft.mass_kg=abc",
+        "--set",
+        "geometry.ball_count=x",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !err.contains("f64") && !err.contains("i64") && !err.contains("struct"),
+        "{err}"
     );
 }
 

@@ -8,11 +8,11 @@
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
-use ballpass::analysis::envelope::{acceleration, envelope_spectrum};
+use ballpass::analysis::envelope::envelope_spectrum;
 use ballpass::analysis::runup::{RunupConfig, run_runup};
 use ballpass::analysis::spectrum::Spectrum;
-use ballpass::analysis::steady_record;
 use ballpass::analysis::sweep::{SweepConfig, run_sweep};
+use ballpass::analysis::{RecordSpec, steady_record};
 use ballpass::physics::BearingModel;
 use ballpass::physics::kinematics::CharacteristicFrequencies;
 use ballpass::physics::modal::analyse_at;
@@ -24,9 +24,10 @@ fn envelope_of(preset: &str, sets: &[&str]) -> (Spectrum, CharacteristicFrequenc
     let o: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
     let s = Scenario::from_preset(preset, &o).expect("preset");
     let m = Arc::new(BearingModel::new(&s.assembly).expect("model"));
-    let rec = steady_record(&m, RPM, 0.5, 2.0, None).expect("record");
-    let a = acceleration(&rec.vx_m_s, rec.dt_s);
-    let env = envelope_spectrum(&a, rec.dt_s, 2000.0, 10_000.0, 800.0);
+    let rec =
+        steady_record(&m, RPM, 0.5, 2.0, RecordSpec::acceleration(10_000.0), None).expect("record");
+    let a = &rec.ax_m_s2;
+    let env = envelope_spectrum(a, rec.dt_s, 2000.0, 10_000.0, 800.0);
     (env, m.kinematics.frequencies(RPM, 0.0))
 }
 

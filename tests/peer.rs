@@ -9,9 +9,9 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use ballpass::analysis::envelope::{acceleration, envelope};
+use ballpass::analysis::envelope::envelope;
 use ballpass::analysis::spectrum::{Window, amplitude_at};
-use ballpass::analysis::{free_vibration, steady_record};
+use ballpass::analysis::{RecordSpec, free_vibration, steady_record};
 use ballpass::physics::BearingModel;
 use ballpass::physics::modal::analyse_at;
 use ballpass::scenario::Scenario;
@@ -82,7 +82,9 @@ fn vibration_lines_are_the_peers() {
     let m = model(&[]);
     let bpfo = m.kinematics.frequencies(1500.0, 0.0).bpfo_hz;
     assert!(rel(bpfo, 1000.0 / 13.0) < 1e-12, "BPFO {bpfo}");
-    let rec = steady_record(&m, 1500.0, 0.2, 0.52, None).expect("record");
+    // The full rate (no decimation): the peak below is one sample of the impacts' ringing.
+    let rec = steady_record(&m, 1500.0, 0.2, 0.52, RecordSpec::both(f64::INFINITY), None)
+        .expect("record");
     let dt = rec.dt_s;
     // y displacement at 1, 2, 3 × BPFO: 8.850, 8.248, 6.292 µm. Tolerance 0.5 %: the two codes
     // integrate the same equations (ballpass fixed-step RK4 at 2 µs, the peer ode45 with its
@@ -104,8 +106,8 @@ fn vibration_lines_are_the_peers() {
     // lines and peak to their printed digits), so those are the reference. Tolerance 1 %: the
     // envelope differentiates the velocity and demodulates the impacts, which amplifies the
     // integrators' differences in the impact transients.
-    let ay = acceleration(&rec.vy_m_s, dt);
-    let env = envelope(&ay, dt, 2000.0, 10_000.0);
+    let ay = &rec.ay_m_s2;
+    let env = envelope(ay, dt, 2000.0, 10_000.0);
     for (k, peer) in [(1.0, 1507.2), (5.0, 1383.6)] {
         let a = amplitude_at(&env, dt, k * bpfo, Window::Hann);
         println!("envelope at {k} × BPFO: {a:.1} m/s² (peer {peer})");

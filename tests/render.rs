@@ -300,7 +300,8 @@ fn spectrum_panel_has_plot_pixels() {
     );
 }
 
-/// The default preset at t = 0.5 s, 960×540, 3D view and panels, against the reference image.
+/// The default preset at t = 0.5 s, 960×540, 3D view and panels, against the reference image,
+/// and its ball colours counted.
 ///
 /// Tolerance: a pixel differs when a channel differs by more than 24 of 255, and up to 0.5 % of
 /// the pixels may differ. What limits it: llvmpipe's rasterisation varies with its SIMD width
@@ -349,13 +350,29 @@ fn reference_image() {
         }
     }
     let frac = differing as f64 / (size[0] * size[1]) as f64;
-    if frac > 0.005 {
+    // The 0.5 % budget is larger than all the loaded balls together (about 0.39 % of this
+    // frame), so colours are also counted: the green of loaded balls (with the legend's and the
+    // table's dots and the spectrum's BPF lines, which are the same in both) and the grey of
+    // unloaded ones must be within 10 % of the reference's counts. Recolouring every ball
+    // moves the green count by about half.
+    let count = |px: &[u8], f: fn(Rgba) -> bool| {
+        px.chunks_exact(4)
+            .filter(|c| f([c[0], c[1], c[2], c[3]]))
+            .count() as f64
+    };
+    let colours_off = [is_green as fn(Rgba) -> bool, is_grey_ball]
+        .iter()
+        .map(|f| count(&px, *f) / count(refimg.as_raw(), *f).max(1.0))
+        .find(|r| (r - 1.0).abs() > 0.10);
+    if frac > 0.005 || colours_off.is_some() {
         write_png(&dir.join("default_preset_t0.5-actual.png"), size, &px).expect("actual");
         write_png(&dir.join("default_preset_t0.5-difference.png"), size, &diff).expect("diff");
         panic!(
-            "{:.2} % of pixels differ from {} (tolerance 0.5 %); wrote -actual.png and -difference.png beside it",
+            "{:.2} % of pixels differ from {} (tolerance 0.5 %), ball-colour count ratio {:?} \
+             (tolerance 10 %); wrote -actual.png and -difference.png beside it",
             100.0 * frac,
-            reference.display()
+            reference.display(),
+            colours_off
         );
     }
 }

@@ -1,6 +1,7 @@
 //! Signal analysis of simulated runs: spectra, steady-state records, speed sweeps (waterfalls),
 //! free vibration, envelope spectra and run-ups. Knows nothing of rendering or UI.
 
+pub mod decimate;
 pub mod envelope;
 pub mod runup;
 pub mod spectrum;
@@ -63,21 +64,75 @@ pub(crate) fn check_range(
 /// dt = 1e-5 s and about 1.5 ms of computing, so a cancel is felt at once.
 const CANCEL_CHECK_STEPS: usize = 10_000;
 
-/// A recorded trajectory at constant speed.
+/// A recorded trajectory at constant speed, at the analysis bandwidth's rate
+/// ([`decimate`]): what a record keeps follows what is analysed, not the number of steps.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Record {
     /// Shaft speed, rpm.
     pub rpm: f64,
-    /// Sample interval (the RK4 step), s.
+    /// Sample interval (the RK4 step times the decimation factor), s.
     pub dt_s: f64,
-    /// x(t), m.
+    /// x(t), m (empty unless displacement was asked for).
     pub x_m: Vec<f64>,
     /// y(t), m.
     pub y_m: Vec<f64>,
-    /// ẋ(t), m/s (kept for acceleration-based analyses).
-    pub vx_m_s: Vec<f64>,
-    /// ẏ(t), m/s.
-    pub vy_m_s: Vec<f64>,
+    /// ẍ(t), m/s²: central differences of the velocity at the full rate, then decimated (what
+    /// an accelerometer measures; empty unless asked for).
+    pub ax_m_s2: Vec<f64>,
+    /// ÿ(t), m/s².
+    pub ay_m_s2: Vec<f64>,
+}
+
+/// What a record keeps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RecordSpec {
+    /// The highest frequency the analysis reads, Hz: the record is decimated to a rate of at
+    /// least four times it ([`decimate::factor_for`]); `f64::INFINITY` keeps the full rate.
+    pub bandwidth_hz: f64,
+    /// Keep x and y.
+    pub displacement: bool,
+    /// Keep ẍ and ÿ.
+    pub acceleration: bool,
+}
+
+impl RecordSpec {
+    /// Displacement up to `bandwidth_hz`.
+    pub fn displacement(bandwidth_hz: f64) -> Self {
+        Self {
+            bandwidth_hz,
+            displacement: true,
+            acceleration: false,
+        }
+    }
+
+    /// Acceleration up to `bandwidth_hz`.
+    pub fn acceleration(bandwidth_hz: f64) -> Self {
+        Self {
+            bandwidth_hz,
+            displacement: false,
+            acceleration: true,
+        }
+    }
+
+    /// Both, up to `bandwidth_hz`.
+    pub fn both(bandwidth_hz: f64) -> Self {
+        Self {
+            bandwidth_hz,
+            displacement: true,
+            acceleration: true,
+        }
+    }
+
+    /// Samples kept per second of record for a step of `dt_s`.
+    pub fn rate_hz(&self, dt_s: f64) -> f64 {
+        1.0 / (dt_s * decimate::factor_for(dt_s, self.bandwidth_hz) as f64)
+    }
+
+    /// Bytes the record keeps for `record_s` at step `dt_s`.
+    pub fn bytes(&self, record_s: f64, dt_s: f64) -> f64 {
+        let channels = 2.0 * (u8::from(self.displacement) + u8::from(self.acceleration)) as f64;
+        record_s * self.rate_hz(dt_s) * channels * 8.0
+    }
 }
 
 fn check_cancel(cancel: Option<&AtomicBool>) -> Result<(), AnalysisError> {
@@ -121,41 +176,75 @@ pub fn start_at_equilibrium(
     Ok(sim)
 }
 
-/// Settles for `settle_s` at `rpm` from the static equilibrium, then records `record_s`.
+/// Settles for `settle_s` at `rpm` from the static equilibrium, then records `record_s` of what
+/// `spec` asks for, decimated to its bandwidth. The filter's delay line fills during the last
+/// steps of the settling time, so every kept sample is a fully filtered one.
 pub fn steady_record(
     model: &Arc<BearingModel>,
     rpm: f64,
     settle_s: f64,
     record_s: f64,
+    spec: RecordSpec,
     cancel: Option<&AtomicBool>,
 ) -> Result<Record, AnalysisError> {
     let mut sim = start_at_equilibrium(model, rpm)?;
     let dt = model.time_step_s;
-    settle(&mut sim, settle_s, cancel)?;
-    let n = steps_for(record_s, dt);
+    let dec = decimate::Decimator::for_bandwidth(dt, spec.bandwidth_hz);
+    let r = dec.factor();
+    let warm = if dec.is_identity() { 2 } else { dec.len() + 2 };
+    let settle_steps = steps_for(settle_s, dt).saturating_sub(warm);
+    settle(&mut sim, settle_steps as f64 * dt, cancel)?;
+    let n = steps_for(record_s, dt * r as f64);
     let mut rec = Record {
         rpm,
-        dt_s: dt,
-        x_m: Vec::with_capacity(n),
-        y_m: Vec::with_capacity(n),
-        vx_m_s: Vec::with_capacity(n),
-        vy_m_s: Vec::with_capacity(n),
+        dt_s: dt * r as f64,
+        x_m: Vec::with_capacity(if spec.displacement { n } else { 0 }),
+        y_m: Vec::with_capacity(if spec.displacement { n } else { 0 }),
+        ax_m_s2: Vec::with_capacity(if spec.acceleration { n } else { 0 }),
+        ay_m_s2: Vec::with_capacity(if spec.acceleration { n } else { 0 }),
     };
-    let mut left = n;
-    while left > 0 {
-        check_cancel(cancel)?;
-        let k = left.min(CANCEL_CHECK_STEPS);
-        sim.run(k, |s| {
-            let [x, y, vx, vy] = s.state();
-            rec.x_m.push(x);
-            rec.y_m.push(y);
-            rec.vx_m_s.push(vx);
-            rec.vy_m_s.push(vy);
-        })?;
-        left -= k;
+    let mut ch = [dec.fresh(), dec.fresh(), dec.fresh(), dec.fresh()];
+    // Sample i is kept when step i + 1 is known (the central difference of the velocity).
+    let mut prev = sim.state();
+    sim.step()?;
+    let mut cur = sim.state();
+    let mut kept = 0;
+    let mut since_check = 0;
+    while kept < n {
+        since_check += 1;
+        if since_check >= CANCEL_CHECK_STEPS {
+            since_check = 0;
+            check_cancel(cancel)?;
+        }
+        sim.step()?;
+        let next = sim.state();
+        let inv = 0.5 / dt;
+        let a = [(next[2] - prev[2]) * inv, (next[3] - prev[3]) * inv];
+        let outs = [
+            spec.displacement.then(|| ch[0].push(cur[0])).flatten(),
+            spec.displacement.then(|| ch[1].push(cur[1])).flatten(),
+            spec.acceleration.then(|| ch[2].push(a[0])).flatten(),
+            spec.acceleration.then(|| ch[3].push(a[1])).flatten(),
+        ];
+        if outs.iter().any(Option::is_some) {
+            if let (Some(x), Some(y)) = (outs[0], outs[1]) {
+                rec.x_m.push(x);
+                rec.y_m.push(y);
+            }
+            if let (Some(x), Some(y)) = (outs[2], outs[3]) {
+                rec.ax_m_s2.push(x);
+                rec.ay_m_s2.push(y);
+            }
+            kept += 1;
+        }
+        prev = cur;
+        cur = next;
     }
     Ok(rec)
 }
+
+/// The most RK4 steps a free vibration takes (a finer scenario step is coarsened to it).
+pub const FREE_VIBRATION_MAX_STEPS: usize = 4_000_000;
 
 /// Natural frequencies read off a free vibration, per linearised mode (None: no clear line was
 /// found; never reported as a number).
@@ -187,6 +276,12 @@ pub fn free_vibration(model: &BearingModel, record_s: f64) -> Result<FreeVibrati
     m.support_damping_n_s_per_m = 0.0;
     m.total_damping_n_s_per_m = 0.0;
     m.outer_speed_rad_s = 0.0;
+    // A step so fine that the record would take more than FREE_VIBRATION_MAX_STEPS is
+    // coarsened to that many (it stays far finer than validation's 20 steps a period).
+    let coarsest = record_s / FREE_VIBRATION_MAX_STEPS as f64;
+    if m.time_step_s < coarsest {
+        m.time_step_s = coarsest;
+    }
     let m = Arc::new(m);
     let lin = modal::analyse_at(&m, 0.0)?;
     let Xy { x: x0, y: y0 } = lin.static_deflection_m;
@@ -197,11 +292,22 @@ pub fn free_vibration(model: &BearingModel, record_s: f64) -> Result<FreeVibrati
         .fold((0.0, 0.0), |(ax, ay), (s, c)| (ax + c, ay + s));
     let mut sim =
         Simulation::with_displacement(Arc::clone(&m), x0 + 0.01 * r * ox, y0 + 0.01 * r * oy);
-    let mut xs = Vec::new();
-    let mut ys = Vec::new();
-    sim.record(steps_for(record_s, m.time_step_s), &mut xs, &mut ys)?;
     let f_lin = lin.modes[0].frequency_hz.max(lin.modes[1].frequency_hz);
-    let nyquist = 0.5 / m.time_step_s;
+    // Recorded at the search band's rate (anti-aliased), not at every step.
+    let dec = decimate::Decimator::for_bandwidth(m.time_step_s, 2.0 * f_lin);
+    let (mut dx, mut dy) = (dec.fresh(), dec.fresh());
+    let dt_out = m.time_step_s * dec.factor() as f64;
+    let n = steps_for(record_s, m.time_step_s);
+    let mut xs = Vec::with_capacity(n / dec.factor() + 1);
+    let mut ys = Vec::with_capacity(n / dec.factor() + 1);
+    sim.run(n, |s| {
+        let [x, y, _, _] = s.state();
+        if let (Some(a), Some(b)) = (dx.push(x), dy.push(y)) {
+            xs.push(a);
+            ys.push(b);
+        }
+    })?;
+    let nyquist = 0.5 / dt_out;
     let mut an = SpectrumAnalyzer::new();
     let mut modes_hz = [None; 2];
     let mut search = (0.0, 0.0);
@@ -209,7 +315,7 @@ pub fn free_vibration(model: &BearingModel, record_s: f64) -> Result<FreeVibrati
         let hi = (2.0 * f_lin).min(0.8 * nyquist);
         for (k, (s, c)) in dirs.iter().enumerate() {
             let proj: Vec<f64> = xs.iter().zip(&ys).map(|(x, y)| x * c + y * s).collect();
-            let sp = an.amplitude_spectrum(&proj, m.time_step_s, Window::Hann, true, Some(hi));
+            let sp = an.amplitude_spectrum(&proj, dt_out, Window::Hann, true, Some(hi));
             let df = sp.resolution_hz();
             let lo = 2.0 * df;
             search = (lo, hi);
@@ -237,7 +343,9 @@ pub fn free_vibration(model: &BearingModel, record_s: f64) -> Result<FreeVibrati
 /// The shaft mass (kg) that puts the linearised x natural frequency (ball at the bottom) at
 /// `target_hz`, all else as in `scenario`. For zero clearance and a gravity-only load,
 /// f ∝ (K/M)^{1/3} (physics.md §1), so M ← M (f/f_target)³ converges in one step; loads and
-/// clearance break the exact scaling, and the iteration continues until f is within 1e-9.
+/// clearance break the exact scaling, and the iteration continues until f is within 1e-9. A
+/// target that needs a mass outside `shaft.mass_kg`'s range, or one that would overload the
+/// bearing, is refused with what can be reached.
 pub fn calibrate_mass_kg(
     scenario: &crate::scenario::Scenario,
     target_hz: f64,
@@ -249,13 +357,29 @@ pub fn calibrate_mass_kg(
             range: "(0, inf) Hz".into(),
         });
     }
-    let mut mass = scenario.assembly.shaft.mass_kg;
+    let (lo, hi) = crate::scenario::params::mass_range_kg();
     let base = BearingModel::new(&scenario.assembly)?;
-    for _ in 0..100 {
+    let fx_at = |mass: f64| -> Result<f64, PhysicsError> {
         let mut shaft = scenario.assembly.shaft;
         shaft.mass_kg = mass;
-        let model = base.with_shaft(&shaft);
-        let f = modal::analyse_at(&model, 0.0)?.natural_frequencies_hz.x;
+        Ok(modal::analyse_at(&base.with_shaft(&shaft), 0.0)?
+            .natural_frequencies_hz
+            .x)
+    };
+    let mut mass = scenario.assembly.shaft.mass_kg.clamp(lo, hi);
+    for _ in 0..100 {
+        let f = match fx_at(mass) {
+            Ok(f) => f,
+            Err(PhysicsError::Overload { .. }) => {
+                return Err(AnalysisError::Invalid(format!(
+                    "f_x = {target_hz} Hz needs a shaft of about {} kg, whose weight overloads \
+                     the bearing (the static deflection passes the contact model's limit); the \
+                     lowest f_x this bearing reaches under its own limit is above the target",
+                    crate::scenario::fmt_num(mass)
+                )));
+            }
+            Err(e) => return Err(e.into()),
+        };
         if !(f > 0.0) {
             return Err(AnalysisError::Invalid(
                 "the x natural frequency is zero (no static load along x): a mass cannot set it"
@@ -265,7 +389,21 @@ pub fn calibrate_mass_kg(
         if (f / target_hz - 1.0).abs() < 1e-9 {
             return Ok(mass);
         }
-        mass *= (f / target_hz).powi(3);
+        let next = mass * (f / target_hz).powi(3);
+        if next > hi || next < lo {
+            let edge = if next > hi { hi } else { lo };
+            let f_edge = fx_at(edge)
+                .map_or_else(|_| "overloaded".to_string(), |f| format!("f_x = {f:.2} Hz"));
+            return Err(AnalysisError::Invalid(format!(
+                "f_x = {target_hz} Hz needs a shaft mass of about {} kg, outside shaft.mass_kg's \
+                 range [{}, {}] kg (at {} kg: {f_edge})",
+                crate::scenario::fmt_num(next),
+                crate::scenario::fmt_num(lo),
+                crate::scenario::fmt_num(hi),
+                crate::scenario::fmt_num(edge),
+            )));
+        }
+        mass = next;
     }
     Err(AnalysisError::Invalid(format!(
         "the mass iteration for f_x = {target_hz} Hz did not converge"

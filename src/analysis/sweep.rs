@@ -7,7 +7,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use super::spectrum::{SpectrumAnalyzer, SpeedSpectrum, peak_at_bpf};
-use super::{AnalysisError, check_range, steady_record};
+use super::{AnalysisError, RecordSpec, check_range, steady_record};
 use crate::physics::BearingModel;
 use crate::physics::modal::Xy;
 
@@ -91,7 +91,14 @@ pub fn sweep_point(
     analyzer: &mut SpectrumAnalyzer,
     cancel: Option<&AtomicBool>,
 ) -> Result<SpeedSpectrum, AnalysisError> {
-    let rec = steady_record(model, rpm, settle_s, record_s, cancel)?;
+    let rec = steady_record(
+        model,
+        rpm,
+        settle_s,
+        record_s,
+        RecordSpec::displacement(max_freq_hz),
+        cancel,
+    )?;
     let bpf = model.kinematics.frequencies(rpm, model.outer_rpm()).bpf_hz;
     Ok(SpeedSpectrum::analyse(
         analyzer,

@@ -63,8 +63,6 @@ struct Running {
     scenario: Scenario,
     models: Models,
     summary: ModalSummary,
-    /// The summary's range over a ball pass is still to compute (after the edits stop).
-    range_pending: bool,
     /// What the preset selector shows.
     preset_label: String,
 }
@@ -81,8 +79,6 @@ pub struct Controller {
     status: Option<String>,
     screenshot_requested: bool,
     last_published: Published,
-    /// An edit was applied this frame (the range over a ball pass waits until none is).
-    edited_this_frame: bool,
 }
 
 /// The scenario to run for a UI state: its file, without defects when they are switched off.
@@ -146,8 +142,11 @@ impl Controller {
         let file = effective_file(&state);
         let running = Running {
             preset_label: preset_label(&state.preset, &file),
-            summary: ModalSummary::from_equilibrium(&checked.model, &checked.equilibrium),
-            range_pending: true,
+            summary: ModalSummary::from_analysis(
+                &checked.model,
+                &checked.equilibrium,
+                checked.range,
+            ),
             file,
             scenario: checked.scenario,
             models,
@@ -162,7 +161,6 @@ impl Controller {
             status: None,
             screenshot_requested: false,
             last_published: Published::default(),
-            edited_this_frame: false,
         }
     }
 
@@ -230,13 +228,21 @@ impl Controller {
             self.error = None;
             return true;
         };
-        self.edited_this_frame = true;
         if change == Change::Speed {
             let rpm = edited.operation.shaft_speed_rpm;
             let (lo, hi) = params::speed_range_rpm();
             if !(rpm >= lo && rpm <= hi) {
                 self.error = Some(format!(
                     "operation.shaft_speed_rpm = {rpm}: must be in [{lo}, {hi}] rpm"
+                ));
+                return false;
+            }
+            if let Err(e) =
+                crate::physics::feasibility::check_speed(&self.running.models.model, rpm)
+            {
+                self.error = Some(format!(
+                    "operation.shaft_speed_rpm = {rpm}: {e} (lower the speed, or a finer \
+                     solver.time_step_s)"
                 ));
                 return false;
             }
@@ -290,8 +296,11 @@ impl Controller {
         self.analysis.send(Command::SetTargetRpm(rpm));
         self.running = Running {
             preset_label: preset_label(&self.state.preset, &file),
-            summary: ModalSummary::from_equilibrium(&checked.model, &checked.equilibrium),
-            range_pending: true,
+            summary: ModalSummary::from_analysis(
+                &checked.model,
+                &checked.equilibrium,
+                checked.range,
+            ),
             file,
             scenario: checked.scenario,
             models,
@@ -483,8 +492,7 @@ impl Controller {
     }
 
     /// Advances the animation by `wall_dt_s` of wall time (times the slow-motion factor unless
-    /// paused), the inline analysis by `wall_dt_s`, collects a finished sweep, and completes the
-    /// model summary once the edits have stopped.
+    /// paused), the inline analysis by `wall_dt_s`, and collects a finished sweep.
     pub fn tick(&mut self, wall_dt_s: f64) {
         let dt = wall_dt_s.clamp(0.0, 0.1);
         if !self.state.paused
@@ -497,12 +505,6 @@ impl Controller {
             a.advance(dt);
         }
         self.poll_sweep();
-        if self.running.range_pending && !self.edited_this_frame {
-            let summary = self.running.summary.clone();
-            self.running.summary = summary.with_range(&self.running.models.model);
-            self.running.range_pending = false;
-        }
-        self.edited_this_frame = false;
     }
 
     /// What the panels show now.

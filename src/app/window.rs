@@ -308,8 +308,9 @@ impl ApplicationHandler for App {
 pub fn run(mut app: App) -> anyhow::Result<()> {
     let el = EventLoop::new().map_err(|e| {
         anyhow::anyhow!(
-            "cannot open a window ({e}): is there a display? (set DISPLAY, run under \
-             `xvfb-run`, or use `ballpass render` to draw frames without one)"
+            "cannot open a window ({}): is there a display? (set DISPLAY, run under \
+             `xvfb-run`, or use `ballpass render` to draw frames without one)",
+            without_location(&e.to_string())
         )
     })?;
     el.run_app(&mut app)?;
@@ -317,4 +318,31 @@ pub fn run(mut app: App) -> anyhow::Result<()> {
         return Err(e);
     }
     Ok(())
+}
+
+/// winit's "os error at /path/to/winit/src/…/mod.rs:765: message" without the source location
+/// (a path inside the build machine's cargo registry means nothing to a user).
+fn without_location(msg: &str) -> String {
+    let Some(i) = msg.find("os error at ") else {
+        return msg.trim_end_matches('.').to_string();
+    };
+    let rest = &msg[i + "os error at ".len()..];
+    // The location ends at the first ": " after ".rs:LINE".
+    let after = rest
+        .find(".rs:")
+        .and_then(|j| rest[j..].find(": ").map(|k| j + k + 2))
+        .map_or(rest, |k| &rest[k..]);
+    format!("{}{}", &msg[..i], after.trim_end_matches('.'))
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn window_errors_hide_the_source_location() {
+        let m = "os error at /root/.cargo/registry/src/index.crates.io-1/winit-0.30.13/src/platform_impl/linux/mod.rs:765: neither WAYLAND_DISPLAY nor WAYLAND_SOCKET nor DISPLAY is set.";
+        assert_eq!(
+            super::without_location(m),
+            "neither WAYLAND_DISPLAY nor WAYLAND_SOCKET nor DISPLAY is set"
+        );
+    }
 }

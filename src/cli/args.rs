@@ -29,6 +29,10 @@ pub mod paper {
 pub struct Cli {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
+    /// Run jobs past the stated limits (2e9 RK4 steps, 1 GB written, 2 GB of memory), which
+    /// are otherwise refused before any work with the estimate and what to change.
+    #[arg(long, global = true)]
+    pub allow_large: bool,
     #[command(subcommand)]
     pub command: Option<Command>,
 }
@@ -65,7 +69,7 @@ pub enum Command {
     /// Hertz contact of both raceways, critical interference and regime at a ball load.
     Contact {
         /// Ball load Q, N. Default: the most loaded ball at static equilibrium.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         load_n: Option<f64>,
         /// Print JSON.
         #[arg(long)]
@@ -74,7 +78,7 @@ pub enum Command {
     /// Cage speed, BPF, BPFO, BPFI, BSF and FTF at a speed.
     Kinematics {
         /// Shaft speed, rpm. Default: the scenario's.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         rpm: Option<f64>,
         /// Print JSON.
         #[arg(long)]
@@ -89,7 +93,7 @@ pub enum Command {
     /// The shaft mass that puts the x natural frequency at a target.
     Calibrate {
         /// Target x natural frequency, Hz (the paper: 212.40).
-        #[arg(long, default_value_t = paper::FX_HZ)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = paper::FX_HZ)]
         fx_hz: f64,
         /// Print JSON.
         #[arg(long)]
@@ -126,14 +130,14 @@ pub enum Command {
 #[derive(Debug, Clone, Args, Default)]
 pub struct AppArgs {
     /// Start at this shaft speed, rpm.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub rpm: Option<f64>,
     /// Scripted run: after this many seconds, set the speed to --script-rpm, then write a
     /// screenshot to --screenshot and exit (for smoke tests).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub script_after_s: Option<f64>,
     /// Speed the scripted run changes to, rpm.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub script_rpm: Option<f64>,
     /// Screenshot file of the scripted run.
     #[arg(long)]
@@ -147,25 +151,25 @@ pub struct AppArgs {
 #[derive(Debug, Clone, Args)]
 pub struct SpectrumArgs {
     /// Shaft speed, rpm.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub rpm: f64,
     /// Settling time before recording, s.
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.5)]
     pub settle: f64,
     /// Recorded time, s (resolution 1/record Hz).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
     pub record: f64,
     /// Highest frequency printed, Hz.
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1000.0)]
     pub max_freq_hz: f64,
     /// Envelope spectrum of the acceleration instead (band-pass, Hilbert envelope, spectrum).
     #[arg(long)]
     pub envelope: bool,
     /// Envelope band, lower edge, Hz.
-    #[arg(long, default_value_t = 2000.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 2000.0)]
     pub band_lo_hz: f64,
     /// Envelope band, upper edge, Hz.
-    #[arg(long, default_value_t = 10000.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 10000.0)]
     pub band_hi_hz: f64,
     /// Print JSON.
     #[arg(long)]
@@ -179,10 +183,10 @@ pub struct SpectrumArgs {
 #[derive(Debug, Clone, Args)]
 pub struct SimulateArgs {
     /// Shaft speed, rpm. Default: the scenario's.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub rpm: Option<f64>,
     /// Simulated time, s.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.1)]
     pub duration: f64,
     /// Output CSV file.
     #[arg(long)]
@@ -199,22 +203,22 @@ pub struct SimulateArgs {
 #[derive(Debug, Clone, Args)]
 pub struct SweepArgs {
     /// First speed, rpm.
-    #[arg(long, default_value_t = 500.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 500.0)]
     pub from: f64,
     /// Last speed, rpm.
-    #[arg(long, default_value_t = 5000.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 5000.0)]
     pub to: f64,
     /// Speed step, rpm.
-    #[arg(long, default_value_t = 50.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 50.0)]
     pub step: f64,
     /// Settling time at each speed, s.
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.5)]
     pub settle: f64,
     /// Recorded time at each speed, s.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
     pub record: f64,
     /// Highest frequency in the waterfall, Hz.
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1000.0)]
     pub max_freq_hz: f64,
     /// Worker threads. Default: all cores.
     #[arg(long)]
@@ -237,22 +241,22 @@ pub struct SweepArgs {
 #[derive(Debug, Clone, Args)]
 pub struct RunupArgs {
     /// Start speed, rpm.
-    #[arg(long, default_value_t = 500.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 500.0)]
     pub from: f64,
     /// End speed, rpm.
-    #[arg(long, default_value_t = 5000.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 5000.0)]
     pub to: f64,
     /// Ramp duration, s.
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 20.0)]
     pub duration: f64,
     /// Settling time at the start speed, s.
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.5)]
     pub settle: f64,
     /// Short-time frame, s.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.1)]
     pub frame: f64,
     /// Highest frequency kept, Hz.
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1000.0)]
     pub max_freq_hz: f64,
     /// Print JSON.
     #[arg(long)]
@@ -312,10 +316,10 @@ impl From<MsaaArg> for Msaa {
 #[derive(Debug, Clone, Args)]
 pub struct RenderArgs {
     /// Shaft speed, rpm. Default: the scenario's.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub rpm: Option<f64>,
     /// Simulated time of the (first) frame, s.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
     pub time: f64,
     /// Image size, WIDTHxHEIGHT pixels.
     #[arg(long, default_value = "1280x720")]
@@ -327,7 +331,7 @@ pub struct RenderArgs {
     #[arg(long)]
     pub frames: Option<usize>,
     /// Frames per second of simulated time in a sequence.
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 30.0)]
     pub fps: f64,
     /// Folder of a sequence.
     #[arg(long)]
@@ -342,14 +346,14 @@ pub struct RenderArgs {
     #[arg(long, default_value = "regime")]
     pub color_by: String,
     /// Displacement magnification.
-    #[arg(long, default_value_t = 40.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 40.0)]
     pub magnification: f32,
     /// Fill the waterfall panel first with a sweep 500–5000 rpm in steps of this many rpm
     /// (0.3 s settle, 0.5 s record each); 0: only the current speed.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
     pub waterfall_step: f64,
     /// UI scale (pixels per point), e.g. 1.5 for a projector.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
     pub ui_scale: f32,
     /// Multisampling of the 3D view: auto (4× on a GPU, off on a software rasteriser, where it
     /// halves the frame rate), off, or 4 (4× wherever the adapter supports it).

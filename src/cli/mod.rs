@@ -4,6 +4,7 @@
 
 pub mod args;
 mod bench;
+mod cost;
 mod info;
 mod kinematics;
 mod modal;
@@ -40,6 +41,37 @@ pub(crate) fn check_range(flag: &str, v: f64, lo: f64, hi: f64, unit: &str) -> R
     } else {
         usage(format!("{flag} = {v}: must be in [{lo}, {hi}] {unit}"))
     }
+}
+
+/// Checks, before any work, that the output file `path` of flag `flag` can be written.
+pub(crate) fn check_out(flag: &str, path: &std::path::Path) -> Result<()> {
+    crate::export::check_output_file(path).or_else(|e| {
+        usage(format!(
+            "{flag} = {}: cannot write there: {e}",
+            path.display()
+        ))
+    })
+}
+
+/// Checks, before any work, that the output folder `path` of flag `flag` can be made.
+pub(crate) fn check_out_dir(flag: &str, path: &std::path::Path) -> Result<()> {
+    crate::export::check_output_dir(path).or_else(|e| {
+        usage(format!(
+            "{flag} = {}: cannot write a sequence there: {e}",
+            path.display()
+        ))
+    })
+}
+
+/// Checks that the scenario's step resolves what the rotation excites at the speed `rpm` of
+/// flag `flag` (the highest speed a command runs).
+pub(crate) fn check_step_at(
+    flag: &str,
+    rpm: f64,
+    model: &crate::physics::BearingModel,
+) -> Result<()> {
+    crate::physics::feasibility::check_speed(model, rpm)
+        .or_else(|e| usage(format!("{flag} = {rpm}: {e} (solver.time_step_s)")))
 }
 
 /// Checks a shaft speed flag against the scenario key's range.
@@ -104,6 +136,7 @@ impl ScenarioArgs {
 /// Entry point after argument parsing.
 pub fn run(cli: Cli) -> Result<ExitCode> {
     let sargs = &cli.scenario;
+    let big = cli.allow_large;
     match cli.command {
         None => app(sargs, &args::AppArgs::default()),
         Some(Command::App(a)) => app(sargs, &a),
@@ -114,11 +147,11 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Some(Command::Kinematics { rpm, json }) => kinematics::run(&sargs.load()?, rpm, json),
         Some(Command::Modal { json }) => modal::modal(&sargs.load()?, json),
         Some(Command::Calibrate { fx_hz, json }) => modal::calibrate(&sargs.load()?, fx_hz, json),
-        Some(Command::Spectrum(a)) => spectrum::run(&sargs.load()?, &a),
-        Some(Command::Simulate(a)) => simulate::run(&sargs.load()?, &a),
-        Some(Command::Sweep(a)) => sweep::run(sargs, &a),
-        Some(Command::Runup(a)) => runup::run(&sargs.load()?, &a),
-        Some(Command::Render(a)) => render::run(sargs, &a),
+        Some(Command::Spectrum(a)) => spectrum::run(&sargs.load()?, &a, big),
+        Some(Command::Simulate(a)) => simulate::run(&sargs.load()?, &a, big),
+        Some(Command::Sweep(a)) => sweep::run(sargs, &a, big),
+        Some(Command::Runup(a)) => runup::run(&sargs.load()?, &a, big),
+        Some(Command::Render(a)) => render::run(sargs, &a, big),
         Some(Command::Bench {
             json,
             quick,

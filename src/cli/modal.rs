@@ -306,10 +306,15 @@ pub(super) fn modal(s: &Scenario, json_out: bool) -> Result<ExitCode> {
 pub(super) fn calibrate(s: &Scenario, fx_hz: f64, json_out: bool) -> Result<ExitCode> {
     check_range("--fx-hz", fx_hz, 1.0, 100_000.0, "Hz")?;
     let mass = analysis::calibrate_mass_kg(s, fx_hz)?;
-    let mut shaft = s.assembly.shaft;
-    shaft.mass_kg = mass;
-    let model = BearingModel::new(&s.assembly)?.with_shaft(&shaft);
-    let p = modal::analyse_at(&model, 0.0)?;
+    let mut calibrated = s.clone();
+    calibrated.assembly.shaft.mass_kg = mass;
+    let model = BearingModel::new(&calibrated.assembly)?;
+    // The calibrated scenario must itself be valid (its time step, its load).
+    let origin = format!(
+        "--fx-hz = {fx_hz}: the mass that gives it, {} kg, makes the scenario invalid",
+        crate::scenario::fmt_num(mass)
+    );
+    let p = Scenario::check_model(calibrated, model, &origin)?.equilibrium;
     if json_out {
         return print_json(&json!({
             "target_fx_hz": fx_hz,
@@ -317,10 +322,15 @@ pub(super) fn calibrate(s: &Scenario, fx_hz: f64, json_out: bool) -> Result<Exit
             "natural_frequencies_hz": p.natural_frequencies_hz,
         }));
     }
+    let shown = if mass >= 1e-3 {
+        format!("{mass:.6}")
+    } else {
+        format!("{mass:.6e}")
+    };
     println!(
-        "mass_kg = {mass:.6}  gives f_x = {:.4} Hz, f_y = {:.4} Hz (ball at the bottom)",
+        "mass_kg = {shown}  gives f_x = {:.4} Hz, f_y = {:.4} Hz (ball at the bottom)",
         p.natural_frequencies_hz.x, p.natural_frequencies_hz.y
     );
-    println!("Use it with --set shaft.mass_kg={mass:.6}");
+    println!("Use it with --set shaft.mass_kg={shown}");
     Ok(ExitCode::SUCCESS)
 }

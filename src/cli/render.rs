@@ -3,10 +3,11 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 
 use super::args::RenderArgs;
 use super::{ScenarioArgs, UsageError, check_range, check_rpm};
+use crate::export::AtomicDir;
 use crate::export::png::write_png;
 use crate::frame::job::{self, RenderJob};
 use crate::scenario::Scenario;
@@ -28,7 +29,7 @@ pub fn parse_size(s: &str) -> Result<[u32; 2]> {
     Ok([w, h])
 }
 
-pub(super) fn run(sargs: &ScenarioArgs, a: &RenderArgs) -> Result<ExitCode> {
+pub(super) fn run(sargs: &ScenarioArgs, a: &RenderArgs, allow_large: bool) -> Result<ExitCode> {
     let size = parse_size(&a.size)?;
     check_range("--time", a.time, 0.0, 1000.0, "s")?;
     check_range("--fps", a.fps, 0.1, 1000.0, "frames/s")?;
@@ -51,9 +52,13 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &RenderArgs) -> Result<ExitCode> {
                     "--frames = {n}: must be in [1, 100000]"
                 )));
             }
+            super::check_out_dir("--out-dir", dir)?;
             Some((n, dir.clone()))
         }
-        (None, None, Some(_)) => None,
+        (None, None, Some(out)) => {
+            super::check_out("--out", out)?;
+            None
+        }
         (Some(_), None, _) | (None, Some(_), _) => {
             bail!(UsageError(
                 "--frames and --out-dir go together (a sequence)".into()
@@ -74,6 +79,24 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &RenderArgs) -> Result<ExitCode> {
         file.operation.shaft_speed_rpm = rpm;
     }
     let scenario = Scenario::from_file(file.clone(), &origin)?;
+    let frames = sequence.as_ref().map_or(1, |(n, _)| *n) as f64;
+    let dt = scenario.assembly.time_step_s;
+    let sweep_steps = if a.waterfall_step > 0.0 {
+        (4500.0 / a.waterfall_step + 1.0) * 0.8 / dt
+    } else {
+        0.0
+    };
+    super::cost::check(
+        "--time/--frames/--fps",
+        super::cost::Cost {
+            steps: (a.time + (frames - 1.0) / a.fps) / dt + sweep_steps,
+            bytes_written: frames * f64::from(size[0]) * f64::from(size[1]) * 1.5,
+            memory_bytes: 4.0 * f64::from(size[0]) * f64::from(size[1]) * 4.0,
+        },
+        allow_large,
+        "render fewer or smaller frames, an earlier --time, or use a coarser \
+         solver.time_step_s",
+    )?;
     let preset_label = match sargs.preset_name() {
         Some(p) if file.matches_preset(&p) => p,
         _ => "custom".into(),
@@ -120,10 +143,8 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &RenderArgs) -> Result<ExitCode> {
             );
         }
         Some((n, dir)) => {
-            if !dir.is_dir() {
-                std::fs::create_dir_all(&dir)
-                    .with_context(|| format!("cannot create --out-dir {}", dir.display()))?;
-            }
+            // Frames go to a temporary folder beside DIR, moved into place when complete.
+            let folder = AtomicDir::create(&dir)?;
             // Encode PNGs on a second thread while the next frame renders.
             let (tx, rx) = std::sync::mpsc::sync_channel::<(PathBuf, Vec<u8>)>(2);
             let writer = std::thread::spawn(move || -> Result<()> {
@@ -134,7 +155,7 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &RenderArgs) -> Result<ExitCode> {
             });
             let t0 = std::time::Instant::now();
             let rendered = job::render(&job, &mut |i, px| {
-                tx.send((dir.join(format!("frame_{i:04}.png")), px))
+                tx.send((folder.path_of(&format!("frame_{i:04}.png")), px))
                     .map_err(|_| "the PNG writer stopped".into())
             });
             drop(tx);
@@ -146,6 +167,7 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &RenderArgs) -> Result<ExitCode> {
                 (Err(e), Ok(())) => return Err(e.into()),
                 (Ok(s), Ok(())) => s,
             };
+            folder.commit()?;
             let total = t0.elapsed().as_secs_f64();
             println!(
                 "{}: wrote {n} frames ({}x{}, MSAA {}×) to {} in {:.2} s: {:.1} frames/s (first frame {:.0} ms) on {}",

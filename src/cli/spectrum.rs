@@ -7,25 +7,52 @@ use anyhow::Result;
 use serde_json::json;
 
 use super::args::SpectrumArgs;
-use super::{check_range, check_rpm, print_json, usage};
-use crate::analysis::envelope::{acceleration, envelope};
+use super::cost::{self, Cost};
+use super::{check_out, check_range, check_rpm, check_step_at, print_json, usage};
+use crate::analysis::envelope::envelope;
 use crate::analysis::spectrum::{Spectrum, SpectrumAnalyzer, Window, amplitude_at};
-use crate::analysis::steady_record;
+use crate::analysis::{RecordSpec, steady_record};
 use crate::export::{csv, write_atomic_with};
 use crate::physics::BearingModel;
 use crate::physics::modal::Xy;
 use crate::scenario::Scenario;
 
-pub(super) fn run(s: &Scenario, a: &SpectrumArgs) -> Result<ExitCode> {
+pub(super) fn run(s: &Scenario, a: &SpectrumArgs, allow_large: bool) -> Result<ExitCode> {
+    if let Some(out) = &a.out {
+        check_out("--out", out)?;
+    }
     check_rpm("--rpm", a.rpm)?;
     check_range("--settle", a.settle, 0.0, 1000.0, "s")?;
     check_range("--record", a.record, 0.01, 1000.0, "s")?;
     check_range("--max-freq-hz", a.max_freq_hz, 1.0, 1e6, "Hz")?;
     let model = Arc::new(BearingModel::new(&s.assembly)?);
+    check_step_at("--rpm", a.rpm, &model)?;
     if a.envelope {
         check_envelope_band(a.band_lo_hz, a.band_hi_hz, model.time_step_s)?;
     }
-    let rec = steady_record(&model, a.rpm, a.settle, a.record, None)?;
+    let spec = if a.envelope {
+        RecordSpec::acceleration(a.band_hi_hz)
+    } else {
+        RecordSpec::displacement(a.max_freq_hz)
+    };
+    let dt = model.time_step_s;
+    let kept = a.record * spec.rate_hz(dt);
+    let transforms = if a.envelope { 3.0 } else { 1.0 };
+    cost::check(
+        "--settle/--record",
+        Cost {
+            steps: (a.settle + a.record) / dt,
+            bytes_written: if a.out.is_some() {
+                a.max_freq_hz * a.record * 45.0
+            } else {
+                0.0
+            },
+            memory_bytes: spec.bytes(a.record, dt) + transforms * cost::transform_bytes(kept),
+        },
+        allow_large,
+        "use a shorter --record or --settle, or a coarser solver.time_step_s",
+    )?;
+    let rec = steady_record(&model, a.rpm, a.settle, a.record, spec, None)?;
     let freqs = model
         .kinematics
         .frequencies(a.rpm, s.assembly.outer_race_speed_rpm);
@@ -34,11 +61,9 @@ pub(super) fn run(s: &Scenario, a: &SpectrumArgs) -> Result<ExitCode> {
     // exact frequencies (no scalloping loss): the fault frequencies of the envelope, the BPF of
     // the displacement.
     let (sig_x, sig_y, unit) = if a.envelope {
-        let ax = acceleration(&rec.vx_m_s, rec.dt_s);
-        let ay = acceleration(&rec.vy_m_s, rec.dt_s);
         (
-            envelope(&ax, rec.dt_s, a.band_lo_hz, a.band_hi_hz),
-            envelope(&ay, rec.dt_s, a.band_lo_hz, a.band_hi_hz),
+            envelope(&rec.ax_m_s2, rec.dt_s, a.band_lo_hz, a.band_hi_hz),
+            envelope(&rec.ay_m_s2, rec.dt_s, a.band_lo_hz, a.band_hi_hz),
             "m/s²",
         )
     } else {

@@ -8,7 +8,8 @@ use anyhow::Result;
 use serde_json::json;
 
 use super::args::{SweepArgs, paper};
-use super::{Progress, ScenarioArgs, check_range, print_json, usage};
+use super::cost::{self, Cost};
+use super::{Progress, ScenarioArgs, check_out, check_range, check_step_at, print_json, usage};
 use crate::analysis::sweep::{
     MAX_SPEEDS, SweepConfig, SweepResult, default_threads, run_sweep, speed_count,
 };
@@ -16,12 +17,19 @@ use crate::export::{csv, write_atomic_with};
 use crate::physics::BearingModel;
 use crate::scenario::{Reproduces, Scenario};
 
-fn sweep_one(s: &Scenario, cfg: &SweepConfig, label: &str) -> Result<SweepResult> {
+/// The model of `s`, its step checked at the sweep's highest speed.
+fn model_for(s: &Scenario, cfg: &SweepConfig) -> Result<Arc<BearingModel>> {
     let model = Arc::new(BearingModel::new(&s.assembly)?);
+    let top = cfg.speeds_rpm.iter().copied().fold(0.0, f64::max);
+    check_step_at("--to", top, &model)?;
+    Ok(model)
+}
+
+fn sweep_one(model: &Arc<BearingModel>, cfg: &SweepConfig, label: &str) -> Result<SweepResult> {
     let progress = Progress::new(label);
     let cancel = AtomicBool::new(false);
     Ok(run_sweep(
-        &model,
+        model,
         cfg,
         &|d, t| progress.update(d, t),
         &cancel,
@@ -67,7 +75,10 @@ pub(super) fn speeds(from: f64, to: f64, step: f64) -> Result<Vec<f64>> {
     Ok(SweepConfig::speeds(from, to, step)?)
 }
 
-pub(super) fn run(sargs: &ScenarioArgs, a: &SweepArgs) -> Result<ExitCode> {
+pub(super) fn run(sargs: &ScenarioArgs, a: &SweepArgs, allow_large: bool) -> Result<ExitCode> {
+    if let Some(out) = &a.out {
+        check_out("--out", out)?;
+    }
     let s = sargs.load()?;
     let speeds = speeds(a.from, a.to, a.step)?;
     check_range("--settle", a.settle, 0.0, 1000.0, "s")?;
@@ -90,9 +101,38 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &SweepArgs) -> Result<ExitCode> {
         threads,
     };
     let t0 = std::time::Instant::now();
-    let r = sweep_one(&s, &cfg, "sweep")?;
-    let r2 = match &other {
-        Some(o) => Some(sweep_one(o, &cfg, "compare")?),
+    // Both models checked before either runs.
+    let model = model_for(&s, &cfg)?;
+    let runs = if other.is_some() { 2.0 } else { 1.0 };
+    let n = cfg.speeds_rpm.len() as f64;
+    let dt = model.time_step_s;
+    let spec = crate::analysis::RecordSpec::displacement(cfg.max_freq_hz);
+    let bins = cfg.max_freq_hz * cfg.record_s + 1.0;
+    cost::check(
+        "--from/--to/--step, --settle/--record",
+        Cost {
+            steps: runs * n * (cfg.settle_s + cfg.record_s) / dt,
+            bytes_written: if a.out.is_some() {
+                runs * n * bins * 50.0
+            } else {
+                0.0
+            },
+            memory_bytes: cfg.threads as f64
+                * (spec.bytes(cfg.record_s, dt)
+                    + cost::transform_bytes(cfg.record_s * spec.rate_hz(dt)))
+                + runs * n * bins * 16.0,
+        },
+        allow_large,
+        "sweep fewer speeds (a larger --step), a shorter --record or --settle, or use a \
+         coarser solver.time_step_s",
+    )?;
+    let model2 = match &other {
+        Some(o) => Some(model_for(o, &cfg)?),
+        None => None,
+    };
+    let r = sweep_one(&model, &cfg, "sweep")?;
+    let r2 = match &model2 {
+        Some(m) => Some(sweep_one(m, &cfg, "compare")?),
         None => None,
     };
     let elapsed = t0.elapsed().as_secs_f64();

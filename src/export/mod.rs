@@ -5,6 +5,10 @@
 
 pub mod atomic;
 pub mod csv;
+pub mod interrupt;
 pub mod png;
 
-pub use atomic::{AtomicFile, ExportError, write_atomic, write_atomic_with};
+pub use atomic::{
+    AtomicDir, AtomicFile, ExportError, check_output_dir, check_output_file, write_atomic,
+    write_atomic_with,
+};

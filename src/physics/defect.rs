@@ -126,6 +126,49 @@ impl DefectModel {
         }
     }
 
+    /// Pushes onto `out` the times τ ∈ (0, `dt_s`) at which a ball crosses an edge of this
+    /// defect during the step that starts at `angles` with constant `speeds` (the clearance
+    /// jumps there for a rectangular profile). Angles advance linearly within a step.
+    pub fn edge_crossings(&self, angles: &Angles, speeds: &Angles, dt_s: f64, out: &mut Vec<f64>) {
+        let mut push = |s0: f64, rate: f64, edge: f64| {
+            if rate == 0.0 {
+                return;
+            }
+            // The nearest τ at which s0 + rate τ ≡ edge (mod 2π).
+            let d = wrap_pi(edge - s0);
+            for k in [-1.0, 0.0, 1.0] {
+                let tau = (d + k * TAU) / rate;
+                if tau > 0.0 && tau < dt_s {
+                    out.push(tau);
+                }
+            }
+        };
+        match self.kind {
+            DefectKind::Outer | DefectKind::Inner => {
+                let (frame, frame_speed) = if self.kind == DefectKind::Outer {
+                    (angles.outer_rad, speeds.outer_rad)
+                } else {
+                    (angles.shaft_rad, speeds.shaft_rad)
+                };
+                let rate = speeds.cage_rad - frame_speed;
+                let base = wrap_pi(angles.cage_rad - self.angle_rad - frame);
+                let z = (TAU / self.spacing_rad).round() as usize;
+                for j in 0..z {
+                    let s_j = base + j as f64 * self.spacing_rad;
+                    push(s_j, rate, self.half_width_rad);
+                    push(s_j, rate, -self.half_width_rad);
+                }
+            }
+            DefectKind::Ball => {
+                let psi = angles.spin_rad + self.angle_rad;
+                for centre in [0.0, PI] {
+                    push(psi - centre, speeds.spin_rad, self.half_width_rad);
+                    push(psi - centre, speeds.spin_rad, -self.half_width_rad);
+                }
+            }
+        }
+    }
+
     /// Depth at offset `s` (rad, wrapped) from the defect's centre, for effective depth `h`.
     #[inline(always)]
     fn depth_at(&self, s: f64, h: f64) -> f64 {
@@ -205,6 +248,52 @@ pub struct Angles {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A ball crossing an edge within a step is found at the time its angle reaches the edge.
+    #[test]
+    fn edge_crossings_are_found_where_the_angle_reaches_the_edge() {
+        let geometry = crate::bearing::Geometry {
+            ball_diameter_m: 0.00426,
+            pitch_diameter_m: 0.025995,
+            inner_groove_radius_m: 0.00248,
+            outer_groove_radius_m: 0.00334,
+            ball_count: 10,
+            contact_angle_rad: 0.0,
+            radial_clearance_m: 0.0,
+            bore_diameter_m: 0.017,
+            outside_diameter_m: 0.04,
+            width_m: 0.012,
+        };
+        let d = DefectModel {
+            kind: DefectKind::Outer,
+            angle_rad: 0.0,
+            half_width_rad: 0.01,
+            depth_m: 1e-5,
+            outer_depth_m: 1e-5,
+            inner_depth_m: 0.0,
+            profile: DefectProfile::Rectangular,
+            ball: 0,
+            spacing_rad: TAU / geometry.ball_count as f64,
+            reach: 1,
+        };
+        // Ball 0 at −0.012 rad, the cage turning at 100 rad/s: the edge at −0.01 rad is
+        // 0.002 rad away, reached after 20 µs.
+        let angles = Angles {
+            cage_rad: -0.012,
+            ..Default::default()
+        };
+        let speeds = Angles {
+            cage_rad: 100.0,
+            ..Default::default()
+        };
+        let mut out = Vec::new();
+        d.edge_crossings(&angles, &speeds, 30e-6, &mut out);
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!((out[0] - 20e-6).abs() < 1e-12, "{out:?}");
+        out.clear();
+        d.edge_crossings(&angles, &speeds, 10e-6, &mut out);
+        assert!(out.is_empty(), "not within the step: {out:?}");
+    }
 
     #[test]
     fn wrap_pi_range() {

@@ -57,6 +57,8 @@ pub struct Simulation {
     beta: Vec<f64>,
     /// φ_j = 2πj/Z.
     ball_offsets: Vec<f64>,
+    /// Edge-crossing times within the current step (a reused buffer).
+    crossings: Vec<f64>,
     /// (δ_max + c_r)², m².
     limit_sq_m2: f64,
 }
@@ -82,6 +84,7 @@ impl Simulation {
             steps_since_resync: 0,
             beta: vec![0.0; 3 * z],
             ball_offsets: (0..z).map(|j| TAU * j as f64 / z as f64).collect(),
+            crossings: Vec::new(),
             limit_sq_m2: lim * lim,
             model,
         }
@@ -291,6 +294,25 @@ impl Simulation {
                 .iter()
                 .any(|d| d.may_touch(&self.angles, &speeds, dt))
         };
+        if active && m.has_rectangular_defects() {
+            // A ball crossing a rectangular defect's edge within the step makes the clearance
+            // jump there: step to each jump instead of letting the RK4 stages straddle it.
+            let speeds = Angles {
+                cage_rad: wc,
+                shaft_rad: ws,
+                outer_rad: wo,
+                spin_rad: wb,
+            };
+            self.crossings.clear();
+            for d in &m.defects {
+                if d.profile == crate::bearing::DefectProfile::Rectangular {
+                    d.edge_crossings(&self.angles, &speeds, dt, &mut self.crossings);
+                }
+            }
+            if !self.crossings.is_empty() {
+                return self.split_step(law, speeds);
+            }
+        }
         if active {
             self.beta.iter_mut().for_each(|b| *b = 0.0);
             for (k, tau) in [0.0, half, dt].into_iter().enumerate() {
@@ -327,12 +349,106 @@ impl Simulation {
         self.angles.spin_rad = wrap_tau(self.angles.spin_rad + wb * dt);
 
         let [x, y, _, _] = self.state;
-        // Also false for NaN: one comparison catches both kinds of divergence.
+        // Also false for NaN: one comparison catches both kinds of divergence. No ball deflects
+        // more than |r| − c_r, so within that bound nothing more is checked.
         if x * x + y * y <= self.limit_sq_m2 {
+            Ok(())
+        } else {
+            self.check_deflections()
+        }
+    }
+
+    /// A step with clearance jumps inside it (a ball crossing a rectangular defect's edge at the
+    /// times in `self.crossings`): RK4 sub-steps between the jumps, each with the clearance of
+    /// its own middle (constant within it), so that no stage straddles a discontinuity.
+    #[cold]
+    fn split_step<L: RadialLoad>(&mut self, law: &L, speeds: Angles) -> Result<(), PhysicsError> {
+        let m = Arc::clone(&self.model);
+        let dt = m.time_step_s;
+        let z = m.ball_count;
+        let mut times = std::mem::take(&mut self.crossings);
+        times.sort_by(f64::total_cmp);
+        times.push(dt);
+        let start = self.angles;
+        let at = |tau: f64| Angles {
+            cage_rad: start.cage_rad + speeds.cage_rad * tau,
+            shaft_rad: start.shaft_rad + speeds.shaft_rad * tau,
+            outer_rad: start.outer_rad + speeds.outer_rad * tau,
+            spin_rad: start.spin_rad + speeds.spin_rad * tau,
+        };
+        let mut beta = vec![0.0; z];
+        let mut t0 = 0.0;
+        for &t1 in &times {
+            let h = t1 - t0;
+            if h <= 1e-12 * dt {
+                continue;
+            }
+            beta.iter_mut().for_each(|b| *b = 0.0);
+            let mid = at(t0 + 0.5 * h);
+            for d in &m.defects {
+                d.add_clearance(&mid, &mut beta);
+            }
+            let dirs = [t0, t0 + 0.5 * h, t1].map(|t| at(t).cage_rad.sin_cos());
+            let y0 = self.state;
+            self.state = rk4_step(&y0, h, |stage, y| {
+                let (s, c) = match stage {
+                    0 => dirs[0],
+                    1 | 2 => dirs[1],
+                    _ => dirs[2],
+                };
+                rhs::<L, true>(&m, law, y, c, s, &beta)
+            });
+            t0 = t1;
+        }
+        times.clear();
+        self.crossings = times;
+        let end = at(dt);
+        self.time_s += dt;
+        self.angles = Angles {
+            cage_rad: wrap_tau(end.cage_rad),
+            shaft_rad: wrap_tau(end.shaft_rad),
+            outer_rad: wrap_tau(end.outer_rad),
+            spin_rad: wrap_tau(end.spin_rad),
+        };
+        self.cage_sin_cos = self.angles.cage_rad.sin_cos();
+        // The cached rotation starts again from the exact angle.
+        self.rotation_speed_rad_s = f64::NAN;
+        let [x, y, _, _] = self.state;
+        if x * x + y * y <= self.limit_sq_m2 {
+            Ok(())
+        } else {
+            self.check_deflections()
+        }
+    }
+
+    /// Beyond the displacement bound, the balls themselves: a shaft that has sunk into a deep
+    /// defect may be further from the centre than the limit while no ball deflects that much.
+    #[cold]
+    fn check_deflections(&self) -> Result<(), PhysicsError> {
+        let [x, y, vx, vy] = self.state;
+        if !(x.is_finite() && y.is_finite() && vx.is_finite() && vy.is_finite()) {
+            return Err(self.divergence());
+        }
+        if self.max_ball_deflection_m() <= self.model.max_deflection_m {
             Ok(())
         } else {
             Err(self.divergence())
         }
+    }
+
+    /// The largest radial ball deflection now (after clearance and defects), m.
+    pub fn max_ball_deflection_m(&self) -> f64 {
+        let m = &*self.model;
+        let beta = self.defect_clearance_m();
+        let [x, y, _, _] = self.state;
+        self.ball_offsets
+            .iter()
+            .zip(&beta)
+            .map(|(&phi, &b)| {
+                let (s, c) = (self.angles.cage_rad + phi).sin_cos();
+                x * c + y * s - m.clearance_m - b
+            })
+            .fold(f64::NEG_INFINITY, f64::max)
     }
 
     #[cold]
@@ -349,9 +465,11 @@ impl Simulation {
             format!(
                 "the shaft moved {:.2} µm from the centre, which puts {:.2} µm on a ball, beyond the \
                  contact model's limit of {:.2} µm ({} % of the ball diameter): the load is too \
-                 large for this bearing, or the run is unstable",
+                 large for this bearing at this point of the run (a resonance, an impact, a \
+                 nearly overloaded bearing); lower shaft.load_x_n / shaft.load_y_n or \
+                 shaft.mass_kg, raise shaft.damping_n_s_per_m, or choose stiffer materials",
                 r * 1e6,
-                (r - self.model.clearance_m) * 1e6,
+                self.max_ball_deflection_m() * 1e6,
                 self.model.max_deflection_m * 1e6,
                 super::model::MAX_DEFLECTION_FRACTION_OF_BALL * 100.0
             )

@@ -75,6 +75,25 @@ pub enum PhysicsError {
         /// About the largest total load it holds (Hertz scaling), N.
         max_load_n: f64,
     },
+    /// A defect under the most loaded ball leaves the others overloaded.
+    #[error(
+        "defect {defect}: with its {:.1} µm drop under the most loaded ball the other balls \
+         deflect {:.1} µm, beyond the contact model's limit of {:.1} µm (2 % of the ball \
+         diameter)",
+        depth_m * 1e6,
+        deflection_m * 1e6,
+        max_deflection_m * 1e6
+    )]
+    DefectOverload {
+        /// Index of the defect.
+        defect: usize,
+        /// Its effective depth (the drop a ball makes), m.
+        depth_m: f64,
+        /// The largest ball deflection then, m (infinite: no balance).
+        deflection_m: f64,
+        /// The limit, m.
+        max_deflection_m: f64,
+    },
     /// The RK4 step does not resolve the fastest linearised mode.
     #[error(
         "the time step {time_step_s} s is too coarse: the linearised natural period at static \
@@ -92,6 +111,26 @@ pub enum PhysicsError {
         natural_frequency_hz: f64,
         /// The steps per period required.
         steps_per_period: f64,
+        /// The fastest rate is an overdamped mode's decay (the damping sets the limit), not an
+        /// oscillation.
+        damping_limited: bool,
+    },
+    /// The step does not resolve what the rotation excites at a speed.
+    #[error(
+        "at {rpm} rpm the step {time_step_s} s does not resolve {what} ({excitation_hz:.1} Hz): \
+         it must be at most {max_s:e} s"
+    )]
+    StepTooCoarseForSpeed {
+        /// The shaft speed, rpm.
+        rpm: f64,
+        /// The step, s.
+        time_step_s: f64,
+        /// The largest step allowed, s.
+        max_s: f64,
+        /// The excitation's frequency (or the inverse of a defect's passage), Hz.
+        excitation_hz: f64,
+        /// What it is.
+        what: &'static str,
     },
     /// The model could not be built.
     #[error("invalid bearing model: {0}")]

@@ -90,10 +90,55 @@ impl ModalPoint {
     }
 }
 
+/// The largest radial ball deflection at displacement (x, y) and cage angle `cage_rad`, m
+/// (negative when no ball touches).
+pub fn max_ball_deflection_m(model: &BearingModel, x_m: f64, y_m: f64, cage_rad: f64) -> f64 {
+    max_ball_deflection_with(model, x_m, y_m, cage_rad, &[])
+}
+
+/// As [`max_ball_deflection_m`] with extra clearance `beta_m[j]` on ball j.
+fn max_ball_deflection_with(
+    model: &BearingModel,
+    x_m: f64,
+    y_m: f64,
+    cage_rad: f64,
+    beta_m: &[f64],
+) -> f64 {
+    let (s, c) = cage_rad.sin_cos();
+    (0..model.ball_count)
+        .map(|j| {
+            let cj = c * model.ball_cos[j] - s * model.ball_sin[j];
+            let sj = s * model.ball_cos[j] + c * model.ball_sin[j];
+            x_m * cj + y_m * sj - model.clearance_m - beta_m.get(j).copied().unwrap_or(0.0)
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
 /// Static equilibrium (x, y), m, at cage angle `cage_rad`, and the iterations taken.
+///
+/// The equilibrium is the minimum of the potential V(r) = Σ U(δ_j(r)) + ½ k_s |r|² − F·r, a
+/// convex function (each contact's energy U is convex in δ_j, which is affine in r), whose
+/// gradient is the residual F_restoring(r) − F and whose Hessian is the tangent stiffness K_t.
+/// So: Newton directions d = −(K_t + λI)⁻¹ g (λ = 1e-9 tr K_t keeps d defined where one ball
+/// carries the load and K_t is singular; d then points across that ball, where the next ball
+/// engages), each followed by an exact line search — V is convex along d, so its slope g·d
+/// rises monotonically and its zero is bisected. Globally convergent, and quadratic near the
+/// solution. The first direction is the load's own. A load no displacement within a hundred
+/// times the clearance plus the deflection limit balances is an overload.
 pub fn static_equilibrium(
     model: &BearingModel,
     cage_rad: f64,
+) -> Result<([f64; 2], usize), PhysicsError> {
+    static_equilibrium_with(model, cage_rad, &[], None)
+}
+
+/// As [`static_equilibrium`] with extra clearance `beta_m[j]` on ball j (balls in defects),
+/// starting from `start` (a nearby equilibrium) when given.
+pub fn static_equilibrium_with(
+    model: &BearingModel,
+    cage_rad: f64,
+    beta_m: &[f64],
+    start: Option<[f64; 2]>,
 ) -> Result<([f64; 2], usize), PhysicsError> {
     super::counters::EQUILIBRIA.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let target = Vector2::new(model.force_x_n, model.force_y_n);
@@ -101,79 +146,147 @@ pub fn static_equilibrium(
     if f_norm == 0.0 {
         return Ok(([0.0, 0.0], 0));
     }
-    let u = target / f_norm;
-    // Initial guess: the deflection along the load direction under a cos^{5/2} distribution.
-    let (s, c) = cage_rad.sin_cos();
-    let mut sum = 0.0;
-    for j in 0..model.ball_count {
-        let cj = c * model.ball_cos[j] - s * model.ball_sin[j];
-        let sj = s * model.ball_cos[j] + c * model.ball_sin[j];
-        let p = u.x * cj + u.y * sj;
-        if p > 0.0 {
-            sum += p.powf(2.5);
-        }
+    if !f_norm.is_finite() {
+        return Err(PhysicsError::NoEquilibrium(format!(
+            "the static load is not finite ({:e} N, {:e} N)",
+            target.x, target.y
+        )));
     }
-    let k = model.law.radial_stiffness;
-    let r0 = model.clearance_m + (f_norm / (k * sum.max(1e-3))).powf(2.0 / 3.0);
-    let mut p = u * r0;
     let residual = |p: &Vector2<f64>| {
-        let (f, _) = model.restoring_force_and_stiffness(p.x, p.y, cage_rad);
+        let (f, _) = model.restoring_force_and_stiffness_with(p.x, p.y, cage_rad, beta_m);
         Vector2::new(f[0], f[1]) - target
     };
-    let mut r = residual(&p);
-    for it in 0..200 {
-        if r.norm() <= 1e-11 * f_norm {
-            return Ok(([p.x, p.y], it));
+    let overload = |p: &Vector2<f64>| PhysicsError::Overload {
+        force_x_n: model.force_x_n,
+        force_y_n: model.force_y_n,
+        displacement_m: p.norm(),
+        max_deflection_m: model.max_deflection_m,
+        max_load_n: f_norm
+            * (model.max_deflection_m
+                / max_ball_deflection_with(model, p.x, p.y, cage_rad, beta_m).max(1e-300))
+            .powf(1.5),
+    };
+    // A line search that must go further than this finds no balance: an overload (the load
+    // outgrows what the contacts carry; the elasto-plastic tables end at 1.25 times the limit,
+    // beyond which their load stays constant). The overload check proper is on the solution's
+    // ball deflections ([`analyse_at`]): along the load's direction one ball may carry more than
+    // it does in the equilibrium, where its neighbours share the load.
+    let scale = model.clearance_m + model.max_deflection_m.max(1e-12);
+    let too_far = |p: &Vector2<f64>| p.norm() > 100.0 * scale;
+    let newton = |p: &Vector2<f64>, g: &Vector2<f64>| -> Vector2<f64> {
+        let (_, kt) = model.restoring_force_and_stiffness_with(p.x, p.y, cage_rad, beta_m);
+        let trace = kt[0][0] + kt[1][1];
+        let lambda = (1e-9 * trace).max(f64::MIN_POSITIVE);
+        let j = Matrix2::new(kt[0][0] + lambda, kt[0][1], kt[1][0], kt[1][1] + lambda);
+        match j.try_inverse() {
+            Some(inv) if trace > 0.0 => -(inv * g),
+            // No ball in contact: follow the unbalanced force.
+            _ => -g / g.norm() * scale,
         }
-        let (_, kt) = model.restoring_force_and_stiffness(p.x, p.y, cage_rad);
-        let j = Matrix2::new(kt[0][0], kt[0][1], kt[1][0], kt[1][1]);
-        let step = match j.try_inverse() {
-            Some(inv) if j.determinant().abs() > 1e-30 => -(inv * r),
-            // No ball in contact (inside the clearance), or one ball only: move along the load.
-            _ => u * (0.5 * r0.max(1e-9)),
-        };
-        // Backtracking: halve the step until the residual decreases.
-        let mut t = 1.0;
-        let mut accepted = false;
-        for _ in 0..40 {
-            let cand = p + step * t;
-            let rc = residual(&cand);
-            if rc.norm() < r.norm() {
-                p = cand;
-                r = rc;
-                accepted = true;
+    };
+    let (mut p, mut g, mut d) = match start {
+        Some([x, y]) if x.is_finite() && y.is_finite() => {
+            let p = Vector2::new(x, y);
+            let g = residual(&p);
+            if g.norm() <= 1e-11 * f_norm {
+                return Ok(([x, y], 0));
+            }
+            let d = newton(&p, &g);
+            (p, g, d)
+        }
+        _ => (Vector2::zeros(), -target, target / f_norm * scale),
+    };
+    for it in 0..100 {
+        // Near the solution the full Newton step is taken when it halves the residual.
+        if it > 0 || start.is_some() {
+            let full = p + d;
+            let gf = residual(&full);
+            if gf.norm() <= 0.5 * g.norm() {
+                p = full;
+                g = gf;
+                if g.norm() <= 1e-11 * f_norm {
+                    return Ok(([p.x, p.y], it));
+                }
+                d = newton(&p, &g);
+                if !(d.norm() > 0.0 && d.norm().is_finite()) {
+                    break;
+                }
+                continue;
+            }
+        }
+        // Exact line search along d: the slope φ'(t) = g(p + t d)·d rises from φ'(0) < 0.
+        let slope = |t: f64| residual(&(p + d * t)).dot(&d);
+        let mut hi = 1.0;
+        let mut lo = 0.0;
+        while slope(hi) < 0.0 {
+            lo = hi;
+            hi *= 2.0;
+            if too_far(&(p + d * hi)) || hi > 1e12 {
+                return Err(overload(&(p + d * hi)));
+            }
+        }
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if slope(mid) < 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+            if hi - lo <= 1e-14 * hi {
                 break;
             }
-            t *= 0.5;
         }
-        if !accepted {
-            break;
+        p += d * (0.5 * (lo + hi));
+        g = residual(&p);
+        if g.norm() <= 1e-11 * f_norm {
+            return Ok(([p.x, p.y], it));
         }
-        if (step * t).norm() < 1e-16 {
+        d = newton(&p, &g);
+        if !(d.norm() > 0.0 && d.norm().is_finite()) {
             break;
         }
     }
-    if r.norm() <= 1e-8 * f_norm {
-        return Ok(([p.x, p.y], 200));
+    if g.norm() <= 1e-8 * f_norm {
+        return Ok(([p.x, p.y], 100));
     }
     Err(PhysicsError::NoEquilibrium(format!(
-        "Newton's method on the contact forces did not converge at cage angle {:.3} rad \
-         (residual {:.3e} N of {:.3e} N)",
+        "the static equilibrium was not found at cage angle {:.3} rad (residual {:.3e} N of \
+         {:.3e} N)",
         cage_rad,
-        r.norm(),
+        g.norm(),
         f_norm
     )))
 }
 
+/// The largest ball deflection of the static equilibrium at `cage_rad` with extra clearance
+/// `beta_m` on the balls in defects, m.
+pub fn loaded_deflection_with(
+    model: &BearingModel,
+    cage_rad: f64,
+    beta_m: &[f64],
+) -> Result<f64, PhysicsError> {
+    let ([x, y], _) = static_equilibrium_with(model, cage_rad, beta_m, None)?;
+    Ok(max_ball_deflection_with(model, x, y, cage_rad, beta_m))
+}
+
 /// Equilibrium, stiffness and natural frequencies at cage angle `cage_rad`.
 pub fn analyse_at(model: &BearingModel, cage_rad: f64) -> Result<ModalPoint, PhysicsError> {
-    let ([x, y], iterations) = static_equilibrium(model, cage_rad)?;
-    let limit = model.max_deflection_m + model.clearance_m;
-    if (x * x + y * y).sqrt() > limit {
+    analyse_from(model, cage_rad, None)
+}
+
+/// As [`analyse_at`], the equilibrium started from `start` (a nearby one) when given.
+pub fn analyse_from(
+    model: &BearingModel,
+    cage_rad: f64,
+    start: Option<[f64; 2]>,
+) -> Result<ModalPoint, PhysicsError> {
+    let ([x, y], iterations) = static_equilibrium_with(model, cage_rad, &[], start)?;
+    let delta_max = max_ball_deflection_m(model, x, y, cage_rad);
+    if delta_max > model.max_deflection_m {
         let r = (x * x + y * y).sqrt();
-        // Hertz scaling at zero clearance: F ∝ δ^{3/2}.
+        // Hertz scaling: F ∝ δ^{3/2}.
         let f = model.force_x_n.hypot(model.force_y_n);
-        let f_max = f * ((limit - model.clearance_m) / (r - model.clearance_m)).powf(1.5);
+        let f_max = f * (model.max_deflection_m / delta_max).powf(1.5);
         return Err(PhysicsError::Overload {
             force_x_n: model.force_x_n,
             force_y_n: model.force_y_n,
@@ -212,11 +325,13 @@ pub fn analyse_at(model: &BearingModel, cage_rad: f64) -> Result<ModalPoint, Phy
         let lo = usize::from(eig.eigenvalues[1] < eig.eigenvalues[0]);
         for (slot, i) in [lo, 1 - lo].into_iter().enumerate() {
             let v = eig.eigenvectors.column(i);
-            // A direction, not an arrow: fold into (−π/2, π/2].
+            // A direction, not an arrow: fold into (−π/2, π/2]; within 1e-9 rad of −π/2 counts
+            // as +π/2, so that rounding in k_xy does not flip a vertical mode's sign.
             let mut a = v[1].atan2(v[0]);
             if a > std::f64::consts::FRAC_PI_2 {
                 a -= std::f64::consts::PI;
-            } else if a <= -std::f64::consts::FRAC_PI_2 {
+            }
+            if a <= -std::f64::consts::FRAC_PI_2 + 1e-9 {
                 a += std::f64::consts::PI;
             }
             modes[slot] = Mode {
@@ -267,6 +382,52 @@ pub struct BallPassRange {
     /// (lowest, highest) of the lower and of the higher mode, Hz (the ranges by frequency order,
     /// which name the modes where the load is not along an axis).
     pub modes_hz: [(f64, f64); 2],
+}
+
+/// Cage positions of [`scan_ball_pass`]: relative to the load, half a ball-pass period (the
+/// other half mirrors it) in this many intervals (13 positions; the 24 of a full period).
+pub const SCAN_INTERVALS: usize = 12;
+
+/// The static equilibrium and linearised modes at [`SCAN_INTERVALS`] + 1 positions of the balls
+/// relative to the static load, from a ball right under it to the load midway between two
+/// balls (by symmetry the other half of a ball-pass period mirrors these), each started from
+/// its neighbour's solution: the natural frequencies' range over a ball pass, and an
+/// [`PhysicsError::Overload`] wherever the balls are. `at_zero` is the analysis at cage angle 0
+/// (its solution starts the scan).
+pub fn scan_ball_pass(
+    model: &BearingModel,
+    at_zero: &ModalPoint,
+) -> Result<BallPassRange, PhysicsError> {
+    let spacing = std::f64::consts::TAU / model.ball_count as f64;
+    let load = at_zero.load_direction_rad.unwrap_or(0.0);
+    let inf = f64::INFINITY;
+    let mut r = BallPassRange {
+        lo: Xy { x: inf, y: inf },
+        hi: Xy { x: -inf, y: -inf },
+        modes_hz: [(inf, -inf); 2],
+    };
+    let mut add = |p: &ModalPoint| {
+        let f = p.natural_frequencies_hz;
+        r.lo.x = r.lo.x.min(f.x);
+        r.lo.y = r.lo.y.min(f.y);
+        r.hi.x = r.hi.x.max(f.x);
+        r.hi.y = r.hi.y.max(f.y);
+        for (k, m) in p.modes.iter().enumerate() {
+            r.modes_hz[k].0 = r.modes_hz[k].0.min(m.frequency_hz);
+            r.modes_hz[k].1 = r.modes_hz[k].1.max(m.frequency_hz);
+        }
+    };
+    add(at_zero);
+    // The ball nearest the load at cage 0 is under it at cage `first`.
+    let first = load - (load / spacing).round() * spacing;
+    let mut start = Some([at_zero.static_deflection_m.x, at_zero.static_deflection_m.y]);
+    for k in 0..=SCAN_INTERVALS {
+        let cage = first + 0.5 * spacing * k as f64 / SCAN_INTERVALS as f64;
+        let p = analyse_from(model, cage, start)?;
+        start = Some([p.static_deflection_m.x, p.static_deflection_m.y]);
+        add(&p);
+    }
+    Ok(r)
 }
 
 /// The natural frequencies' range over one ball-pass period; see [`BallPassRange`].

@@ -248,6 +248,13 @@ impl BearingModel {
         m
     }
 
+    /// Whether a defect has a rectangular profile (its clearance jumps at the edges).
+    pub fn has_rectangular_defects(&self) -> bool {
+        self.defects
+            .iter()
+            .any(|d| d.profile == crate::bearing::DefectProfile::Rectangular)
+    }
+
     /// Outer race speed, rpm.
     pub fn outer_rpm(&self) -> f64 {
         self.outer_speed_rad_s * 60.0 / std::f64::consts::TAU
@@ -314,13 +321,25 @@ impl BearingModel {
         y_m: f64,
         cage_rad: f64,
     ) -> ([f64; 2], [[f64; 2]; 2]) {
+        self.restoring_force_and_stiffness_with(x_m, y_m, cage_rad, &[])
+    }
+
+    /// As [`Self::restoring_force_and_stiffness`] with extra clearance `beta_m[j]` on ball j
+    /// (a ball in a defect; missing entries are 0).
+    pub fn restoring_force_and_stiffness_with(
+        &self,
+        x_m: f64,
+        y_m: f64,
+        cage_rad: f64,
+        beta_m: &[f64],
+    ) -> ([f64; 2], [[f64; 2]; 2]) {
         let (s, c) = cage_rad.sin_cos();
         let mut f = [0.0; 2];
         let mut k = [[0.0; 2]; 2];
         for j in 0..self.ball_count {
             let cj = c * self.ball_cos[j] - s * self.ball_sin[j];
             let sj = s * self.ball_cos[j] + c * self.ball_sin[j];
-            let d = x_m * cj + y_m * sj - self.clearance_m;
+            let d = x_m * cj + y_m * sj - self.clearance_m - beta_m.get(j).copied().unwrap_or(0.0);
             if d <= 0.0 {
                 continue;
             }

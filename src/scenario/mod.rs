@@ -33,7 +33,7 @@ pub use validate::{Violation, fmt_num};
 
 use crate::bearing::{Assembly, MaterialTable};
 use crate::physics::BearingModel;
-use crate::physics::modal::ModalPoint;
+use crate::physics::modal::{BallPassRange, ModalPoint};
 
 /// Errors in reading or validating a scenario. All of them are the user's input, so the binary
 /// exits with code 2 for every variant.
@@ -48,12 +48,12 @@ pub enum ScenarioError {
         available: String,
     },
     /// The scenario file could not be read.
-    #[error("cannot read scenario file {path}: {source}")]
+    #[error("cannot read scenario file {path}: {cause}")]
     Read {
         /// The file.
         path: String,
         /// Why.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// The text is not valid TOML.
     #[error("{origin} is not valid TOML: {message}")]
@@ -117,6 +117,8 @@ pub struct Checked {
     pub model: BearingModel,
     /// The static equilibrium (ball 0 at the bottom) and linearised dynamics there.
     pub equilibrium: ModalPoint,
+    /// The natural frequencies' ranges over a ball pass (the feasibility check's scan).
+    pub range: BallPassRange,
 }
 
 impl Scenario {
@@ -166,7 +168,7 @@ impl Scenario {
                 format!("the bearing model cannot be built: {e}"),
             )],
         })?;
-        Self::finish(scenario, model, origin)
+        Self::check_model(scenario, model, origin)
     }
 
     /// Validates a file that differs from the one `base` was built from only in its shaft values
@@ -178,7 +180,7 @@ impl Scenario {
     ) -> Result<Checked, ScenarioError> {
         let scenario = Self::check_fields(file, origin)?;
         let model = base.with_shaft(&scenario.assembly.shaft);
-        Self::finish(scenario, model, origin)
+        Self::check_model(scenario, model, origin)
     }
 
     /// Every field's range and the relations between fields; no physics.
@@ -190,16 +192,22 @@ impl Scenario {
         })
     }
 
-    fn finish(
+    /// The feasibility check of a scenario whose fields are valid, on its model (built from it,
+    /// or patched); its errors name the keys that set them.
+    pub fn check_model(
         scenario: Scenario,
         model: BearingModel,
         origin: &str,
     ) -> Result<Checked, ScenarioError> {
-        match crate::physics::feasibility::check(&model) {
-            Ok(equilibrium) => Ok(Checked {
+        let checked = crate::physics::feasibility::check(&model).and_then(|f| {
+            crate::physics::feasibility::check_speed(&model, scenario.shaft_speed_rpm).map(|()| f)
+        });
+        match checked {
+            Ok(f) => Ok(Checked {
                 scenario,
                 model,
-                equilibrium,
+                equilibrium: f.equilibrium,
+                range: f.range,
             }),
             Err(e) => Err(ScenarioError::Invalid {
                 origin: origin.to_string(),
@@ -218,9 +226,9 @@ impl ScenarioFile {
 
     /// A scenario file's form with overrides applied, not validated.
     pub fn from_path(path: &Path, overrides: &[String]) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
+        let text = std::fs::read_to_string(path).map_err(|cause| ScenarioError::Read {
             path: path.display().to_string(),
-            source,
+            cause,
         })?;
         Self::from_toml_str(&text, &path.display().to_string(), overrides)
     }
@@ -248,10 +256,18 @@ impl ScenarioFile {
         let value = toml::Value::Table(table);
         serde_path_to_error::deserialize(value).map_err(|e| {
             let path = e.path().to_string();
-            let key = if path == "." { String::new() } else { path };
+            let key = if path == "." {
+                String::new()
+            } else {
+                dotted_key(&path)
+            };
             ScenarioError::Invalid {
                 origin: origin.to_string(),
-                violations: vec![Violation::new(key, "", e.inner().message().to_string())],
+                violations: vec![Violation::new(
+                    key,
+                    "",
+                    plain_type_message(e.inner().message()),
+                )],
             }
         })
     }
@@ -273,5 +289,50 @@ impl ScenarioFile {
             p.operation.shaft_speed_rpm = self.operation.shaft_speed_rpm;
             p == *self
         })
+    }
+}
+
+/// serde's path `defect[0].depth_m` in the one spelling ballpass uses: `defect.0.depth_m`.
+fn dotted_key(path: &str) -> String {
+    path.replace('[', ".").replace(']', "")
+}
+
+/// serde's type-error message in words a user knows: no Rust type names (`f64`, `i64`,
+/// `struct GeometryFile`).
+fn plain_type_message(msg: &str) -> String {
+    let mut m = msg.to_string();
+    for (rust, plain) in [
+        ("expected f64", "expected a number"),
+        ("expected f32", "expected a number"),
+        ("expected i64", "expected a whole number"),
+        ("expected u64", "expected a whole number"),
+        ("expected usize", "expected a whole number"),
+        ("floating point", "number"),
+    ] {
+        m = m.replace(rust, plain);
+    }
+    // "expected struct GeometryFile" / "expected struct MaterialProps".
+    if let Some(i) = m.find("expected struct ") {
+        m.truncate(i);
+        m.push_str("expected a table of keys (see `ballpass keys`)");
+    }
+    m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn type_errors_name_no_rust_types() {
+        assert_eq!(
+            plain_type_message("invalid type: string \"abc\", expected f64"),
+            "invalid type: string \"abc\", expected a number"
+        );
+        assert_eq!(
+            plain_type_message("invalid type: integer `3`, expected struct GeometryFile"),
+            "invalid type: integer `3`, expected a table of keys (see `ballpass keys`)"
+        );
+        assert_eq!(dotted_key("defect[0].depth_m"), "defect.0.depth_m");
     }
 }

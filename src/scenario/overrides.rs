@@ -6,14 +6,25 @@ use super::ScenarioError;
 
 /// Parses the value of `--set KEY=VALUE`: a TOML value if it parses as one (number, boolean,
 /// quoted string, inline table), else the bare text as a string (`materials.ball=Si3N4`).
-fn parse_override_value(text: &str) -> toml::Value {
+fn parse_override_value(text: &str) -> Result<toml::Value, String> {
     let text = text.trim();
-    match format!("v = {text}").parse::<toml::Table>() {
+    // A whole number too large for TOML's 64-bit integers is a number, not a string.
+    let digits = text.strip_prefix(['-', '+']).unwrap_or(text);
+    if !digits.is_empty()
+        && digits.bytes().all(|b| b.is_ascii_digit())
+        && text.parse::<i64>().is_err()
+    {
+        return Err(format!(
+            "{text} is too large for a whole number (at most {})",
+            i64::MAX
+        ));
+    }
+    Ok(match format!("v = {text}").parse::<toml::Table>() {
         Ok(mut t) => t
             .remove("v")
             .unwrap_or_else(|| toml::Value::String(text.to_string())),
         Err(_) => toml::Value::String(text.to_string()),
-    }
+    })
 }
 
 /// Applies one `KEY=VALUE` override to a scenario table. Dotted keys name tables
@@ -35,7 +46,7 @@ pub fn apply_override(table: &mut toml::Table, spec: &str) -> Result<(), Scenari
     if parts.iter().any(|p| p.is_empty()) {
         return Err(err("empty key segment".into()));
     }
-    let value = parse_override_value(value);
+    let value = parse_override_value(value).map_err(err)?;
     set_path(table, &parts, value).map_err(err)
 }
 

@@ -153,7 +153,7 @@ pub struct Param<T: 'static> {
 }
 
 impl<T> Param<T> {
-    /// "(0, 10000] kg"-style text of the range for ball diameter `d_m` (None: unknown or
+    /// "[1e-6, 10000] kg"-style text of the range for ball diameter `d_m` (None: unknown or
     /// invalid), with the unit and note.
     pub fn range_text(&self, d_m: Option<f64>) -> String {
         let lo = self.lo.resolve(d_m, true);
@@ -277,7 +277,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
         "geometry.ball_diameter_m",
         "m",
         None,
-        Open(0.0),
+        Closed(1e-4),
         Closed(1.0),
         Change::Model,
         "Ball diameter D.",
@@ -450,7 +450,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
             "shaft.mass_kg",
             "kg",
             None,
-            Open(0.0),
+            Closed(1e-6),
             Closed(1e4),
             Change::Shaft,
             "Shaft mass M carried by the bearing. The natural frequencies scale as \
@@ -589,7 +589,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
             "solver.time_step_s",
             "s",
             Some(DEFAULT_TIME_STEP_S),
-            Open(0.0),
+            Closed(1e-8),
             Closed(1e-3),
             Change::Model,
             "Fixed RK4 time step.",
@@ -643,7 +643,7 @@ pub static MATERIAL: &[Param<MaterialProps>] = &[
         "youngs_modulus_pa",
         "Pa",
         None,
-        Open(0.0),
+        Closed(1e6),
         Closed(1e13),
         Change::Model,
         "Young's modulus E.",
@@ -663,7 +663,7 @@ pub static MATERIAL: &[Param<MaterialProps>] = &[
         "yield_strength_pa",
         "Pa",
         None,
-        Open(0.0),
+        Closed(1e4),
         Closed(1e11),
         Change::Model,
         "Yield strength S_y (nominal compressive strength for brittle materials).",
@@ -704,6 +704,13 @@ pub fn speed_range_rpm() -> (f64, f64) {
             )
         })
         .unwrap_or((0.0, 100_000.0))
+}
+
+/// The validation range of the shaft mass, kg.
+pub fn mass_range_kg() -> (f64, f64) {
+    scenario_param("shaft.mass_kg")
+        .map(|p| (p.lo.value().unwrap_or(1e-6), p.hi.value().unwrap_or(1e4)))
+        .unwrap_or((1e-6, 1e4))
 }
 
 /// The README's validation table (Markdown), generated from the tables above. A test checks
@@ -817,7 +824,7 @@ mod tests {
     #[test]
     fn range_texts() {
         let mass = scenario_param("shaft.mass_kg").expect("mass");
-        assert_eq!(mass.range_text(None), "(0, 10000] kg");
+        assert_eq!(mass.range_text(None), "[1e-6, 10000] kg");
         let c = scenario_param("geometry.radial_clearance_m").expect("clearance");
         assert_eq!(
             c.range_text(Some(0.00426)),

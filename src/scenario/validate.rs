@@ -472,7 +472,15 @@ pub(super) fn feasibility_violations(e: &PhysicsError, s: &Scenario) -> Vec<Viol
             };
             let text = e.to_string();
             let detail = text.strip_prefix("overload: ").unwrap_or(&text);
-            vec![Violation::new(key, fmt_num(v), detail)]
+            vec![Violation::new(
+                key,
+                fmt_num(v),
+                format!(
+                    "{detail} (the load is set by shaft.mass_kg × shaft.gravity_m_s2, \
+                     shaft.load_x_n and shaft.load_y_n; the stiffness by materials.* and the \
+                     geometry; shaft.support_stiffness_n_per_m shares the load)"
+                ),
+            )]
         }
         PhysicsError::TimeStepTooCoarse {
             time_step_s,
@@ -480,18 +488,98 @@ pub(super) fn feasibility_violations(e: &PhysicsError, s: &Scenario) -> Vec<Viol
             period_s,
             natural_frequency_hz,
             steps_per_period,
+            damping_limited: false,
         } => vec![Violation::new(
             "solver.time_step_s",
             fmt_num(*time_step_s),
             format!(
-                "too coarse: the linearised natural period at static equilibrium is {} s \
-                 ({natural_frequency_hz:.1} Hz); RK4 needs at least {steps_per_period} steps per \
-                 period, so the step must be at most {} s",
+                "too coarse: {} is {} s ({natural_frequency_hz:.1} Hz); RK4 needs at least \
+                 {steps_per_period} steps per period, so the step must be at most {} s",
+                if *steps_per_period < crate::physics::feasibility::STEPS_PER_PERIOD_MIN {
+                    "the period of the stiffest contact state (half the balls at the contact \
+                     model's deflection limit, as impacts reach)"
+                } else {
+                    "the linearised natural period at static equilibrium"
+                },
                 fmt_num(*period_s),
                 fmt_num(*max_s)
             ),
         )],
-        other => vec![Violation::new("", "", other.to_string())],
+        PhysicsError::TimeStepTooCoarse {
+            time_step_s,
+            max_s,
+            natural_frequency_hz,
+            steps_per_period,
+            damping_limited: true,
+            ..
+        } => vec![Violation::new(
+            "solver.time_step_s",
+            fmt_num(*time_step_s),
+            format!(
+                "too coarse for the damping: with c + c_s = {} N·s/m on M = {} kg the fastest \
+                 mode is overdamped and decays at {} 1/s; RK4 needs at least {steps_per_period} \
+                 steps per 2π of that rate, so the step must be at most {} s (or lower \
+                 shaft.damping_n_s_per_m / shaft.support_damping_n_s_per_m)",
+                fmt_num(
+                    s.assembly.shaft.damping_n_s_per_m + s.assembly.shaft.support_damping_n_s_per_m
+                ),
+                fmt_num(s.assembly.shaft.mass_kg),
+                fmt_num(natural_frequency_hz * std::f64::consts::TAU),
+                fmt_num(*max_s)
+            ),
+        )],
+        PhysicsError::DefectOverload {
+            defect,
+            depth_m,
+            deflection_m,
+            max_deflection_m,
+        } => {
+            let given = s
+                .assembly
+                .defects
+                .get(*defect)
+                .map_or(*depth_m, |d| d.depth_m);
+            vec![Violation::new(
+                format!("defect.{defect}.depth_m"),
+                fmt_num(given),
+                format!(
+                    "a ball in this defect (an effective drop of {} µm, the depth limited by \
+                     the defect's length) leaves the other balls deflecting {} µm under the \
+                     static load, beyond the contact model's limit of {} µm (2 % of the ball \
+                     diameter): make it shallower or shorter (defect.{defect}.width_deg), or \
+                     lower the load",
+                    fmt_num(depth_m * 1e6),
+                    if deflection_m.is_finite() {
+                        fmt_num(deflection_m * 1e6)
+                    } else {
+                        "unbounded".into()
+                    },
+                    fmt_num(max_deflection_m * 1e6)
+                ),
+            )]
+        }
+        PhysicsError::StepTooCoarseForSpeed { max_s, .. } => vec![Violation::new(
+            "solver.time_step_s",
+            fmt_num(s.assembly.time_step_s),
+            format!(
+                "{e}; use solver.time_step_s ≤ {} s or a lower operation.shaft_speed_rpm",
+                fmt_num(*max_s)
+            ),
+        )],
+        PhysicsError::Model(msg) => vec![Violation::new(
+            "shaft.mass_kg",
+            fmt_num(s.assembly.shaft.mass_kg),
+            format!("{msg}; choose a mass and stiffness whose natural frequencies are finite"),
+        )],
+        PhysicsError::NoEquilibrium(msg) => vec![Violation::new(
+            "shaft.load_x_n",
+            fmt_num(shaft.load_x_n),
+            format!(
+                "{msg}: the static load (shaft.mass_kg, shaft.gravity_m_s2, shaft.load_x_n, \
+                 shaft.load_y_n) cannot be balanced by this bearing (materials.*, geometry)"
+            ),
+        )],
+        other => vec![Violation::new("shaft.mass_kg", "", other.to_string())],
     }
 }
 
@@ -529,7 +617,7 @@ mod tests {
         let v = violations(&f);
         let text: Vec<String> = v.iter().map(|v| v.to_string()).collect();
         assert!(
-            text.contains(&"shaft.mass_kg = -1: must be in (0, 10000] kg".to_string()),
+            text.contains(&"shaft.mass_kg = -1: must be in [1e-6, 10000] kg".to_string()),
             "{text:?}"
         );
         assert!(
@@ -542,7 +630,7 @@ mod tests {
         );
         assert!(
             text.contains(
-                &"solver.time_step_s = nan: must be a finite number in (0, 0.001] s".to_string()
+                &"solver.time_step_s = nan: must be a finite number in [1e-8, 0.001] s".to_string()
             ),
             "{text:?}"
         );

@@ -9,6 +9,7 @@ pub mod waterfall;
 use std::collections::VecDeque;
 use std::sync::Arc;
 
+use crate::analysis::decimate::Decimator;
 use crate::analysis::spectrum::{SpectrumAnalyzer, SpeedSpectrum};
 use crate::physics::modal;
 use crate::physics::{BallContact, BearingModel, PhysicsError, Simulation};
@@ -23,8 +24,9 @@ pub struct LiveSettings {
     /// fine enough to separate the BPF harmonics and the natural frequencies, short enough that
     /// the spectrum follows a speed change within half a second).
     pub spectrum_window_s: f64,
-    /// Interval of the kept samples, s (default 1e-4: every 10th RK4 step, Nyquist 5 kHz, well
-    /// above the BPF harmonics shown).
+    /// Interval of the kept samples, s (default 1e-4: every 10th RK4 step after an
+    /// anti-aliasing filter passing up to `max_freq_hz`, Nyquist 5 kHz, well above the BPF
+    /// harmonics shown).
     pub sample_interval_s: f64,
     /// Highest frequency in the live spectrum and waterfall, Hz (default 1200).
     pub max_freq_hz: f64,
@@ -74,7 +76,8 @@ pub struct LiveSim {
     sim: Simulation,
     settings: LiveSettings,
     decimation: usize,
-    counter: usize,
+    /// Anti-aliasing decimators of x and y (the kept samples are filtered, not picked).
+    filters: [Decimator; 2],
     t: VecDeque<f64>,
     x: VecDeque<f64>,
     y: VecDeque<f64>,
@@ -95,6 +98,7 @@ impl LiveSim {
         let mut sim = Simulation::with_displacement(Arc::clone(&model), start_m[0], start_m[1]);
         sim.set_shaft_speed_rpm(rpm);
         let decimation = ((settings.sample_interval_s / model.time_step_s).round() as usize).max(1);
+        let filter = Decimator::with_factor(decimation, model.time_step_s, settings.max_freq_hz);
         let kept_dt = decimation as f64 * model.time_step_s;
         let capacity =
             ((settings.spectrum_window_s.max(settings.trail_s) / kept_dt).ceil() as usize).max(8);
@@ -103,7 +107,7 @@ impl LiveSim {
             sim,
             settings,
             decimation,
-            counter: 0,
+            filters: [filter.fresh(), filter],
             t: VecDeque::with_capacity(capacity),
             x: VecDeque::with_capacity(capacity),
             y: VecDeque::with_capacity(capacity),
@@ -164,27 +168,27 @@ impl LiveSim {
         let was_steady = (self.sim.shaft_speed_rpm() - target).abs() < 0.5;
         let Self {
             sim,
-            decimation,
-            counter,
+            filters,
             t,
             x,
             y,
             capacity,
             ..
         } = self;
+        // A kept sample is the filter's output centred (len − 1)/2 steps back.
+        let delay_s = (filters[0].len() - 1) as f64 * 0.5 * sim.model().time_step_s;
         sim.run(n, |s| {
-            *counter += 1;
-            if *counter >= *decimation {
-                *counter = 0;
+            let [sx, sy, _, _] = s.state();
+            let [fx, fy] = filters;
+            if let (Some(ox), Some(oy)) = (fx.push(sx), fy.push(sy)) {
                 if t.len() == *capacity {
                     t.pop_front();
                     x.pop_front();
                     y.pop_front();
                 }
-                let [sx, sy, _, _] = s.state();
-                t.push_back(s.time_s());
-                x.push_back(sx);
-                y.push_back(sy);
+                t.push_back(s.time_s() - delay_s);
+                x.push_back(ox);
+                y.push_back(oy);
             }
         })?;
         // Track how long the speed has been at its target.

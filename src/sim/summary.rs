@@ -6,9 +6,6 @@
 use crate::physics::modal::{self, BallPassRange, ModalPoint, Mode, Xy};
 use crate::physics::{BallContact, BearingModel, PhysicsError};
 
-/// Samples of the cage angle over one ball-pass period for the natural frequencies' range.
-pub const RANGE_SAMPLES: usize = 24;
-
 /// Modal and contact quantities of one model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModalSummary {
@@ -66,6 +63,14 @@ impl ModalSummary {
         }
     }
 
+    /// From an equilibrium and a ball-pass range already solved (a validation's
+    /// [`crate::scenario::Checked`]).
+    pub fn from_analysis(model: &BearingModel, p: &ModalPoint, range: BallPassRange) -> Self {
+        let mut s = Self::from_equilibrium(model, p);
+        s.range = Some(range);
+        s
+    }
+
     /// Solves the equilibrium (ball at the bottom) and summarises it.
     pub fn compute(model: &BearingModel) -> Result<Self, PhysicsError> {
         Ok(Self::from_equilibrium(
@@ -74,10 +79,12 @@ impl ModalSummary {
         ))
     }
 
-    /// Adds the natural frequencies' range over a ball-pass period ([`RANGE_SAMPLES`]
-    /// equilibria).
+    /// Adds the natural frequencies' range over a ball-pass period (the scan of
+    /// [`modal::scan_ball_pass`]).
     pub fn with_range(mut self, model: &BearingModel) -> Self {
-        self.range = modal::ball_pass_range(model, RANGE_SAMPLES).ok();
+        self.range = modal::analyse_at(model, 0.0)
+            .and_then(|p| modal::scan_ball_pass(model, &p))
+            .ok();
         self
     }
 

@@ -1,0 +1,262 @@
+//! Validation is closed (issue #8): random scenarios across the documented ranges either run —
+//! static analysis over a ball pass, and a simulation from the static equilibrium at their
+//! speed — or are refused with violations that name keys. A numerical divergence (one that
+//! vanishes at a quarter of the step) is a validation bug: the time-step check let it through.
+//! A physical stop (the dynamics take a ball past the contact model's limit: the impacts of a
+//! shaft rattling in a large clearance, a resonance, a ball dropping into a deep defect) is a
+//! result of the model, not of the integration; it must say which keys to change.
+
+use std::sync::Arc;
+
+use ballpass::bearing::{DefectKind, DefectProfile};
+use ballpass::physics::{BearingModel, Simulation};
+use ballpass::scenario::{DefectFile, MaterialSpec, Scenario, ScenarioError, ScenarioFile};
+use ballpass::sim::ModalSummary;
+use proptest::prelude::*;
+use proptest::strategy::ValueTree;
+
+const MATERIALS: &[&str] = &[
+    "POM",
+    "PA66",
+    "PEEK",
+    "PP",
+    "PTFE",
+    "PVDF",
+    "UHMWPE",
+    "AISI52100",
+    "AISI316",
+    "soda-lime-glass",
+    "Si3N4",
+    "alumina",
+];
+
+/// log-uniform in [lo, hi].
+fn log_uniform(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+    (0.0..=1.0f64).prop_map(move |u| (lo.ln() + u * (hi.ln() - lo.ln())).exp())
+}
+
+/// Zero a quarter of the time, else log-uniform.
+fn maybe_zero(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+    prop_oneof![1 => Just(0.0), 3 => log_uniform(lo, hi)]
+}
+
+fn signed(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+    (maybe_zero(lo, hi), any::<bool>()).prop_map(|(v, neg)| if neg { -v } else { v })
+}
+
+prop_compose! {
+    fn defect(d: f64, z: i64)(
+        kind in prop_oneof![Just(DefectKind::Outer), Just(DefectKind::Inner), Just(DefectKind::Ball)],
+        angle in -360.0..=360.0f64,
+        width in log_uniform(0.01, 90.0),
+        depth in (0.001..=1.0f64).prop_map(move |u| u * 0.1 * d),
+        half_sine in any::<bool>(),
+        ball in 0..z,
+    ) -> DefectFile {
+        DefectFile {
+            kind,
+            angle_deg: angle,
+            width_deg: width,
+            depth_m: depth,
+            profile: if half_sine { DefectProfile::HalfSine } else { DefectProfile::Rectangular },
+            ball: (kind == DefectKind::Ball).then_some(ball),
+        }
+    }
+}
+
+prop_compose! {
+    fn geometry_and_materials()(
+        d in log_uniform(1e-4, 1.0),
+        pitch_over_d in log_uniform(1.05, 40.0),
+        z_frac in 0.0..=1.0f64,
+        z_any in prop_oneof![9 => Just(None), 1 => (3i64..=100).prop_map(Some)],
+        ri in log_uniform(0.5001, 10.0),
+        ro in log_uniform(0.5001, 10.0),
+        alpha in prop_oneof![3 => Just(0.0), 1 => 0.0..45.0f64],
+        clearance in (0.0..=1.0f64),
+        inner in 0..MATERIALS.len(),
+        outer in 0..MATERIALS.len(),
+        ball in 0..MATERIALS.len(),
+    ) -> (f64, f64, i64, f64, f64, f64, f64, [usize; 3]) {
+        let dm = (d * pitch_over_d).min(10.0);
+        // Mostly as many balls as fit (d_m sin(π/Z) > D), sometimes any count (refusals too).
+        let fit = (std::f64::consts::PI / (d / dm).min(1.0).asin()).ceil() as i64 - 1;
+        let z = z_any.unwrap_or_else(|| (3 + ((fit.clamp(3, 100) - 3) as f64 * z_frac) as i64).min(100));
+        (d, dm, z, ri * d, ro * d, alpha, clearance * 0.1 * d, [inner, outer, ball])
+    }
+}
+
+prop_compose! {
+    fn scenario()(
+        g in geometry_and_materials(),
+        mass in log_uniform(1e-6, 1e4),
+        damping in maybe_zero(1e-3, 1e6),
+        load_x in signed(1e-3, 1e6),
+        load_y in signed(1e-3, 1e6),
+        gravity in prop_oneof![2 => Just(9.81), 1 => Just(0.0), 1 => 0.0..=1000.0f64],
+        support in maybe_zero(1e2, 1e12),
+        support_damping in maybe_zero(1e-3, 1e6),
+        rpm in prop_oneof![Just(0.0), 0.0..=100_000.0f64],
+        outer_rpm in prop_oneof![4 => Just(0.0), 1 => -100_000.0..=100_000.0f64],
+        law in 0usize..3,
+        dt in log_uniform(1e-8, 1e-3),
+        defects in prop::collection::vec(0..3usize, 0..3),
+        defect_seed in any::<u64>(),
+    ) -> (ScenarioFile, u64) {
+        let (d, dm, z, ri, ro, alpha, c, m) = g;
+        let mut f = ScenarioFile::default_preset().expect("preset");
+        f.reproduces = None;
+        f.geometry.ball_diameter_m = d;
+        f.geometry.pitch_diameter_m = dm;
+        f.geometry.ball_count = z;
+        f.geometry.inner_groove_radius_m = ri;
+        f.geometry.outer_groove_radius_m = ro;
+        f.geometry.contact_angle_deg = alpha;
+        f.geometry.radial_clearance_m = c;
+        f.geometry.bore_diameter_m = None;
+        f.geometry.outside_diameter_m = None;
+        f.geometry.width_m = None;
+        f.materials.inner_race = MaterialSpec::Named(MATERIALS[m[0]].into());
+        f.materials.outer_race = MaterialSpec::Named(MATERIALS[m[1]].into());
+        f.materials.ball = MaterialSpec::Named(MATERIALS[m[2]].into());
+        f.shaft.mass_kg = mass;
+        f.shaft.damping_n_s_per_m = damping;
+        f.shaft.load_x_n = load_x;
+        f.shaft.load_y_n = load_y;
+        f.shaft.gravity_m_s2 = gravity;
+        f.shaft.support_stiffness_n_per_m = support;
+        f.shaft.support_damping_n_s_per_m = support_damping;
+        f.operation.shaft_speed_rpm = rpm;
+        f.operation.outer_race_speed_rpm = outer_rpm;
+        f.contact.model = ballpass::bearing::ContactModelKind::ALL[law];
+        f.solver.time_step_s = dt;
+        // Defects drawn from a second seed (the defect strategy depends on D and Z).
+        let mut runner = proptest::test_runner::TestRunner::new_with_rng(
+            Default::default(),
+            proptest::test_runner::TestRng::from_seed(
+                proptest::test_runner::RngAlgorithm::ChaCha,
+                &{ let mut s = [0u8; 32]; s[..8].copy_from_slice(&defect_seed.to_le_bytes()); s },
+            ),
+        );
+        f.defects = defects
+            .iter()
+            .filter_map(|_| defect(d, z.max(1)).new_tree(&mut runner).ok().map(|t| t.current()))
+            .collect();
+        (f, defect_seed)
+    }
+}
+
+/// Runs `model` from its static equilibrium at `rpm` for `duration_s` (at most `max_steps`).
+fn runs(
+    model: Arc<BearingModel>,
+    start: [f64; 2],
+    rpm: f64,
+    duration_s: f64,
+    max_steps: usize,
+) -> Result<(), String> {
+    let mut sim = Simulation::with_displacement(Arc::clone(&model), start[0], start[1]);
+    sim.set_shaft_speed_rpm(rpm);
+    let n = ((duration_s / model.time_step_s) as usize).clamp(1, max_steps);
+    sim.run(n, |_| {}).map_err(|e| e.to_string())
+}
+
+/// Every violation names a key of the scenario.
+fn names_keys(e: &ScenarioError) -> Result<(), String> {
+    match e {
+        ScenarioError::Invalid { violations, .. } => {
+            for v in violations {
+                let known = [
+                    "geometry.",
+                    "materials.",
+                    "shaft.",
+                    "operation.",
+                    "solver.",
+                    "defect.",
+                    "contact.",
+                ];
+                if !known.iter().any(|k| v.key.starts_with(k)) {
+                    return Err(format!("a refusal that names no key: {v}"));
+                }
+            }
+            Ok(())
+        }
+        other => Err(format!("not a validation refusal: {other}")),
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: std::env::var("BALLPASS_PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(400),
+        failure_persistence: None,
+        .. ProptestConfig::default()
+    })]
+
+    #[test]
+    fn accepted_scenarios_run_and_refusals_name_keys((file, _seed) in scenario()) {
+        match Scenario::check(&file, "random") {
+            Err(e) => {
+                if let Err(msg) = names_keys(&e) {
+                    prop_assert!(false, "{msg}\n{file:#?}");
+                }
+            }
+            Ok(checked) => {
+                let model = Arc::new(checked.model);
+                let eq = checked.equilibrium.static_deflection_m;
+                let summary = ModalSummary::from_equilibrium(&model, &checked.equilibrium).with_range(&model);
+                prop_assert!(summary.range.is_some(), "the ball-pass range failed\n{file:#?}");
+                // 20 ms of simulated time, or 20 000 steps.
+                let rpm = checked.scenario.shaft_speed_rpm;
+                if let Err(e) = runs(Arc::clone(&model), [eq.x, eq.y], rpm, 0.02, 20_000) {
+                    let quarter = Arc::new(model.with_time_step_s(model.time_step_s / 4.0));
+                    match runs(quarter, [eq.x, eq.y], rpm, 0.02, 80_000) {
+                        Ok(()) => prop_assert!(
+                            false,
+                            "accepted but diverged, numerically (it vanishes at dt/4: the \
+                             time-step check let it through): {e}\n{file:#?}"
+                        ),
+                        Err(_) => {
+                            // Physical: the dynamics took a ball past the contact model's limit
+                            // (impacts of a rattling shaft, a resonance, a deep defect), which no
+                            // static check foresees; the run stops and says what to change.
+                            prop_assert!(
+                                e.contains("limit") && e.contains("shaft.load_x_n"),
+                                "a physical stop that names no key: {e}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// How often each outcome occurs (printed with `--nocapture`; for tuning the generator so that
+/// a good share of the cases is accepted and runs).
+#[test]
+fn outcome_shares() {
+    use proptest::test_runner::TestRunner;
+    let n: usize = std::env::var("BALLPASS_PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(400);
+    let mut runner = TestRunner::deterministic();
+    let mut counts = std::collections::BTreeMap::<String, usize>::new();
+    for _ in 0..n {
+        let (file, _) = scenario().new_tree(&mut runner).expect("tree").current();
+        let key = match Scenario::check(&file, "random") {
+            Ok(_) => "accepted".to_string(),
+            Err(ScenarioError::Invalid { violations, .. }) => {
+                format!("refused: {}", violations[0].key)
+            }
+            Err(e) => format!("other: {e}"),
+        };
+        *counts.entry(key).or_default() += 1;
+    }
+    for (k, v) in &counts {
+        println!("{v:6}  {k}");
+    }
+    assert!(
+        counts.get("accepted").copied().unwrap_or(0) * 10 >= n,
+        "{counts:?}"
+    );
+}
