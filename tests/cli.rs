@@ -332,7 +332,8 @@ fn spectrum_json_peaks_at_the_bpf() {
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
     let bpf = v["bpf_hz"].as_f64().expect("bpf");
-    assert!((bpf - 212.507).abs() < 0.01);
+    // 10 · (3050/60) · (1 − 4.26/25.995)/2 = 212.51443 Hz; the JSON carries it to full precision.
+    assert!((bpf - 212.514_43).abs() < 1e-4, "{bpf}");
     let f = v["freq_hz"].as_array().expect("freq");
     let x = v["amplitude_m"]["x"].as_array().expect("x");
     assert_eq!(f.len(), x.len());

@@ -105,12 +105,113 @@ fn sweep_resonances_are_the_papers() {
     };
     assert!(amp(3050.0, true) > 1.25 * amp(3000.0, true).max(amp(3100.0, true)));
     assert!(amp(2500.0, false) > 1.25 * amp(2450.0, false).max(amp(2550.0, false)));
-    // Superharmonics of the BPF are visible with lower amplitude (seed, Section 4): at 3050 rpm
-    // the 2×BPF line in x is present but below the BPF line.
-    let p = r.points.iter().find(|p| p.rpm == 3050.0).expect("3050");
-    let df = p.resolution_hz;
-    let bin = |f: f64| (f / df).round() as usize;
-    let a1 = p.x_m[bin(p.bpf_hz)];
-    let a2 = p.x_m[bin(2.0 * p.bpf_hz)];
-    assert!(a2 > 0.0 && a2 < a1, "2xBPF {a2} vs BPF {a1}");
+}
+
+/// The BPF line and its superharmonic at 3050 rpm against what the model predicts
+/// independently of the dynamics (seed, Section 4: superharmonics visible, weaker). As the balls
+/// pass, the static equilibrium x_s moves periodically with the cage angle (the varying
+/// compliance); its Fourier coefficients X_k at k·BPF, from 64 static equilibria over a ball
+/// pass, times the x mode's amplification |H(f)| = 1/√((1 − r²)² + (2ζr)²), r = f/f_x, predict
+/// the lines of a linear system. Tolerances: the BPF line within 10 % (measured: 2 %; at
+/// resonance ζ and the mode's shape matter most); the 2×BPF line within −20 % / +60 % (measured
+/// +25 %: the contact law's δ^{3/2} nonlinearity, acting on the resonant BPF motion, adds a
+/// second harmonic that a linear model leaves out, so the line is larger than the prediction,
+/// never smaller by much).
+#[test]
+fn bpf_lines_match_the_quasi_static_prediction() {
+    use ballpass::analysis::spectrum::{Window, amplitude_at};
+    use ballpass::analysis::{RecordSpec, steady_record};
+    use ballpass::physics::modal::static_equilibrium;
+    let m = default_model();
+    let z = m.ball_count;
+    let n = 64;
+    let xs: Vec<f64> = (0..n)
+        .map(|i| {
+            let cage = std::f64::consts::TAU / z as f64 * i as f64 / n as f64;
+            static_equilibrium(&m, cage).expect("equilibrium").0[0]
+        })
+        .collect();
+    let coefficient = |k: usize| {
+        let (mut re, mut im) = (0.0, 0.0);
+        for (i, x) in xs.iter().enumerate() {
+            let a = std::f64::consts::TAU * (k * i) as f64 / n as f64;
+            re += x * a.cos();
+            im += x * a.sin();
+        }
+        2.0 * re.hypot(im) / n as f64
+    };
+    let p = analyse_at(&m, 0.0).expect("modal");
+    let (fx, zeta) = (p.natural_frequencies_hz.x, p.damping_ratio.x);
+    let h = |f: f64| {
+        let r = f / fx;
+        1.0 / ((1.0 - r * r).powi(2) + (2.0 * zeta * r).powi(2)).sqrt()
+    };
+    let rec = steady_record(&m, 3050.0, 0.5, 1.0, RecordSpec::displacement(1000.0), None)
+        .expect("record");
+    let bpf = m.kinematics.frequencies(3050.0, 0.0).bpf_hz;
+    let a1 = amplitude_at(&rec.x_m, rec.dt_s, bpf, Window::Hann);
+    let a2 = amplitude_at(&rec.x_m, rec.dt_s, 2.0 * bpf, Window::Hann);
+    let (p1, p2) = (coefficient(1) * h(bpf), coefficient(2) * h(2.0 * bpf));
+    assert!(
+        (a1 / p1 - 1.0).abs() < 0.10,
+        "BPF line {a1:e} m, predicted {p1:e} m"
+    );
+    assert!(
+        (0.8..1.6).contains(&(a2 / p2)),
+        "2×BPF line {a2:e} m, predicted {p2:e} m"
+    );
+    assert!(
+        a2 < 0.01 * a1,
+        "the superharmonic is weaker: {a2:e} vs {a1:e}"
+    );
+}
+
+/// The pinned figures against closed forms that do not go through the program's solvers. With
+/// zero clearance and a ball at the bottom, the balls within ±90° carry δ_j = δ₀ cos θ_j (the
+/// shaft moves along x only, by symmetry), so:
+/// - the static deflection solves F = K δ₀^{3/2} Σ cos^{5/2}θ_j, δ₀ = (F / (K Σ cos^{5/2}θ_j))^{2/3};
+/// - the most loaded ball carries Q_max = F / Σ cos^{5/2}θ_j: Stribeck's ratio Z Q_max / F is
+///   10 / 2.2836 = 4.379 for ten balls (Stribeck's classic 4.37 for zero clearance);
+/// - the tangent stiffness is k_xx = (3/2) K δ₀^{1/2} Σ cos^{5/2}θ_j and
+///   k_yy = (3/2) K δ₀^{1/2} Σ cos^{1/2}θ_j sin²θ_j, so f_x = √(k_xx/M)/2π and
+///   f_x/f_y = [Σ cos^{5/2}θ / Σ cos^{1/2}θ sin²θ]^{1/2} = 1.1847 (the paper's 212.40/179.95 =
+///   1.1803, 0.37 % apart).
+///
+/// K itself is the Harris contact's (tested against the published worked example in
+/// `physics/hertz.rs`). Tolerance 1e-9: exact arithmetic against the Newton solver's 1e-11
+/// residual.
+#[test]
+fn pinned_figures_match_closed_forms() {
+    let m = default_model();
+    let z = m.ball_count;
+    let thetas: Vec<f64> = (0..z)
+        .map(|j| std::f64::consts::TAU * j as f64 / z as f64)
+        .filter(|t| t.cos() > 0.0)
+        .collect();
+    let s52: f64 = thetas.iter().map(|t| t.cos().powf(2.5)).sum();
+    let s12: f64 = thetas
+        .iter()
+        .map(|t| t.cos().sqrt() * t.sin().powi(2))
+        .sum();
+    let k = m.law.radial_stiffness;
+    let f = m.force_x_n;
+    let delta0 = (f / (k * s52)).powf(2.0 / 3.0);
+    let p = analyse_at(&m, 0.0).expect("modal");
+    assert!(
+        (p.static_deflection_m.x / delta0 - 1.0).abs() < 1e-9,
+        "{p:?}"
+    );
+    let q = p.most_loaded_ball.expect("ball").load_n;
+    let stribeck = z as f64 * q / f;
+    assert!(
+        (stribeck - z as f64 / s52).abs() < 1e-9 && (stribeck - 4.379).abs() < 1e-3,
+        "{stribeck}"
+    );
+    let kxx = 1.5 * k * delta0.sqrt() * s52;
+    let fx = (kxx / m.mass_kg).sqrt() / std::f64::consts::TAU;
+    assert!((p.natural_frequencies_hz.x / fx - 1.0).abs() < 1e-9, "{fx}");
+    let ratio = (s52 / s12).sqrt();
+    assert!((ratio - 1.1847).abs() < 1e-4, "{ratio}");
+    let got = p.natural_frequencies_hz.x / p.natural_frequencies_hz.y;
+    assert!((got / ratio - 1.0).abs() < 1e-9, "{got} vs {ratio}");
 }

@@ -61,6 +61,8 @@ pub fn initial_state(config: &AppConfig) -> (UiState, Option<String>) {
 
 /// Runs the app until its window closes.
 pub fn run(config: AppConfig) -> anyhow::Result<()> {
+    // SIGTERM and SIGINT end the app through its event loop, which saves the settings first.
+    crate::export::interrupt::set_graceful(true);
     let (state, error) = initial_state(&config);
     let mut controller = Controller::new(state, true);
     if let Some(e) = error {

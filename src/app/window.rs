@@ -295,6 +295,13 @@ impl ApplicationHandler for App {
     }
 
     fn about_to_wait(&mut self, el: &ActiveEventLoop) {
+        if let Some(sig) = crate::export::interrupt::quit_requested() {
+            (self.save_state)(&self.controller.state);
+            let name = if sig == 2 { "SIGINT" } else { "SIGTERM" };
+            println!("ended by {name}: settings saved");
+            el.exit();
+            return;
+        }
         el.set_control_flow(ControlFlow::Poll);
         if let Some(g) = &self.gfx
             && !g.surface.is_minimised()

@@ -202,6 +202,17 @@ fn app(sargs: &ScenarioArgs, a: &args::AppArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// The note printed where a scenario has no static load to preload its contacts (and no
+/// support spring): nothing excites the shaft and there is no natural frequency.
+pub(crate) fn no_preload_note(model: &crate::physics::BearingModel) -> Option<&'static str> {
+    (model.force_x_n == 0.0 && model.force_y_n == 0.0 && model.support_stiffness_n_per_m == 0.0)
+        .then_some(
+            "note: no static load preloads the contacts (M g + P_x = P_y = 0) and there is no \
+             support spring: a Hertz contact has no stiffness at zero deflection, so the shaft is \
+             not excited and has no natural frequency; add gravity, a load or a support spring",
+        )
+}
+
 /// Prints `v` as pretty JSON on stdout.
 pub(crate) fn print_json(v: &serde_json::Value) -> Result<ExitCode> {
     let mut out = std::io::stdout().lock();

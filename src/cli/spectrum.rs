@@ -147,6 +147,9 @@ pub(super) fn run(s: &Scenario, a: &SpectrumArgs, allow_large: bool) -> Result<E
         freqs.ftf_hz,
         freqs.shaft_hz
     );
+    if let Some(note) = super::no_preload_note(&model) {
+        println!("  {note}");
+    }
     if a.envelope {
         println!("  envelope amplitude at the fault frequencies (exact-frequency DFT), m/s²:");
         for (n, f, xy) in &line_values {

@@ -173,6 +173,9 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &SweepArgs, allow_large: bool) -> Res
         );
     };
     print_result(&s.name, &r);
+    if let Some(note) = super::no_preload_note(&model) {
+        println!("  {note}");
+    }
     if s.reproduces == Some(Reproduces::SeedPaper) {
         println!(
             "  paper: x at {:.0} rpm, y at about {:.0} rpm",

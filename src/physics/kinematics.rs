@@ -100,7 +100,7 @@ mod tests {
     }
 
     /// physics.md §1: with d_m = 25.995 mm the BPF at 3050 rpm is 212.5 Hz. Closed form:
-    /// 10 · (3050/60) · (1 − 4.26/25.995)/2 = 212.507 Hz; exact arithmetic, 1e-9 tolerance.
+    /// 10 · (3050/60) · (1 − 4.26/25.995)/2 = 212.5144 Hz; exact arithmetic, 1e-9 tolerance.
     #[test]
     fn bpf_of_the_paper() {
         let f = k6203().frequencies(3050.0, 0.0);

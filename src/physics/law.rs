@@ -445,7 +445,12 @@ mod tests {
     /// The table reproduces the series law solved directly: for a total deflection δ, find the
     /// common load Q with δ_i(Q) + δ_o(Q) = δ by bisection on Q, each δ_c(Q) inverted from the
     /// contact's own law. Linear interpolation on 4096 points (26 nm apart) against a smooth g:
-    /// 1e-4 relative covers it (outside the 0.7 % step of Jackson–Green at 1.9 δc).
+    /// 1e-4 relative covers it. Near Jackson–Green's published −0.7 % step at 1.9 δc (within
+    /// ±0.05 δc of it in either contact) the law has a jump the table smooths over one grid
+    /// interval: there 1 % is the bound (the step plus interpolation). The points near the step
+    /// are counted and must be few: each contact's window is ±0.05 δc of its own deflection,
+    /// about 2.5 % of the series deflection's range, so the two together hold about 6 of the 120
+    /// points; at most 8 may be near — the check cannot silently pass most of the range.
     #[test]
     fn tabulated_series_law_matches_a_direct_solution() {
         for kind in [
@@ -465,7 +470,10 @@ mod tests {
             );
             let li = ContactLawFn::new(kind, &c.inner_yield).expect("law");
             let lo = ContactLawFn::new(kind, &c.outer_yield).expect("law");
-            for d in [5e-6, 20e-6, 35e-6, 50e-6, 70e-6] {
+            let points = 120;
+            let mut near = 0;
+            for i in 1..=points {
+                let d = 0.98 * 0.02 * d_ball * i as f64 / points as f64;
                 let (mut qa, mut qb) = (0.0, 1e4);
                 for _ in 0..200 {
                     let q = 0.5 * (qa + qb);
@@ -477,23 +485,38 @@ mod tests {
                 }
                 let direct = 0.5 * (qa + qb);
                 let tab = law.load_n(d);
-                let near_step = [li, lo].iter().any(|l| {
-                    let dc = match *l {
-                        ContactLawFn::JacksonGreen { d_c, .. }
-                        | ContactLawFn::KogutEtsion { d_c, .. } => d_c,
-                    };
-                    let di = l.deflection_m(direct);
-                    (di / dc - 1.9).abs() < 0.05
-                });
-                if !near_step {
-                    assert!(
-                        (tab / direct - 1.0).abs() < 1e-4,
-                        "{kind:?} δ = {d}: table {tab}, direct {direct}"
-                    );
-                }
-                // Softer than (or equal to) Hertz.
-                assert!(tab <= law.radial_stiffness * d.powf(1.5) * (1.0 + 1e-9));
+                let near_step = kind == ContactModelKind::JacksonGreen
+                    && [li, lo].iter().any(|l| {
+                        let dc = l.critical_m();
+                        (l.deflection_m(direct) / dc - 1.9).abs() < 0.05
+                    });
+                let tolerance = if near_step {
+                    near += 1;
+                    1e-2
+                } else {
+                    1e-4
+                };
+                assert!(
+                    (tab / direct - 1.0).abs() < tolerance,
+                    "{kind:?} δ = {d}: table {tab}, direct {direct} (near the step: {near_step})"
+                );
+                // Softer than (or equal to) Hertz — except that Kogut–Etsion's published fit
+                // starts at 1.03 P_c at δ = δc (P/P_c = 1.03 (δ/δc)^1.425 on 1–6 δc), a 3 % jump
+                // above Hertz that decays as (δ/δc)^-0.075, so it is bounded by 1.03 × Hertz.
+                let hertz = law.radial_stiffness * d.powf(1.5);
+                let bound = match kind {
+                    ContactModelKind::KogutEtsion => 1.03,
+                    _ => 1.0,
+                };
+                assert!(
+                    tab <= hertz * bound * (1.0 + 1e-9),
+                    "{kind:?} δ = {d}: table {tab} above {bound} × Hertz {hertz}"
+                );
             }
+            assert!(
+                near <= 8,
+                "{kind:?}: {near} of {points} points near the 1.9 δc step"
+            );
         }
     }
 

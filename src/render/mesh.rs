@@ -381,14 +381,17 @@ mod tests {
         assert!(
             (hi[0] - 20.0).abs() < 1e-3 && (lo[2] + 6.0).abs() < 1e-4 && (hi[2] - 6.0).abs() < 1e-4
         );
+        // In the ring's mid-plane the innermost vertices are the groove bottom, which is the
+        // raceway (15.13 mm); nothing of the ring comes nearer the axis there. (The fold used
+        // to be `f32::max` from infinity: always infinite, an assertion that could not fail.)
         let min_r_at_centre = m
             .vertices
             .iter()
             .filter(|v| v.position[2].abs() < 1e-3)
             .map(|v| (v.position[0].powi(2) + v.position[1].powi(2)).sqrt())
-            .fold(f32::INFINITY, f32::max);
+            .fold(f32::INFINITY, f32::min);
         assert!(
-            min_r_at_centre >= 15.0,
+            (min_r_at_centre - 15.13).abs() < 1e-3,
             "groove bottom at {min_r_at_centre}"
         );
     }

@@ -68,6 +68,8 @@ pub struct Published {
     pub rpm_now: f64,
     /// A divergence, if the run stopped.
     pub error: Option<String>,
+    /// The analysis runs slower than real time (a very fine step).
+    pub lagging: bool,
 }
 
 /// A simulation running forward with its history.
@@ -84,7 +86,12 @@ pub struct LiveSim {
     capacity: usize,
     analyzer: SpectrumAnalyzer,
     steady_since_s: Option<f64>,
+    lagging: bool,
 }
+
+/// The most RK4 steps one [`LiveSim::advance`] takes (about 25 ms here): a frame or an analysis
+/// tick never waits longer on the physics.
+pub const MAX_STEPS_PER_ADVANCE: usize = 250_000;
 
 impl LiveSim {
     /// Starts at rest at displacement `start_m` (normally the static equilibrium with a ball at
@@ -114,6 +121,7 @@ impl LiveSim {
             capacity,
             analyzer: SpectrumAnalyzer::new(),
             steady_since_s: Some(0.0),
+            lagging: false,
         }
     }
 
@@ -160,9 +168,13 @@ impl LiveSim {
         self.decimation as f64 * self.model.time_step_s
     }
 
-    /// Advances by `duration_s` of simulated time (rounded to whole steps).
+    /// Advances by `duration_s` of simulated time (rounded to whole steps), at most
+    /// [`MAX_STEPS_PER_ADVANCE`] steps a call: with a very fine step the simulation then runs
+    /// slower than real time ([`LiveSim::lagging`]) rather than freezing its caller.
     pub fn advance(&mut self, duration_s: f64) -> Result<(), PhysicsError> {
-        let n = crate::analysis::steps_for(duration_s, self.model.time_step_s);
+        let wanted = crate::analysis::steps_for(duration_s, self.model.time_step_s);
+        let n = wanted.min(MAX_STEPS_PER_ADVANCE);
+        self.lagging = wanted > n;
         let target = self.sim.target_shaft_speed_rpm();
         let t_start = self.sim.time_s();
         let was_steady = (self.sim.shaft_speed_rpm() - target).abs() < 0.5;
@@ -204,6 +216,11 @@ impl LiveSim {
             self.steady_since_s = None;
         }
         Ok(())
+    }
+
+    /// Whether the last advance was cut short (the simulation runs slower than real time).
+    pub fn lagging(&self) -> bool {
+        self.lagging
     }
 
     /// Sets the target speed, reached at the ramp rate.
@@ -290,6 +307,7 @@ impl LiveSim {
             sim_time_s: self.sim.time_s(),
             rpm_now: self.sim.shaft_speed_rpm(),
             error: None,
+            lagging: self.lagging,
         }
     }
 }

@@ -52,6 +52,8 @@ pub struct PanelData {
     pub error: Option<String>,
     /// A status message (last export etc.).
     pub status: Option<String>,
+    /// The simulation runs slower than real time (a very fine step).
+    pub lagging: bool,
 }
 
 impl PanelData {
@@ -109,6 +111,7 @@ impl PanelData {
             contact_model: model.contact_model().as_str().to_string(),
             error: analysis.error,
             status: None,
+            lagging: analysis.lagging || display.lagging(),
         }
     }
 }

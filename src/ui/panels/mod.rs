@@ -40,6 +40,15 @@ pub fn top_bar(ui: &mut egui::Ui, state: &UiState, data: &PanelData) {
                  BPF = Z·f_cage (Eq. 6) at that speed; simulated time of the physics that feeds \
                  the spectrum.",
             );
+            if data.lagging {
+                ui.separator();
+                ui.colored_label(Color32::from_rgb(255, 200, 90), "slower than real time")
+                    .on_hover_text(
+                        "The solver's time step is so fine that the physics cannot keep up with \
+                         the clock; the spectrum and the animation still show the model, only \
+                         later. A coarser solver.time_step_s runs in real time.",
+                    );
+            }
             if let Some(fps) = data.fps {
                 ui.separator();
                 ui.label(format!("{fps:.0} fps"));
