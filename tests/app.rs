@@ -206,3 +206,24 @@ fn edits_cost_what_their_kind_needs() {
     });
     assert_eq!(material, (1, 14), "material change");
 }
+
+/// A speed off any round grid (given on the command line, typed, or read from a file) is kept
+/// as it is: drawing the slider does not snap it (egui's default clamping rounded 1234 rpm to
+/// 1230 on the first frame).
+#[test]
+fn drawing_the_slider_keeps_an_exact_speed() {
+    let mut state = UiState::default();
+    state.scenario.operation.shaft_speed_rpm = 1234.5;
+    let ctrl = Controller::new(state, false);
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 720.0))
+        .build_ui_state(
+            |ui, c: &mut Ctx| c.0.ui(ui, &mut c.1, None),
+            (ctrl, PlotCache::default()),
+        );
+    for _ in 0..5 {
+        h.step();
+    }
+    assert_eq!(h.state().0.state.target_rpm(), 1234.5);
+    assert!((h.state().0.display().sim().target_shaft_speed_rpm() - 1234.5).abs() < 1e-9);
+}

@@ -79,3 +79,83 @@ fn window_changes_speed_screenshots_and_exits() {
         Some(2500.0)
     );
 }
+
+/// SIGTERM ends the app as closing its window does (issue #8): the settings are saved (here the
+/// speed given on the command line), it says so, and it exits with 0. The app runs directly on
+/// an Xvfb display (xvfb-run would not pass the signal on).
+#[cfg(unix)]
+#[test]
+fn sigterm_saves_the_settings() {
+    use std::io::{BufRead, BufReader};
+    use std::process::Stdio;
+    use std::time::{Duration, Instant};
+    let dir = std::env::temp_dir().join(format!("ballpass-sigterm-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let runtime = dir.join("runtime");
+    std::fs::create_dir_all(&runtime).expect("runtime dir");
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&runtime, std::fs::Permissions::from_mode(0o700)).expect("chmod");
+    }
+    // Xvfb picks a free display and writes its number to stdout.
+    let mut xvfb = Command::new("Xvfb")
+        .args([
+            "-displayfd",
+            "1",
+            "-screen",
+            "0",
+            "1280x720x24",
+            "-nolisten",
+            "tcp",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap_or_else(|e| panic!("cannot run Xvfb ({e}): install the `xvfb` package"));
+    let mut line = String::new();
+    BufReader::new(xvfb.stdout.take().expect("stdout"))
+        .read_line(&mut line)
+        .expect("display number");
+    let display = format!(":{}", line.trim());
+    let child = Command::new(env!("CARGO_BIN_EXE_ballpass"))
+        .args(["app", "--rpm", "1234"])
+        .env("DISPLAY", &display)
+        .env_remove("WAYLAND_DISPLAY")
+        .env("XDG_CONFIG_HOME", dir.join("config"))
+        .env("XDG_RUNTIME_DIR", &runtime)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn the app");
+    // Let it open its window and draw (lavapipe starts in about a second).
+    std::thread::sleep(Duration::from_secs(4));
+    let st = Command::new("kill")
+        .args(["-15", &child.id().to_string()])
+        .status()
+        .expect("kill");
+    assert!(st.success());
+    let t0 = Instant::now();
+    let out = child.wait_with_output().expect("wait");
+    let _ = xvfb.kill();
+    let _ = xvfb.wait();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(t0.elapsed() < Duration::from_secs(10), "slow to end");
+    assert!(
+        out.status.success(),
+        "exit {:?}\nstdout:\n{stdout}\nstderr:\n{stderr}",
+        out.status
+    );
+    assert!(
+        stdout.contains("ended by SIGTERM: settings saved"),
+        "{stdout}"
+    );
+    let saved =
+        std::fs::read_to_string(dir.join("config/ballpass/state.json")).expect("saved state");
+    let v: serde_json::Value = serde_json::from_str(&saved).expect("json");
+    assert_eq!(
+        v["scenario"]["operation"]["shaft_speed_rpm"].as_f64(),
+        Some(1234.0)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -283,6 +283,10 @@ impl SpectrumAnalyzer {
         match &self.plan {
             Some((m, p)) if *m == n => Arc::clone(p),
             _ => {
+                // A planner keeps every plan it has made, and a live spectrum filling its window
+                // asks for a new length each time (found by the soak run: 0.5–1 MB of plans in
+                // a 2.5 MB heap): one plan is kept, the planner starts afresh.
+                self.planner = FftPlanner::new();
                 let p = self.planner.plan_fft_forward(n);
                 self.plan = Some((n, Arc::clone(&p)));
                 p

@@ -7,6 +7,7 @@
 //! are reported, never asserted by tests.
 
 pub mod render;
+pub mod soak;
 pub mod ui;
 
 use std::sync::Arc;

@@ -124,6 +124,20 @@ pub enum Command {
         #[arg(long)]
         ui: bool,
     },
+    /// Drive the app's controller (no window) with random actions for a while and report its
+    /// memory over time, its slowest frames and any panic (exit 1 on a panic or growth past
+    /// 10 %).
+    Soak {
+        /// How long, s (at most 86400).
+        #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
+        duration_s: f64,
+        /// Random seed of the actions.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 /// `ballpass app`.

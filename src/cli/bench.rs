@@ -137,3 +137,58 @@ fn ui(json_out: bool, quick: bool) -> Result<ExitCode> {
     }
     Ok(ExitCode::SUCCESS)
 }
+
+/// `ballpass soak`: random use of the app's controller for `duration_s`, memory and frames
+/// reported; exit 1 on a panic or on memory growth past 10 % of the baseline.
+pub(super) fn soak(duration_s: f64, seed: u64, json_out: bool) -> Result<ExitCode> {
+    super::check_range("--duration-s", duration_s, 1.0, 86_400.0, "s")?;
+    let mut cfg = bench::soak::SoakConfig::new(duration_s);
+    cfg.seed = seed;
+    if !json_out {
+        println!(
+            "soak: {duration_s:.0} s of random actions (seed {seed}), memory baseline at {:.0} s",
+            cfg.baseline_s
+        );
+    }
+    let r = bench::soak::soak(&cfg, |s| {
+        if !json_out {
+            println!("  {:>7.1} s  RSS {:>7.1} MB", s.time_s, s.rss_mb);
+        }
+    })?;
+    let ok = r.panics == 0 && r.growth <= 1.10;
+    if json_out {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+    } else {
+        let actions: u64 = r.actions.values().sum();
+        println!(
+            "{} frames, {actions} actions ({}), {} full sweeps finished, {} messages shown, {} panics",
+            r.frames,
+            r.actions
+                .iter()
+                .map(|(k, v)| format!("{k} {v}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            r.sweeps_finished,
+            r.errors_shown,
+            r.panics
+        );
+        println!(
+            "memory: {:.1} MB at {:.0} s, {:.1} MB at the end ({:+.1} %), peak {:.1} MB",
+            r.baseline_rss_mb,
+            cfg.baseline_s,
+            r.final_rss_mb,
+            (r.growth - 1.0) * 100.0,
+            r.peak_rss_mb
+        );
+        println!(
+            "UI frames: slowest {:.1} ms, 99th percentile {:.1} ms",
+            r.max_frame_ms, r.p99_frame_ms
+        );
+        println!("{}", if ok { "soak passed" } else { "soak FAILED" });
+    }
+    Ok(if ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}

@@ -158,6 +158,11 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             render,
             ui,
         }) => bench::run(json, quick, render, ui),
+        Some(Command::Soak {
+            duration_s,
+            seed,
+            json,
+        }) => bench::soak(duration_s, seed, json),
     }
 }
 

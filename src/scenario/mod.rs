@@ -243,7 +243,7 @@ impl ScenarioFile {
             text.parse::<toml::Table>()
                 .map_err(|e| ScenarioError::Syntax {
                     origin: origin.to_string(),
-                    message: e.to_string(),
+                    message: plain_syntax_message(&e.to_string()),
                 })?;
         for o in overrides {
             apply_override(&mut table, o)?;
@@ -297,6 +297,19 @@ fn dotted_key(path: &str) -> String {
     path.replace('[', ".").replace(']', "")
 }
 
+/// The TOML parser's message in words a user knows (found by fuzzing: a whole number past
+/// 2^64 is reported as "u64 value was too large").
+fn plain_syntax_message(msg: &str) -> String {
+    msg.replace(
+        "u64 value was too large",
+        &format!(
+            "a whole number too large (at most {}); write a large value as a decimal number, \
+             e.g. 1.5e19",
+            i64::MAX
+        ),
+    )
+}
+
 /// serde's type-error message in words a user knows: no Rust type names (`f64`, `i64`,
 /// `struct GeometryFile`).
 fn plain_type_message(msg: &str) -> String {
@@ -334,5 +347,6 @@ mod tests {
             "invalid type: integer `3`, expected a table of keys (see `ballpass keys`)"
         );
         assert_eq!(dotted_key("defect[0].depth_m"), "defect.0.depth_m");
+        assert!(!plain_syntax_message("u64 value was too large").contains("u64"));
     }
 }

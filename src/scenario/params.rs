@@ -584,7 +584,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
         field!(operation.outer_race_speed_rpm),
     ),
     Param {
-        rule: "at most 1/20 of the linearised natural period",
+        rule: "resolves the fastest linearised mode (20 steps a period, damping c·dt/M included), the stiffest contact state (10 steps) and, at the speed, the BPF and each defect (see below)",
         ..p(
             "solver.time_step_s",
             "s",

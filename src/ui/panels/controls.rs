@@ -40,10 +40,14 @@ fn speed(ui: &mut egui::Ui, state: &mut UiState, actions: &mut Vec<UiAction>) {
     {
         let speed = ui
             .add(
+                // No step grid and clamping on edits only: egui snaps the stored value to a step
+                // and the range on every frame otherwise, so `--rpm 1234`, a typed value or an
+                // opened file's 3048 rpm would silently become 1230 or 3050 (found by the SIGTERM
+                // test). Dragging still lands on round numbers (egui's smart aim).
                 egui::Slider::new(&mut state.scenario.operation.shaft_speed_rpm, e.lo..=e.hi)
                     .text(e.label)
                     .suffix(format!(" {}", e.unit))
-                    .step_by(e.speed),
+                    .clamping(egui::SliderClamping::Edits),
             )
             .on_hover_text(format!(
                 "{} ({}–{} rpm; type a value to set it exactly.)",
