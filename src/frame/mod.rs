@@ -62,7 +62,14 @@ impl FrameRenderer {
         state: &mut UiState,
         data: &PanelData,
     ) -> (egui::FullOutput, Vec<UiAction>) {
-        self.ctx.set_zoom_factor(state.ui_scale.clamp(0.5, 3.0));
+        let zoom = state.ui_scale.clamp(0.5, 3.0);
+        if self.frames == 0 {
+            // `set_zoom_factor` takes effect at the end of a pass: the measuring pass would be
+            // laid out at scale 1 and leave its rects (plot transforms, panel sizes) in memory.
+            self.ctx.options_mut(|o| o.zoom_factor = zoom);
+        } else {
+            self.ctx.set_zoom_factor(zoom);
+        }
         if self.frames == 0 {
             // First frame: a measuring pass, discarded (its textures are kept).
             let mut first = self.ctx.run_ui(input.clone(), |ui| {

@@ -6,12 +6,14 @@
 //! is an `egui_wgpu` paint callback ([`crate::render::bridge`]).
 
 mod data;
+pub mod labels;
 mod panels;
 mod plots;
 mod state;
 
 pub use data::PanelData;
-pub use plots::{PlotCache, waterfall_image};
+pub use panels::layout_ids;
+pub use plots::{PlotCache, SPECTRUM_LABELS, WATERFALL_LABELS, waterfall_image};
 pub use state::{Axis, UiState};
 
 /// What the user asked for this frame.
@@ -62,7 +64,7 @@ pub fn draw(
     let mut actions = Vec::new();
     panels::top_bar(ui, state, data);
     panels::left_panel(ui, state, data, &mut actions);
-    panels::right_panel(ui, state, data, cache);
+    panels::right_panel(ui, state, data, cache, &mut actions);
     panels::bottom_panel(ui, state, data);
     panels::central_view(ui, state, data);
     if ui.input(|i| i.key_pressed(egui::Key::F12)) {

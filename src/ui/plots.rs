@@ -91,46 +91,125 @@ pub fn spectrum(ui: &mut egui::Ui, data: &PanelData, height: f32) {
             // y first, so that x (the gravity axis, the paper's Fig. 6) is drawn on top.
             p.line(Line::new("y", series(s, &s.y_m)).color(Y_COLOR).width(1.5));
             p.line(Line::new("x", series(s, &s.x_m)).color(X_COLOR).width(1.5));
-            marker_lines(p, s, data, fmax, ymax);
+            marker_lines(p, s, data, fmax)
         });
-    resp.response.on_hover_text(
+    let left_out = resp.inner;
+    let mut tip = String::from(
         "Vibration spectrum of the shaft centre over the last half second (Hann window, \
          calibrated so that a sine of amplitude A reads A). Green: the ball pass frequency \
          BPF = Z·f_cage and its harmonics, the varying-compliance excitation every healthy \
          bearing has. Magenta: the natural frequencies f_x, f_y. Resonance: when a BPF line \
          sits on a natural frequency its amplitude peaks.",
     );
+    if data.has_defects {
+        tip.push_str(
+            " Yellow (with defects): the fault frequencies BPFO, BPFI, 2·BSF and FTF; faint \
+             dotted: BPFI ± f_shaft and 2·BSF ± FTF sidebands.",
+        );
+    }
+    if !left_out.is_empty() {
+        tip.push_str(&format!(
+            " Labels left out for lack of room: {}.",
+            left_out.join(", ")
+        ));
+    }
+    resp.response.on_hover_text(tip);
 }
 
+/// The plot's transform for this frame: egui_plot hands its build closure the previous frame's
+/// (from its memory), whose frame rect is stale when the layout changed (a resize, the UI
+/// scale, the first frame); the rect allocated this frame with the previous bounds is current
+/// (the bounds here are fixed or change slowly).
+fn current_transform(p: &egui_plot::PlotUi) -> egui_plot::PlotTransform {
+    egui_plot::PlotTransform::new(p.response().rect, *p.transform().bounds(), false)
+}
+
+/// A label to place in a plot: its text, colour and where it may go (screen points, best
+/// first).
+struct PlotLabel {
+    text: String,
+    color: Color32,
+    candidates: Vec<egui::Rect>,
+}
+
+/// Size of a plot label's text (egui_plot draws `Text` in the small text style).
+fn label_size(ctx: &egui::Context, text: &str) -> egui::Vec2 {
+    let font = egui::TextStyle::Small.resolve(&ctx.global_style());
+    ctx.fonts_mut(|f| {
+        f.layout_no_wrap(text.to_owned(), font, Color32::WHITE)
+            .size()
+    })
+}
+
+/// Places `labels` (in order of importance) clear of each other inside the plot frame and draws
+/// them; records the placed rectangles under `record` (egui's temporary data, for the tests) and
+/// returns the texts of those left out for lack of room.
+fn draw_labels(
+    p: &mut egui_plot::PlotUi,
+    labels: Vec<PlotLabel>,
+    obstacles: &[egui::Rect],
+    record: &str,
+) -> Vec<String> {
+    let t = current_transform(p);
+    let cands: Vec<Vec<egui::Rect>> = labels.iter().map(|l| l.candidates.clone()).collect();
+    let picks = super::labels::place(&cands, t.frame().shrink(1.0), obstacles);
+    let mut placed = Vec::new();
+    let mut left_out = Vec::new();
+    for (l, pick) in labels.into_iter().zip(picks) {
+        match pick {
+            Some(k) => {
+                let r = l.candidates[k];
+                p.text(
+                    Text::new("", t.value_from_position(r.left_top()), l.text.clone())
+                        .color(l.color)
+                        .anchor(egui::Align2::LEFT_TOP),
+                );
+                placed.push((l.text, r));
+            }
+            None => left_out.push(l.text),
+        }
+    }
+    p.ctx()
+        .data_mut(|d| d.insert_temp(egui::Id::unique(record), placed));
+    left_out
+}
+
+/// Key of the spectrum's placed labels in egui's temporary data: `Vec<(String, egui::Rect)>`.
+pub const SPECTRUM_LABELS: &str = "ballpass.layout.labels.spectrum";
+/// Key of the waterfall's placed labels in egui's temporary data.
+pub const WATERFALL_LABELS: &str = "ballpass.layout.labels.waterfall";
+
+/// The spectrum's marker lines and their labels; returns the labels left out for lack of room.
 fn marker_lines(
     p: &mut egui_plot::PlotUi,
     s: &SpeedSpectrum,
     data: &PanelData,
     fmax: f64,
-    ymax: f64,
-) {
-    let label_y = ymax - 0.25;
-    for k in 1..=5 {
-        let f = k as f64 * s.bpf_hz;
-        if f > fmax || f <= 0.0 {
-            break;
-        }
+) -> Vec<String> {
+    // (text, colour, frequency, preferred text row) in order of importance.
+    let mut marks: Vec<(String, Color32, f64, usize)> = Vec::new();
+    let bpf_mark = |k: usize| {
         let name = if k == 1 {
             "BPF".to_string()
         } else {
             format!("{k}×")
         };
+        (name, BPF_COLOR, k as f64 * s.bpf_hz, 0)
+    };
+    for k in 1..=5 {
+        let f = k as f64 * s.bpf_hz;
+        if f > fmax || f <= 0.0 {
+            break;
+        }
         // Marker lines carry no legend name: the labels on the plot name them.
         p.vline(
             VLine::new("", f)
                 .color(BPF_COLOR.gamma_multiply(0.7))
                 .width(1.0),
         );
-        p.text(
-            Text::new("", PlotPoint::new(f, label_y), name)
-                .color(BPF_COLOR)
-                .anchor(egui::Align2::LEFT_CENTER),
-        );
+    }
+    if s.bpf_hz > 0.0 && s.bpf_hz <= fmax {
+        marks.push(bpf_mark(1));
     }
     if let (Some(d), Some(c)) = (&data.summary, &data.frequencies) {
         for (name, f) in [
@@ -144,12 +223,7 @@ fn marker_lines(
                         .style(LineStyle::dashed_loose())
                         .width(1.0),
                 );
-                let dy = if name == "f_x" { 0.45 } else { 0.85 };
-                p.text(
-                    Text::new("", PlotPoint::new(f, label_y - dy), name)
-                        .color(NATURAL_COLOR)
-                        .anchor(egui::Align2::RIGHT_CENTER),
-                );
+                marks.push((name.to_string(), NATURAL_COLOR, f, 1));
             }
         }
         if data.has_defects {
@@ -165,11 +239,7 @@ fn marker_lines(
                             .color(FAULT_COLOR.gamma_multiply(0.6))
                             .style(LineStyle::dotted_loose()),
                     );
-                    p.text(
-                        Text::new("", PlotPoint::new(f, label_y - 1.3), name)
-                            .color(FAULT_COLOR)
-                            .anchor(egui::Align2::LEFT_CENTER),
-                    );
+                    marks.push((name.to_string(), FAULT_COLOR, f, 2));
                 }
             }
             // Shaft-speed sidebands of BPFI (an inner-race defect turning through the load
@@ -190,6 +260,63 @@ fn marker_lines(
             }
         }
     }
+    for k in 2..=5 {
+        if k as f64 * s.bpf_hz <= fmax && s.bpf_hz > 0.0 {
+            marks.push(bpf_mark(k));
+        }
+    }
+    let t = current_transform(p);
+    let frame = *t.frame();
+    let ctx = p.ctx().clone();
+    let row_h = label_size(&ctx, "BPF").y + 1.0;
+    // Label rows in the top part of the plot, above the spectrum's peaks as far as possible.
+    let rows = ((0.5 * frame.height() / row_h).floor() as usize).clamp(1, 6);
+    let labels = marks
+        .into_iter()
+        .map(|(text, color, f, row)| {
+            let size = label_size(&ctx, &text);
+            PlotLabel {
+                candidates: super::labels::beside_vertical_line(
+                    t.position_from_point_x(f),
+                    frame.top() + 3.0,
+                    size,
+                    row_h,
+                    row.min(rows - 1),
+                    rows,
+                ),
+                text,
+                color,
+            }
+        })
+        .collect();
+    // The legend in the top right corner (egui_plot's: a row of body text per series, in a
+    // framed box) is kept clear.
+    let series: &[&str] = if data.healthy_spectrum.is_some() {
+        &["x healthy", "x", "y"]
+    } else {
+        &["x", "y"]
+    };
+    let body = egui::TextStyle::Body.resolve(&ctx.global_style());
+    let line_h = ctx.fonts_mut(|f| f.row_height(&body)) + 3.0;
+    let legend_w = series
+        .iter()
+        .map(|t| {
+            ctx.fonts_mut(|f| {
+                f.layout_no_wrap((*t).to_owned(), body.clone(), Color32::WHITE)
+                    .size()
+                    .x
+            })
+        })
+        .fold(0.0, f32::max)
+        + 36.0;
+    let legend = egui::Rect::from_min_max(
+        egui::pos2(frame.right() - legend_w, frame.top()),
+        egui::pos2(
+            frame.right(),
+            frame.top() + series.len() as f32 * line_h + 16.0,
+        ),
+    );
+    draw_labels(p, labels, &[legend], SPECTRUM_LABELS)
 }
 
 /// Colour map for the waterfall ([`crate::view::heat_color`]).
@@ -305,6 +432,7 @@ pub fn waterfall(
         .x_axis_label("shaft speed (rpm)")
         .y_axis_label("frequency (Hz)")
         .show(ui, |p| {
+            let mut note = None;
             if let Some((t, ext)) = &tex {
                 p.add(PlotImage::new(
                     "waterfall",
@@ -313,9 +441,49 @@ pub fn waterfall(
                     egui::vec2((ext[1] - ext[0]) as f32, (ext[3] - ext[2]) as f32),
                 ));
             }
-            let Some(d) = &derived else { return };
-            // BPF per rpm is constant for a fixed outer race: f = k · rpm · bpf_per_rpm.
+            let Some(d) = &derived else {
+                return (Vec::new(), None);
+            };
             let k_rate = bpf_per_rpm.max(0.0);
+            let t = current_transform(p);
+            let ctx = p.ctx().clone();
+            let mut labels = Vec::new();
+            let mut obstacles = Vec::new();
+            let fnat = match axis {
+                Axis::X => ("f_x", d.natural_frequencies_hz.x),
+                Axis::Y => ("f_y", d.natural_frequencies_hz.y),
+            };
+            // The crossing first: it is what the diagram is for.
+            if k_rate > 0.0 {
+                for k in 1..=3 {
+                    let rpm = fnat.1 / (k as f64 * k_rate);
+                    if rpm >= rpm_lo && rpm <= rpm_hi {
+                        obstacles.push(egui::Rect::from_center_size(
+                            t.position_from_point(&PlotPoint::new(rpm, fnat.1)),
+                            egui::vec2(9.0, 9.0),
+                        ));
+                        p.points(
+                            Points::new("", vec![[rpm, fnat.1]])
+                                .radius(if k == 1 { 4.5 } else { 3.0 })
+                                .color(Color32::WHITE),
+                        );
+                        if k == 1 {
+                            let text = format!("critical speed {rpm:.0} rpm");
+                            let at = t.position_from_point(&PlotPoint::new(rpm, fnat.1));
+                            let size = label_size(&ctx, &text);
+                            // Below the crossing first (the BPF line rises to the right).
+                            let mut c = super::labels::around_point(at, size);
+                            c.swap(0, 1);
+                            labels.push(PlotLabel {
+                                text,
+                                color: Color32::WHITE,
+                                candidates: c,
+                            });
+                        }
+                    }
+                }
+            }
+            // BPF per rpm is constant for a fixed outer race: f = k · rpm · bpf_per_rpm.
             for k in 1..=3 {
                 let pts: PlotPoints = vec![
                     [rpm_lo, k as f64 * k_rate * rpm_lo],
@@ -329,58 +497,51 @@ pub fn waterfall(
                 } else {
                     (rpm_hi, k as f64 * k_rate * rpm_hi)
                 };
-                let name = if k == 1 {
+                let text = if k == 1 {
                     "BPF".to_string()
                 } else {
                     format!("{k}×BPF")
                 };
-                p.text(
-                    Text::new("", PlotPoint::new(x_end, y_end), name)
-                        .color(BPF_COLOR)
-                        .anchor(egui::Align2::RIGHT_BOTTOM),
-                );
+                let at = t.position_from_point(&PlotPoint::new(x_end, y_end));
+                let size = label_size(&ctx, &text);
+                // Left of the end, above the line, then below it, then further down the line.
+                let mut c = vec![
+                    egui::Rect::from_min_size(at - size - egui::vec2(2.0, 0.0), size),
+                    egui::Rect::from_min_size(at + egui::vec2(-size.x - 2.0, 2.0), size),
+                ];
+                for back in 1..=4 {
+                    let x = rpm_hi - (rpm_hi - rpm_lo) * 0.12 * back as f64;
+                    let q = t.position_from_point(&PlotPoint::new(x, k as f64 * k_rate * x));
+                    c.push(egui::Rect::from_min_size(q - size - egui::vec2(2.0, 0.0), size));
+                    c.push(egui::Rect::from_min_size(q + egui::vec2(2.0, 2.0), size));
+                }
+                labels.push(PlotLabel {
+                    text,
+                    color: BPF_COLOR,
+                    candidates: c,
+                });
             }
-            let fnat = match axis {
-                Axis::X => ("f_x", d.natural_frequencies_hz.x),
-                Axis::Y => ("f_y", d.natural_frequencies_hz.y),
-            };
             p.hline(
                 HLine::new("", fnat.1)
                     .color(NATURAL_COLOR)
                     .style(LineStyle::dashed_loose()),
             );
-            p.text(
-                Text::new(
-                    "",
-                    PlotPoint::new(rpm_lo, fnat.1),
-                    format!("{} = {:.1} Hz", fnat.0, fnat.1),
-                )
-                .color(NATURAL_COLOR)
-                .anchor(egui::Align2::LEFT_BOTTOM),
-            );
-            if k_rate > 0.0 {
-                for k in 1..=3 {
-                    let rpm = fnat.1 / (k as f64 * k_rate);
-                    if rpm >= rpm_lo && rpm <= rpm_hi {
-                        p.points(
-                            Points::new("", vec![[rpm, fnat.1]])
-                                .radius(if k == 1 { 4.5 } else { 3.0 })
-                                .color(Color32::WHITE),
-                        );
-                        if k == 1 {
-                            p.text(
-                                Text::new(
-                                    "",
-                                    PlotPoint::new(rpm, fnat.1),
-                                    format!("critical speed {rpm:.0} rpm"),
-                                )
-                                .color(Color32::WHITE)
-                                .anchor(egui::Align2::LEFT_TOP),
-                            );
-                        }
-                    }
-                }
-            }
+            let text = format!("{} = {:.1} Hz", fnat.0, fnat.1);
+            let at = t.position_from_point(&PlotPoint::new(rpm_lo, fnat.1));
+            let size = label_size(&ctx, &text);
+            labels.push(PlotLabel {
+                text,
+                color: NATURAL_COLOR,
+                candidates: (0..6)
+                    .flat_map(|k| {
+                        let x = at.x + 3.0 + k as f32 * 0.5 * size.x;
+                        [
+                            egui::Rect::from_min_size(egui::pos2(x, at.y - size.y - 1.0), size),
+                            egui::Rect::from_min_size(egui::pos2(x, at.y + 1.0), size),
+                        ]
+                    })
+                    .collect(),
+            });
             if data.rpm_now > 0.0 {
                 p.vline(
                     VLine::new("", data.rpm_now)
@@ -388,12 +549,79 @@ pub fn waterfall(
                         .width(0.5),
                 );
             }
+            if w.rows.len() <= 1 {
+                let text = match w.rows.first() {
+                    Some(r) => format!(
+                        "One speed so far ({:.0} rpm): each speed held steady for 0.8 s adds a \
+                         column. Move the speed slider, or press \u{201c}full sweep\u{201d} to fill \
+                         {:.0}–{:.0} rpm in the background.",
+                        r.rpm, rpm_lo, rpm_hi
+                    ),
+                    None => format!(
+                        "No speeds yet: each speed held steady for 0.8 s adds a column. Wait, \
+                         move the speed slider, or press \u{201c}full sweep\u{201d} to fill \
+                         {:.0}–{:.0} rpm in the background.",
+                        rpm_lo, rpm_hi
+                    ),
+                };
+                note = Some(text);
+            }
+            if let Some(text) = &note {
+                obstacles.push(note_band(&ctx, t.frame(), text).0);
+            }
+            (draw_labels(p, labels, &obstacles, WATERFALL_LABELS), note)
         });
-    resp.response.on_hover_text(
+    let (left_out, note) = resp.inner;
+    if let Some(text) = note {
+        empty_note(ui, resp.transform.frame(), &text);
+    }
+    let mut tip = String::from(
         "Waterfall (Campbell diagram): the spectrum of each visited speed, colour = amplitude \
          (log scale). Green lines: BPF and its harmonics against speed. Dashed: the natural \
          frequency. Where a BPF line crosses it the bearing resonates: the critical speed \
          (the paper: 3050 rpm in x, about 2500 rpm in y).",
+    );
+    if !left_out.is_empty() {
+        tip.push_str(&format!(
+            " Labels left out for lack of room: {}.",
+            left_out.join(", ")
+        ));
+    }
+    resp.response.on_hover_text(tip);
+}
+
+/// The band of a note across the top of a plot frame and its laid-out text.
+fn note_band(
+    ctx: &egui::Context,
+    plot_frame: &egui::Rect,
+    text: &str,
+) -> (egui::Rect, std::sync::Arc<egui::Galley>) {
+    let frame = plot_frame.shrink(6.0);
+    let font = egui::TextStyle::Small.resolve(&ctx.global_style());
+    let galley = ctx.fonts_mut(|f| {
+        f.layout(
+            text.to_owned(),
+            font,
+            Color32::from_gray(230),
+            frame.width(),
+        )
+    });
+    (
+        egui::Rect::from_min_size(frame.left_top(), galley.size()).expand(3.0),
+        galley,
+    )
+}
+
+/// A note across the top of a plot (wrapped to its width, on a dark band), for a plot that has
+/// too little to show yet; the labels were placed clear of it ([`note_band`]).
+fn empty_note(ui: &egui::Ui, plot_frame: &egui::Rect, text: &str) {
+    let (band, galley) = note_band(ui.ctx(), plot_frame, text);
+    let painter = ui.painter().with_clip_rect(*plot_frame);
+    painter.rect_filled(band, 3.0, Color32::from_black_alpha(190));
+    painter.galley(
+        band.min + egui::vec2(3.0, 3.0),
+        galley,
+        Color32::from_gray(230),
     );
 }
 

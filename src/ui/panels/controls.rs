@@ -11,48 +11,121 @@ use crate::scenario::params;
 use crate::scenario::{MaterialSpec, PRESETS, ScenarioFile};
 use crate::view::BallColoring;
 
-/// The controls, in sections.
+/// Ids under which the panels record where they put things, for the layout tests (egui's
+/// temporary data; nothing reads them back in the app).
+pub mod layout_ids {
+    /// The left panel's rect (points).
+    pub const LEFT_PANEL: &str = "ballpass.layout.left_panel";
+    /// The right panel's rect (points).
+    pub const RIGHT_PANEL: &str = "ballpass.layout.right_panel";
+    /// The bottom panel's rect (points).
+    pub const BOTTOM_PANEL: &str = "ballpass.layout.bottom_panel";
+}
+
+/// Width of a section's value column: what is left beside a label column of `label_w` points.
+fn value_width(ui: &egui::Ui, label_w: f32) -> f32 {
+    (ui.available_width() - label_w - ui.spacing().item_spacing.x).max(40.0)
+}
+
+/// A slider whose track takes the width left beside its value box and text, so that it never
+/// runs past the panel's edge (egui's default track is a fixed 100 points).
+/// `widest_value` is the longest text its value box shows (with the suffix).
+fn fitted_slider(
+    ui: &mut egui::Ui,
+    slider: egui::Slider<'_>,
+    text: &str,
+    widest_value: &str,
+) -> egui::Response {
+    let width = |t: &str| {
+        ui.painter()
+            .layout_no_wrap(
+                t.to_owned(),
+                egui::TextStyle::Body.resolve(ui.style()),
+                Color32::WHITE,
+            )
+            .size()
+            .x
+    };
+    let value_w = (width(widest_value) + 2.0 * ui.spacing().button_padding.x)
+        .max(ui.spacing().interact_size.x);
+    let spacing = ui.spacing().item_spacing.x;
+    let text_w = width(text);
+    let beside = ui.available_width() - text_w - value_w - 2.0 * spacing - 2.0;
+    if beside >= 60.0 {
+        ui.scope(|ui| {
+            ui.spacing_mut().slider_width = beside;
+            ui.add(slider.text(text))
+        })
+        .inner
+    } else {
+        // Too narrow for the text beside the track (a large UI scale): the text goes above,
+        // and still names the slider for screen readers and tests.
+        ui.vertical(|ui| {
+            let l = ui.label(text);
+            ui.spacing_mut().slider_width =
+                (ui.available_width() - value_w - spacing - 2.0).max(30.0);
+            ui.add(slider).labelled_by(l.id)
+        })
+        .inner
+    }
+}
+
+/// A section with a header that opens and closes it (open at first); the body is not indented,
+/// so that a narrow panel keeps its width for the controls.
+fn section(ui: &mut egui::Ui, title: &str, body: impl FnOnce(&mut egui::Ui)) {
+    let id = ui.make_persistent_id(("section", title));
+    egui::collapsing_header::CollapsingState::load_with_default_open(ui.ctx(), id, true)
+        .show_header(ui, |ui| {
+            ui.strong(title);
+        })
+        .body_unindented(|ui| {
+            body(ui);
+            ui.add_space(4.0);
+        });
+}
+
+/// The left panel's contents, in sections: messages first (an error must be seen), then Speed,
+/// Bearing, the derived quantities (what the speed slider is for: BPF against f_x and f_y) and
+/// the view.
 pub fn controls(
     ui: &mut egui::Ui,
     state: &mut UiState,
     data: &PanelData,
     actions: &mut Vec<UiAction>,
 ) {
-    speed(ui, state, actions);
-    ui.separator();
-    bearing(ui, state, data, actions);
-    ui.separator();
-    view(ui, state);
-    ui.separator();
-    waterfall(ui, state, data, actions);
     if let Some(e) = &data.error {
-        ui.colored_label(Color32::from_rgb(255, 110, 110), e);
+        ui.add(egui::Label::new(RichText::new(e).color(Color32::from_rgb(255, 110, 110))).wrap());
     }
     if let Some(s) = &data.status {
-        ui.label(RichText::new(s).small());
+        ui.add(egui::Label::new(RichText::new(s).small()).wrap());
     }
+    section(ui, "Speed", |ui| speed(ui, state, actions));
+    section(ui, "Bearing", |ui| bearing(ui, state, data, actions));
+    section(ui, "Derived quantities", |ui| derived(ui, data));
+    section(ui, "View", |ui| view(ui, state, actions));
 }
 
 fn speed(ui: &mut egui::Ui, state: &mut UiState, actions: &mut Vec<UiAction>) {
-    ui.strong("Speed");
     if let Some(p) = params::scenario_param("operation.shaft_speed_rpm")
         && let Some(e) = p.editor
     {
-        let speed = ui
-            .add(
-                // No step grid and clamping on edits only: egui snaps the stored value to a step
-                // and the range on every frame otherwise, so `--rpm 1234`, a typed value or an
-                // opened file's 3048 rpm would silently become 1230 or 3050 (found by the SIGTERM
-                // test). Dragging still lands on round numbers (egui's smart aim).
-                egui::Slider::new(&mut state.scenario.operation.shaft_speed_rpm, e.lo..=e.hi)
-                    .text(e.label)
-                    .suffix(format!(" {}", e.unit))
-                    .clamping(egui::SliderClamping::Edits),
-            )
-            .on_hover_text(format!(
-                "{} ({}–{} rpm; type a value to set it exactly.)",
-                p.tip, e.lo, e.hi
-            ));
+        let widest = format!("{:.0} {}", e.hi, e.unit);
+        let speed = fitted_slider(
+            ui,
+            // No step grid and clamping on edits only: egui snaps the stored value to a step
+            // and the range on every frame otherwise, so `--rpm 1234`, a typed value or an
+            // opened file's 3048 rpm would silently become 1230 or 3050 (found by the SIGTERM
+            // test). Dragging still lands on round numbers (egui's smart aim).
+            egui::Slider::new(&mut state.scenario.operation.shaft_speed_rpm, e.lo..=e.hi)
+                .suffix(format!(" {}", e.unit))
+                .clamping(egui::SliderClamping::Edits),
+            e.label,
+            &widest,
+        )
+        .on_hover_text(format!(
+            "{} ({}–{} rpm; type a value to set it exactly.)",
+            p.tip, e.lo, e.hi
+        ));
         if speed.changed() {
             actions.push(UiAction::SetTargetRpm(state.target_rpm()));
         }
@@ -73,10 +146,11 @@ fn speed(ui: &mut egui::Ui, state: &mut UiState, actions: &mut Vec<UiAction>) {
         ui.label("ramp");
     });
     ui.horizontal(|ui| {
-        ui.add(
-            egui::Slider::new(&mut state.slow_motion, 0.001..=1.0)
-                .logarithmic(true)
-                .text("slow motion"),
+        fitted_slider(
+            ui,
+            egui::Slider::new(&mut state.slow_motion, 0.001..=1.0).logarithmic(true),
+            "slow motion",
+            "0.0010",
         )
         .on_hover_text(
             "Animation speed as a fraction of real time: at 3050 rpm the shaft turns 50 times a \
@@ -110,12 +184,18 @@ fn speed(ui: &mut egui::Ui, state: &mut UiState, actions: &mut Vec<UiAction>) {
     });
 }
 
-fn material_combo(ui: &mut egui::Ui, id: &str, spec: &mut MaterialSpec, tip: &str) -> bool {
+fn material_combo(
+    ui: &mut egui::Ui,
+    id: &str,
+    spec: &mut MaterialSpec,
+    tip: &str,
+    width: f32,
+) -> bool {
     let current = spec.to_string();
     let mut changed = false;
     egui::ComboBox::from_id_salt(id)
         .selected_text(current.clone())
-        .width(130.0)
+        .width(width)
         .show_ui(ui, |ui| {
             if let Ok(table) = MaterialTable::builtin() {
                 for m in table.all() {
@@ -158,37 +238,46 @@ fn param_row(ui: &mut egui::Ui, file: &mut ScenarioFile, key: &str) -> bool {
 }
 
 fn bearing(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &mut Vec<UiAction>) {
-    ui.strong("Bearing");
     let mut apply = false;
-    ui.horizontal(|ui| {
-        ui.label("preset");
-        egui::ComboBox::from_id_salt("preset")
-            .selected_text(data.preset_label.clone())
-            .width(170.0)
-            .show_ui(ui, |ui| {
-                for (p, _) in PRESETS {
-                    if ui.selectable_label(data.preset_label == *p, *p).clicked() {
-                        state.preset = (*p).to_string();
-                        actions.push(UiAction::LoadPreset((*p).to_string()));
-                    }
+    // The preset's name is long: the selector takes the whole width, under its label.
+    ui.label("preset");
+    egui::ComboBox::from_id_salt("preset")
+        .selected_text(data.preset_label.clone())
+        .width(ui.available_width() - 2.0)
+        .show_ui(ui, |ui| {
+            for (p, _) in PRESETS {
+                if ui.selectable_label(data.preset_label == *p, *p).clicked() {
+                    state.preset = (*p).to_string();
+                    actions.push(UiAction::LoadPreset((*p).to_string()));
                 }
-            })
-            .response
-            .on_hover_text(
-                "A shipped bearing case (assets/presets); \"custom\" once a value other than \
-                 the speed has been edited.",
-            );
-    });
+            }
+        })
+        .response
+        .on_hover_text(
+            "A shipped bearing case (assets/presets); \"custom\" once a value other than \
+             the speed has been edited.",
+        );
+    // The grid's label column is as wide as its widest label; the combos take the rest.
+    let label_w = ui
+        .painter()
+        .layout_no_wrap(
+            "contact law".to_owned(),
+            egui::TextStyle::Body.resolve(ui.style()),
+            Color32::WHITE,
+        )
+        .size()
+        .x;
+    let combo_w = value_width(ui, label_w) - ui.spacing().item_spacing.x - 2.0;
     let sc = &mut state.scenario;
     egui::Grid::new("bearing").num_columns(2).show(ui, |ui| {
         ui.label("balls");
-        apply |= material_combo(ui, "ball", &mut sc.materials.ball, "Ball material (steel, glass, polymer): its modulus sets the contact stiffness K, its yield strength the critical interference δc.");
+        apply |= material_combo(ui, "ball", &mut sc.materials.ball, "Ball material (steel, glass, polymer): its modulus sets the contact stiffness K, its yield strength the critical interference δc.", combo_w);
         ui.end_row();
         ui.label("inner race");
-        apply |= material_combo(ui, "inner", &mut sc.materials.inner_race, "Inner race material.");
+        apply |= material_combo(ui, "inner", &mut sc.materials.inner_race, "Inner race material.", combo_w);
         ui.end_row();
         ui.label("outer race");
-        apply |= material_combo(ui, "outer", &mut sc.materials.outer_race, "Outer race material.");
+        apply |= material_combo(ui, "outer", &mut sc.materials.outer_race, "Outer race material.", combo_w);
         ui.end_row();
         for key in [
             "geometry.radial_clearance_m",
@@ -203,6 +292,7 @@ fn bearing(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &m
         let before = sc.contact.model;
         egui::ComboBox::from_id_salt("contact")
             .selected_text(before.as_str())
+            .width(combo_w)
             .show_ui(ui, |ui| {
                 for m in ContactModelKind::ALL {
                     ui.selectable_value(&mut sc.contact.model, m, m.as_str());
@@ -224,11 +314,11 @@ fn bearing(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &m
     if apply {
         actions.push(UiAction::ScenarioEdited);
     }
+    let l = ui.label("scenario file");
+    ui.add(egui::TextEdit::singleline(&mut state.scenario_path).desired_width(f32::INFINITY))
+        .labelled_by(l.id)
+        .on_hover_text("Scenario file (TOML) to open or save.");
     ui.horizontal(|ui| {
-        let l = ui.label("file");
-        ui.add(egui::TextEdit::singleline(&mut state.scenario_path).desired_width(95.0))
-            .labelled_by(l.id)
-            .on_hover_text("Scenario file (TOML) to open or save.");
         if ui.button("open").clicked() {
             actions.push(UiAction::OpenScenario(state.scenario_path.clone()));
         }
@@ -242,9 +332,8 @@ fn bearing(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &m
     });
 }
 
-fn view(ui: &mut egui::Ui, state: &mut UiState) {
-    ui.strong("View");
-    ui.horizontal(|ui| {
+fn view(ui: &mut egui::Ui, state: &mut UiState, actions: &mut Vec<UiAction>) {
+    ui.horizontal_wrapped(|ui| {
         for v in View::ALL {
             if ui
                 .selectable_label(state.view == v, v.label())
@@ -268,29 +357,41 @@ fn view(ui: &mut egui::Ui, state: &mut UiState) {
         ui.selectable_value(&mut state.view_options.coloring, BallColoring::Force, "force")
             .on_hover_text("Colour each ball by its contact force.");
     });
-    ui.add(
-        egui::Slider::new(&mut state.view_options.magnification, 1.0..=2000.0)
-            .logarithmic(true)
-            .text("displacement ×"),
+    fitted_slider(
+        ui,
+        egui::Slider::new(&mut state.view_options.magnification, 1.0..=2000.0).logarithmic(true),
+        "displacement ×",
+        "2000",
     )
     .on_hover_text("Visual magnification of the shaft's displacement (micrometres in reality).");
-    ui.add(
+    fitted_slider(
+        ui,
         egui::Slider::new(&mut state.view_options.orbit_magnification, 10.0..=50000.0)
-            .logarithmic(true)
-            .text("orbit ×"),
+            .logarithmic(true),
+        "orbit ×",
+        "50000",
     )
     .on_hover_text("Magnification of the orbit trail about the shaft's mean position.");
+    if ui
+        .button("screenshot")
+        .on_hover_text("Write the current frame to PNG (the headless path); key F12.")
+        .clicked()
+    {
+        actions.push(UiAction::Screenshot);
+    }
 }
 
-fn waterfall(
+/// The waterfall's controls (right panel, under its header): the sweep's range and step, full
+/// sweep or its progress and cancel, clear, and the CSV export.
+pub fn waterfall_controls(
     ui: &mut egui::Ui,
     state: &mut UiState,
     data: &PanelData,
     actions: &mut Vec<UiAction>,
 ) {
-    ui.strong("Waterfall");
     let (lo, hi) = params::speed_editor_range_rpm();
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
+        ui.label("from");
         ui.add(
             egui::DragValue::new(&mut state.sweep_from_rpm)
                 .range(lo..=hi)
@@ -314,7 +415,7 @@ fn waterfall(
             Some((d, t)) => {
                 ui.add(
                     egui::ProgressBar::new(d as f32 / t.max(1) as f32)
-                        .desired_width(150.0)
+                        .desired_width((ui.available_width() - 70.0).max(60.0))
                         .text(format!("{d}/{t}")),
                 );
                 if ui.button("cancel").on_hover_text("Stop the full sweep.").clicked() {
@@ -341,7 +442,23 @@ fn waterfall(
     });
     ui.horizontal(|ui| {
         let l = ui.label("csv");
-        ui.add(egui::TextEdit::singleline(&mut state.export_path).desired_width(95.0))
+        let export_w = ui
+            .painter()
+            .layout_no_wrap(
+                "export CSV".to_owned(),
+                egui::TextStyle::Button.resolve(ui.style()),
+                Color32::WHITE,
+            )
+            .size()
+            .x
+            + 2.0 * ui.spacing().button_padding.x;
+        let field_w = (ui.available_width()
+            - export_w
+            - 2.0 * ui.spacing().item_spacing.x
+            - 2.0 * ui.spacing().button_padding.x
+            - 4.0)
+            .max(60.0);
+        ui.add(egui::TextEdit::singleline(&mut state.export_path).desired_width(field_w))
             .labelled_by(l.id)
             .on_hover_text("CSV file for the waterfall export.");
         if ui
@@ -351,55 +468,117 @@ fn waterfall(
         {
             actions.push(UiAction::ExportWaterfall(state.export_path.clone()));
         }
-        if ui
-            .button("screenshot")
-            .on_hover_text("Write the current frame to PNG (the headless path); key F12.")
-            .clicked()
-        {
-            actions.push(UiAction::Screenshot);
-        }
     });
 }
 
-/// The derived quantities of the running model and speed.
+/// The derived quantities of the running model and speed: first what the speed slider is for
+/// (BPF against the natural frequencies, the critical speeds), then the contact. Each row wraps
+/// its value under its name when the panel is narrow.
 pub fn derived(ui: &mut egui::Ui, data: &PanelData) {
-    ui.strong("Derived quantities");
     let (Some(d), Some(f)) = (&data.summary, &data.frequencies) else {
         ui.label("—");
         return;
     };
-    egui::Grid::new("derived").num_columns(2).striped(true).show(ui, |ui| {
-        let row = |ui: &mut egui::Ui, k: &str, v: String, tip: &str| {
-            ui.label(k).on_hover_text(tip);
-            ui.label(v).on_hover_text(tip);
-            ui.end_row();
+    let row = |ui: &mut egui::Ui, k: &str, v: String, tip: &str| {
+        ui.horizontal_wrapped(|ui| {
+            ui.label(RichText::new(format!("{k}:")).weak())
+                .on_hover_text(tip);
+            ui.label(RichText::new(v).strong()).on_hover_text(tip);
+        });
+    };
+    row(
+        ui,
+        "BPF",
+        format!("{:.2} Hz", f.bpf_hz),
+        "Ball pass frequency at the target speed, Z·f_cage (Eq. 6–8).",
+    );
+    if d.axis_modes() {
+        row(
+            ui,
+            "natural freq. f_x",
+            format!("{:.2} Hz", d.natural_frequencies_hz.x),
+            "Linearised at the static equilibrium with a ball at the bottom (the paper: 212.40 Hz).",
+        );
+        row(
+            ui,
+            "natural freq. f_y",
+            format!("{:.2} Hz", d.natural_frequencies_hz.y),
+            "The paper: 179.95 Hz. Lower than f_x: gravity loads the contacts along x, and Hertz contacts stiffen with load.",
+        );
+    } else {
+        for (k, (m, label)) in d.modes.iter().zip(d.mode_labels).enumerate().rev() {
+            let range = d.range.map_or_else(String::new, |r| {
+                format!(
+                    " ({:.0}–{:.0} over a ball pass)",
+                    r.modes_hz[k].0, r.modes_hz[k].1
+                )
+            });
+            row(
+                ui,
+                &format!("mode {label}"),
+                format!(
+                    "{:.1} Hz at {:.0}°{range}",
+                    m.frequency_hz,
+                    m.direction_rad.to_degrees()
+                ),
+                "The load is not along x: the modes lie along and across it (the tangent stiffness's principal directions, angle from x).",
+            );
+        }
+    }
+    row(
+        ui,
+        "critical speeds",
+        format!("x {:.0}, y {:.0} rpm", d.critical_rpm.x, d.critical_rpm.y),
+        "Speeds at which the BPF equals f_x and f_y.",
+    );
+    if d.axis_modes() {
+        let range = match d.range {
+            Some(r) => format!("{:.1}–{:.1} Hz", r.lo.y, r.hi.y),
+            None => "…".into(),
         };
-        row(ui, "contact stiffness K", format!("{:.3e} N/m^1.5", d.stiffness_n_per_m1_5), "Series Hertz stiffness of a ball's inner and outer contacts (Harris, exact elliptic integrals): Q = K δ^1.5.");
-        if d.axis_modes() {
-            row(ui, "natural freq. f_x", format!("{:.2} Hz", d.natural_frequencies_hz.x), "Linearised at the static equilibrium with a ball at the bottom (the paper: 212.40 Hz).");
-            row(ui, "natural freq. f_y", format!("{:.2} Hz", d.natural_frequencies_hz.y), "The paper: 179.95 Hz. Lower than f_x: gravity loads the contacts along x, and Hertz contacts stiffen with load.");
-            let range = match d.range {
-                Some(r) => format!("{:.1}–{:.1} Hz", r.lo.y, r.hi.y),
-                None => "…".into(),
-            };
-            row(ui, "f_y over a ball pass", range, "The stiffness varies as the balls move: the range over one ball-pass period.");
-        } else {
-            for (k, (m, label)) in d.modes.iter().zip(d.mode_labels).enumerate().rev() {
-                let range = d.range.map_or_else(
-                    String::new,
-                    |r| format!(" ({:.0}–{:.0} over a ball pass)", r.modes_hz[k].0, r.modes_hz[k].1),
-                );
-                row(ui, &format!("mode {label}"), format!("{:.1} Hz at {:.0}°{range}", m.frequency_hz, m.direction_rad.to_degrees()), "The load is not along x: the modes lie along and across it (the tangent stiffness's principal directions, angle from x).");
-            }
-        }
-        row(ui, "BPF", format!("{:.2} Hz", f.bpf_hz), "Ball pass frequency at the target speed, Z·f_cage (Eq. 6–8).");
-        row(ui, "critical speeds", format!("x {:.0}, y {:.0} rpm", d.critical_rpm.x, d.critical_rpm.y), "Speeds at which the BPF equals f_x and f_y.");
-        row(ui, "static deflection", format!("{:.3} µm", d.static_deflection_m.x * 1e6), "Shaft deflection under M g + P_x at static equilibrium.");
-        if let Some(b) = &d.most_loaded {
-            row(ui, "most loaded ball", format!("{:.2} N, δ/δc = {:.2}", b.load_n, b.ratio), "Load and δ/δc of the most loaded ball at static equilibrium; δc is the critical interference (Eq. 1) where yield begins.");
-            row(ui, "its regime", b.regime.label().to_string(), "≤ 1 elastic; 1–6 a plastic zone below the surface; 6–68 elastic-plastic; > 68 fully plastic (Kogut & Etsion, as the paper states).");
-        }
-        row(ui, "yield model", format!("inner {}, outer {}", d.plastic_model.0, d.plastic_model.1), "Indentation: a harder ball presses into a softer race (it yields first). Flattening: a softer ball flattens on a harder race.");
-        row(ui, "critical loads P_c", format!("{:.1} / {:.1} N", d.critical_load_n.x, d.critical_load_n.y), "Ball load at which the inner / outer contact starts to yield (maximum Hertz pressure = C·S_y).");
-    });
+        row(
+            ui,
+            "f_y over a ball pass",
+            range,
+            "The stiffness varies as the balls move: the range over one ball-pass period.",
+        );
+    }
+    row(
+        ui,
+        "contact stiffness K",
+        format!("{:.3e} N/m^1.5", d.stiffness_n_per_m1_5),
+        "Series Hertz stiffness of a ball's inner and outer contacts (Harris, exact elliptic integrals): Q = K δ^1.5.",
+    );
+    row(
+        ui,
+        "static deflection",
+        format!("{:.3} µm", d.static_deflection_m.x * 1e6),
+        "Shaft deflection under M g + P_x at static equilibrium.",
+    );
+    if let Some(b) = &d.most_loaded {
+        row(
+            ui,
+            "most loaded ball",
+            format!("{:.2} N, δ/δc = {:.2}", b.load_n, b.ratio),
+            "Load and δ/δc of the most loaded ball at static equilibrium; δc is the critical interference (Eq. 1) where yield begins.",
+        );
+        row(
+            ui,
+            "its regime",
+            b.regime.label().to_string(),
+            "≤ 1 elastic; 1–6 a plastic zone below the surface; 6–68 elastic-plastic; > 68 fully plastic (Kogut & Etsion, as the paper states).",
+        );
+    }
+    row(
+        ui,
+        "yield model",
+        format!("inner {}, outer {}", d.plastic_model.0, d.plastic_model.1),
+        "Indentation: a harder ball presses into a softer race (it yields first). Flattening: a softer ball flattens on a harder race.",
+    );
+    row(
+        ui,
+        "critical loads P_c",
+        format!("{:.1} / {:.1} N", d.critical_load_n.x, d.critical_load_n.y),
+        "Ball load at which the inner / outer contact starts to yield (maximum Hertz pressure = C·S_y).",
+    );
 }

@@ -10,6 +10,7 @@ use super::plots::{self, PlotCache};
 use super::{Axis, PanelData, UiAction, UiState};
 use crate::view::regime_color;
 
+pub use controls::layout_ids;
 pub use view3d::central_view;
 
 fn c32(c: [f32; 4]) -> Color32 {
@@ -61,7 +62,28 @@ pub fn top_bar(ui: &mut egui::Ui, state: &UiState, data: &PanelData) {
     });
 }
 
-/// The controls and the derived quantities.
+/// Records where a panel was laid out (egui's temporary data), for the layout tests.
+fn record_rect(ctx: &egui::Context, key: &str, rect: egui::Rect) {
+    ctx.data_mut(|d| d.insert_temp(egui::Id::unique(key), rect));
+}
+
+/// A vertical scroll area whose bar is always shown and solid (it takes its own width), so that
+/// a projector audience and a new user see that there is more below.
+fn panel_scroll(ui: &mut egui::Ui, id: &str, body: impl FnOnce(&mut egui::Ui)) {
+    ui.spacing_mut().scroll = egui::style::ScrollStyle::solid();
+    egui::ScrollArea::vertical()
+        .id_salt(id)
+        .auto_shrink([false, false])
+        .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::AlwaysVisible)
+        .show(ui, |ui| {
+            // Leave the bar's margin: nothing is laid out under it.
+            ui.set_max_width(ui.available_width() - 2.0);
+            body(ui);
+        });
+}
+
+/// The controls and the derived quantities, in sections that open and close, scrolling when
+/// they do not fit.
 pub fn left_panel(
     ui: &mut egui::Ui,
     state: &mut UiState,
@@ -69,53 +91,70 @@ pub fn left_panel(
     actions: &mut Vec<UiAction>,
 ) {
     let w = ui.ctx().content_rect().width();
-    egui::Panel::left("controls")
-        .exact_size((0.22 * w).clamp(180.0, 360.0))
+    let shown = egui::Panel::left("controls")
+        .exact_size((0.22 * w).clamp(220.0, 360.0))
         .resizable(false)
         .show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| {
+            panel_scroll(ui, "controls", |ui| {
                 controls::controls(ui, state, data, actions);
-                ui.separator();
-                controls::derived(ui, data);
             });
         });
+    record_rect(
+        ui.ctx(),
+        controls::layout_ids::LEFT_PANEL,
+        shown.response.rect,
+    );
 }
 
-/// Spectrum and waterfall.
+/// Spectrum and waterfall, with the waterfall's controls between them.
 pub fn right_panel(
     ui: &mut egui::Ui,
     state: &mut UiState,
     data: &PanelData,
     cache: &mut PlotCache,
+    actions: &mut Vec<UiAction>,
 ) {
     let w = ui.ctx().content_rect().width();
-    egui::Panel::right("plots")
-        .exact_size((0.34 * w).clamp(220.0, 640.0))
+    let shown = egui::Panel::right("plots")
+        .exact_size((0.34 * w).clamp(240.0, 640.0))
         .resizable(false)
         .show(ui, |ui| {
             let h = ui.available_height();
-            ui.strong("Live spectrum")
-                .on_hover_text("The spectrum over the last half second, updated continuously.");
-            plots::spectrum(ui, data, (0.48 * h - 30.0).max(80.0));
-            ui.horizontal(|ui| {
-                ui.strong("Waterfall");
-                ui.selectable_value(&mut state.waterfall_axis, Axis::X, "x");
-                ui.selectable_value(&mut state.waterfall_axis, Axis::Y, "y");
-                ui.label(format!("{} speeds", data.waterfall.rows.len()));
+            panel_scroll(ui, "plots", |ui| {
+                ui.strong("Live spectrum")
+                    .on_hover_text("The spectrum over the last half second, updated continuously.");
+                plots::spectrum(ui, data, (0.46 * h - 30.0).max(110.0));
+                ui.horizontal(|ui| {
+                    ui.strong("Waterfall");
+                    ui.selectable_value(&mut state.waterfall_axis, Axis::X, "x");
+                    ui.selectable_value(&mut state.waterfall_axis, Axis::Y, "y");
+                    let n = data.waterfall.rows.len();
+                    ui.label(if n == 1 {
+                        "1 speed".to_string()
+                    } else {
+                        format!("{n} speeds")
+                    });
+                });
+                controls::waterfall_controls(ui, state, data, actions);
+                plots::waterfall(
+                    ui,
+                    state,
+                    data,
+                    cache,
+                    (ui.available_height() - 10.0).max(110.0),
+                );
             });
-            plots::waterfall(
-                ui,
-                state,
-                data,
-                cache,
-                (ui.available_height() - 10.0).max(80.0),
-            );
         });
+    record_rect(
+        ui.ctx(),
+        controls::layout_ids::RIGHT_PANEL,
+        shown.response.rect,
+    );
 }
 
 /// Time signal, orbit and contact table.
 pub fn bottom_panel(ui: &mut egui::Ui, _state: &UiState, data: &PanelData) {
-    egui::Panel::bottom("bottom")
+    let shown = egui::Panel::bottom("bottom")
         .exact_size((0.285 * ui.ctx().content_rect().height()).clamp(150.0, 320.0))
         .resizable(false)
         .show(ui, |ui| {
@@ -145,6 +184,11 @@ pub fn bottom_panel(ui: &mut egui::Ui, _state: &UiState, data: &PanelData) {
                 }
             });
         });
+    record_rect(
+        ui.ctx(),
+        controls::layout_ids::BOTTOM_PANEL,
+        shown.response.rect,
+    );
 }
 
 fn contact_table(ui: &mut egui::Ui, data: &PanelData) {
@@ -156,7 +200,10 @@ fn contact_table(ui: &mut egui::Ui, data: &PanelData) {
             egui::Grid::new("contacts")
                 .striped(true)
                 .num_columns(4)
-                .spacing(egui::vec2(8.0, 0.0))
+                // Columns as wide as their text (egui's default minimum is a 40-point button),
+                // so that the table fits its third of a narrow bottom panel.
+                .min_col_width(0.0)
+                .spacing(egui::vec2(6.0, 0.0))
                 .show(ui, |ui| {
                     for h in ["ball", "δ (µm)", "Q (N)", "δ/δc"] {
                         ui.label(RichText::new(h).small().strong());
