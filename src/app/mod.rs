@@ -31,6 +31,11 @@ pub struct AppConfig {
     pub script: Option<Script>,
     /// Restore and save the last session's settings.
     pub persist: bool,
+    /// UI scale (pixels per point over the window's own), replacing the saved one.
+    pub ui_scale: Option<f32>,
+    /// Linear scale of the 3D view's internal resolution; `None`: 1 on a hardware GPU,
+    /// [`crate::render::renderer::CPU_SCENE_SCALE`] on a software rasteriser.
+    pub scene_scale: Option<f32>,
 }
 
 /// The app's starting state for `config`: the saved settings (if persisting), the command
@@ -56,6 +61,9 @@ pub fn initial_state(config: &AppConfig) -> (UiState, Option<String>) {
     if let Some(rpm) = config.rpm {
         state.scenario.operation.shaft_speed_rpm = rpm;
     }
+    if let Some(s) = config.ui_scale {
+        state.ui_scale = s;
+    }
     (state, error)
 }
 
@@ -74,5 +82,7 @@ pub fn run(config: AppConfig) -> anyhow::Result<()> {
             persist::save_state(s);
         }
     });
-    window::run(window::App::new(controller, config.script, saver))
+    let mut app = window::App::new(controller, config.script, saver);
+    app.scene_scale = config.scene_scale;
+    window::run(app)
 }

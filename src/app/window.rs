@@ -19,7 +19,7 @@ use super::surface::WindowSurface;
 use crate::export::png::write_png;
 use crate::frame::FrameRenderer;
 use crate::render::readback::{Readback, target_texture};
-use crate::render::renderer::default_msaa_4x;
+use crate::render::renderer::{default_msaa_4x, default_scene_scale};
 use crate::ui::UiAction;
 
 /// A scripted run for smoke tests: change the speed after a delay, then screenshot and exit.
@@ -55,6 +55,9 @@ pub struct App {
     /// Frame times, for the line printed at the end of a scripted run.
     frame_times: Vec<f32>,
     save_state: Box<dyn FnMut(&crate::ui::UiState)>,
+    /// The 3D view's internal resolution scale; `None`: the adapter's default
+    /// ([`crate::render::renderer::default_scene_scale`]).
+    pub scene_scale: Option<f32>,
 }
 
 impl App {
@@ -75,13 +78,17 @@ impl App {
             fps: 0.0,
             frame_times: Vec::new(),
             save_state,
+            scene_scale: None,
         }
     }
 
     fn init(&mut self, el: &ActiveEventLoop) -> anyhow::Result<Gfx> {
         let surface = WindowSurface::open(el, "ballpass — polymer hybrid ball bearing")?;
         let msaa = default_msaa_4x(&surface.gpu.adapter);
-        let frame = FrameRenderer::new(&surface.gpu.device, surface.format(), msaa);
+        let scene_scale = self
+            .scene_scale
+            .unwrap_or_else(|| default_scene_scale(&surface.gpu.adapter));
+        let frame = FrameRenderer::new(&surface.gpu.device, surface.format(), msaa, scene_scale);
         let egui_state = egui_winit::State::new(
             frame.ctx.clone(),
             egui::ViewportId::ROOT,

@@ -9,6 +9,7 @@
 pub mod render;
 pub mod soak;
 pub mod ui;
+pub mod window;
 
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;

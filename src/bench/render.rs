@@ -24,15 +24,21 @@ pub struct FrameTiming {
     pub first_ms: f64,
     /// Mean of the following frames, ms.
     pub steady_ms: f64,
+    /// Mean CPU stage times of the following frames (with panels), ms.
+    pub stages: crate::frame::FrameStages,
+    /// Mean wait for the GPU (lavapipe rasterising) and the read back, ms.
+    pub gpu_ms: f64,
 }
 
 /// Times `frames` headless frames of the default preset at `size` (physics advanced 1/30 s
-/// between frames, frames read back to the CPU as `render` does, PNG encoding not included).
+/// between frames, frames read back to the CPU as `render` does, PNG encoding not included),
+/// the 3D view with panels at `scene_scale` of its resolution (`None`: the app's default).
 pub fn frame_timing(
     case: &str,
     size: [u32; 2],
     panels: bool,
     msaa: Msaa,
+    scene_scale: Option<f32>,
     frames: usize,
 ) -> Result<FrameTiming> {
     let file = ScenarioFile::default_preset()?;
@@ -54,9 +60,11 @@ pub fn frame_timing(
         40.0,
     );
     let waterfall: Arc<crate::sim::Waterfall> = Arc::default();
-    let mut hl = Headless::new(size, panels, msaa)?;
+    let mut hl = Headless::with_scene_scale(size, panels, msaa, scene_scale)?;
     let mut first_ms = 0.0;
     let mut total = 0.0;
+    let mut stages = crate::frame::FrameStages::default();
+    let mut gpu_ms = 0.0;
     for i in 0..frames.max(2) {
         live.advance(1.0 / 30.0)?;
         let data = PanelData::of_single(
@@ -74,29 +82,71 @@ pub fn frame_timing(
             first_ms = ms;
         } else {
             total += ms;
+            stages.layout_ms += hl.stages.layout_ms;
+            stages.tessellate_ms += hl.stages.tessellate_ms;
+            stages.encode_ms += hl.stages.encode_ms;
+            gpu_ms += hl.gpu_ms;
         }
     }
+    let n = (frames.max(2) - 1) as f64;
     Ok(FrameTiming {
         case: format!("{case}, MSAA {}×", hl.msaa_samples()),
         first_ms,
-        steady_ms: total / (frames.max(2) - 1) as f64,
+        steady_ms: total / n,
+        stages: crate::frame::FrameStages {
+            layout_ms: stages.layout_ms / n,
+            tessellate_ms: stages.tessellate_ms / n,
+            encode_ms: stages.encode_ms / n,
+        },
+        gpu_ms: gpu_ms / n,
     })
 }
 
-/// The four headless cases of `ballpass bench --render` at 1280×720: with and without panels,
-/// without and with 4× MSAA, `frames` frames each.
+/// The headless cases of `ballpass bench --render` at 1280×720, `frames` frames each: the app's
+/// frame (panels, MSAA and the 3D view's resolution as the app picks them for this adapter),
+/// the same with the 3D view at full resolution and with 4× MSAA, and the 3D view alone.
 pub fn frames(frames: usize) -> Result<Vec<FrameTiming>> {
     let size = [1280, 720];
     let mut t = Vec::new();
-    for (case, panels, msaa) in [
-        ("1280x720, 3D and panels", true, Msaa::Off),
-        ("1280x720, 3D and panels", true, Msaa::X4),
-        ("1280x720, 3D only", false, Msaa::Off),
-        ("1280x720, 3D only", false, Msaa::X4),
+    for (case, panels, msaa, scale) in [
+        (
+            "1280x720, 3D and panels, app default",
+            true,
+            Msaa::Auto,
+            None,
+        ),
+        (
+            "1280x720, 3D and panels, 3D full res.",
+            true,
+            Msaa::Off,
+            Some(1.0),
+        ),
+        (
+            "1280x720, 3D and panels, 3D full res.",
+            true,
+            Msaa::X4,
+            Some(1.0),
+        ),
+        ("1280x720, 3D only", false, Msaa::Off, Some(1.0)),
+        ("1280x720, 3D only", false, Msaa::X4, Some(1.0)),
     ] {
-        t.push(frame_timing(case, size, panels, msaa, frames)?);
+        let mut f = frame_timing(case, size, panels, msaa, scale, frames)?;
+        if panels && scale.is_none() {
+            f.case = format!("{}, 3D at {}", f.case, hl_scale(scale)?);
+        }
+        t.push(f);
     }
     Ok(t)
+}
+
+/// The 3D view's internal scale a headless renderer uses for `scale` on this machine.
+fn hl_scale(scale: Option<f32>) -> Result<f32> {
+    Ok(match scale {
+        Some(s) => s,
+        None => {
+            crate::render::renderer::default_scene_scale(&crate::render::Gpu::headless()?.adapter)
+        }
+    })
 }
 
 /// Time from a speed change (3050 → 2500 rpm) until the live spectrum's strongest x line is

@@ -121,8 +121,12 @@ pub enum Command {
         #[arg(long, conflicts_with = "ui")]
         render: bool,
         /// Time the app's UI thread while a slider is dragged.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "window")]
         ui: bool,
+        /// Time the real app in a window under Xvfb (1280×720, every panel, a scripted speed
+        /// change), at the app's default 3D resolution and at full resolution.
+        #[arg(long, conflicts_with = "render")]
+        window: bool,
     },
     /// Drive the app's controller (no window) with random actions for a while and report its
     /// memory over time, its slowest frames and any panic (exit 1 on a panic or growth past
@@ -153,12 +157,24 @@ pub struct AppArgs {
     /// Speed the scripted run changes to, rpm.
     #[arg(long, allow_negative_numbers = true)]
     pub script_rpm: Option<f64>,
+    /// Seconds the scripted run goes on after the speed change before its screenshot.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.5)]
+    pub script_then_s: f64,
     /// Screenshot file of the scripted run.
     #[arg(long)]
     pub screenshot: Option<PathBuf>,
     /// Do not restore or save the last session's settings.
     #[arg(long)]
     pub no_persist: bool,
+    /// UI scale (pixels per point over the display's own), e.g. 1.5 for a projector; default:
+    /// the last session's (1 at first).
+    #[arg(long, allow_negative_numbers = true)]
+    pub ui_scale: Option<f32>,
+    /// Internal resolution of the 3D view as a fraction of its panel (0.25–1), upscaled into
+    /// it; default: 1 on a GPU, 0.75 on a software rasteriser (lavapipe), where the 3D view's
+    /// pixels are most of a frame's cost.
+    #[arg(long, allow_negative_numbers = true)]
+    pub scene_scale: Option<f32>,
 }
 
 /// `ballpass spectrum`.
@@ -369,6 +385,11 @@ pub struct RenderArgs {
     /// UI scale (pixels per point), e.g. 1.5 for a projector.
     #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
     pub ui_scale: f32,
+    /// Internal resolution of the 3D view with panels, as a fraction of its panel (0.25–1);
+    /// default 1 (full resolution; the app uses 0.75 on a software rasteriser, which this
+    /// reproduces).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
+    pub scene_scale: f32,
     /// Multisampling of the 3D view: auto (4× on a GPU, off on a software rasteriser, where it
     /// halves the frame rate), off, or 4 (4× wherever the adapter supports it).
     #[arg(long, value_enum, default_value_t = MsaaArg::Auto)]

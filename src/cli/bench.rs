@@ -18,6 +18,40 @@ pub(super) fn run(json: bool, quick: bool, render_frames: bool, ui_drag: bool) -
     }
 }
 
+/// `ballpass bench --window`: the real app under Xvfb at 1280×720, at the app's default 3D
+/// resolution and at full resolution.
+pub(super) fn window(json_out: bool, quick: bool) -> Result<ExitCode> {
+    let exe = std::env::current_exe()?;
+    let then_s = if quick { 2.0 } else { 8.0 };
+    let mut runs = Vec::new();
+    for (case, extra) in [
+        ("1280x720, every panel, app default", &[][..]),
+        (
+            "1280x720, every panel, 3D full res.",
+            &["--scene-scale", "1"][..],
+        ),
+    ] {
+        runs.push(bench::window::run(&exe, case, [1280, 720], extra, then_s)?);
+    }
+    if json_out {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&json!({ "window": runs }))?
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!(
+        "The app in a 1280x720 window under Xvfb (a speed change after 1 s, then {then_s} s; frames after the first 5):"
+    );
+    for r in &runs {
+        println!(
+            "  {:<40} {:>5} frames, mean {:>5.1} ms ({:.1} frames/s)",
+            r.case, r.frames, r.mean_frame_ms, r.frames_per_s
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 /// `ballpass bench --render`: headless frame times.
 fn render(json_out: bool, quick: bool) -> Result<ExitCode> {
     let n = if quick { 5 } else { 40 };
@@ -44,11 +78,16 @@ fn render(json_out: bool, quick: bool) -> Result<ExitCode> {
     );
     for f in &t {
         println!(
-            "  {:<40} first {:>6.1} ms   steady {:>6.1} ms ({:.1} frames/s)",
+            "  {:<40} first {:>6.1} ms   steady {:>6.1} ms ({:.1} frames/s)\n  {:<40} layout {:.1}, tessellate {:.1}, encode and submit {:.1}, GPU and read back {:.1} ms",
             f.case,
             f.first_ms,
             f.steady_ms,
-            1e3 / f.steady_ms
+            1e3 / f.steady_ms,
+            "",
+            f.stages.layout_ms,
+            f.stages.tessellate_ms,
+            f.stages.encode_ms,
+            f.gpu_ms
         );
     }
     Ok(ExitCode::SUCCESS)

@@ -157,7 +157,14 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             quick,
             render,
             ui,
-        }) => bench::run(json, quick, render, ui),
+            window,
+        }) => {
+            if window {
+                bench::window(json, quick)
+            } else {
+                bench::run(json, quick, render, ui)
+            }
+        }
         Some(Command::Soak {
             duration_s,
             seed,
@@ -183,6 +190,7 @@ fn app(sargs: &ScenarioArgs, a: &args::AppArgs) -> Result<ExitCode> {
     let script = match (&a.script_after_s, &a.screenshot) {
         (Some(after), Some(shot)) => {
             check_range("--script-after-s", *after, 0.0, 600.0, "s")?;
+            check_range("--script-then-s", a.script_then_s, 0.0, 600.0, "s")?;
             let rpm = a
                 .script_rpm
                 .or(a.rpm)
@@ -191,18 +199,26 @@ fn app(sargs: &ScenarioArgs, a: &args::AppArgs) -> Result<ExitCode> {
             Some(crate::app::Script {
                 after_s: *after,
                 rpm,
-                then_s: 1.5,
+                then_s: a.script_then_s,
                 screenshot: shot.clone(),
             })
         }
         (None, None) => None,
         _ => return usage("--script-after-s and --screenshot go together"),
     };
+    if let Some(s) = a.ui_scale {
+        check_range("--ui-scale", f64::from(s), 0.5, 3.0, "")?;
+    }
+    if let Some(s) = a.scene_scale {
+        check_range("--scene-scale", f64::from(s), 0.25, 1.0, "")?;
+    }
     crate::app::run(crate::app::AppConfig {
         scenario,
         rpm: a.rpm,
         script,
         persist: !a.no_persist,
+        ui_scale: a.ui_scale,
+        scene_scale: a.scene_scale,
     })?;
     Ok(ExitCode::SUCCESS)
 }

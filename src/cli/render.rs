@@ -35,6 +35,7 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &RenderArgs, allow_large: bool) -> Re
     check_range("--fps", a.fps, 0.1, 1000.0, "frames/s")?;
     check_range("--magnification", f64::from(a.magnification), 1.0, 1e5, "")?;
     check_range("--ui-scale", f64::from(a.ui_scale), 0.5, 3.0, "")?;
+    check_range("--scene-scale", f64::from(a.scene_scale), 0.25, 1.0, "")?;
     if a.waterfall_step != 0.0 {
         check_range("--waterfall-step", a.waterfall_step, 10.0, 4500.0, "rpm")?;
     }
@@ -116,6 +117,7 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &RenderArgs, allow_large: bool) -> Re
         waterfall_step_rpm: (a.waterfall_step > 0.0).then_some(a.waterfall_step),
         ui_scale: a.ui_scale,
         msaa: a.msaa.into(),
+        scene_scale: a.scene_scale,
     };
     match sequence {
         None => {

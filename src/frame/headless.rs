@@ -6,7 +6,8 @@ use egui_wgpu::wgpu;
 use super::FrameRenderer;
 use crate::render::readback::{Readback, target_texture};
 use crate::render::renderer::{
-    COLOR_FORMAT, COLOR_FORMAT_RAW, DrawTarget, Msaa, default_msaa_4x, supports_msaa_4x,
+    COLOR_FORMAT, COLOR_FORMAT_RAW, DrawTarget, Msaa, default_msaa_4x, default_scene_scale,
+    supports_msaa_4x,
 };
 use crate::render::{Gpu, RenderError, SceneRenderer};
 use crate::ui::{PanelData, UiState};
@@ -21,11 +22,27 @@ pub struct Headless {
     frame: Option<FrameRenderer>,
     scene: Option<SceneRenderer>,
     msaa_4x: bool,
+    /// The last frame's stage times (the GPU's in `gpu_ms`).
+    pub stages: super::FrameStages,
+    /// The last frame's wait for the GPU to finish and the copy back to the CPU, ms.
+    pub gpu_ms: f64,
 }
 
 impl Headless {
-    /// A renderer of `size` pixels, with the panels or the 3D view alone.
+    /// A renderer of `size` pixels, with the panels or the 3D view alone, everything at full
+    /// resolution.
     pub fn new(size: [u32; 2], panels: bool, msaa: Msaa) -> Result<Self, RenderError> {
+        Self::with_scene_scale(size, panels, msaa, Some(1.0))
+    }
+
+    /// The same, with the panels' 3D view at `scene_scale` of its resolution (`None`: the
+    /// adapter's default, what the app uses: [`crate::render::renderer::default_scene_scale`]).
+    pub fn with_scene_scale(
+        size: [u32; 2],
+        panels: bool,
+        msaa: Msaa,
+        scene_scale: Option<f32>,
+    ) -> Result<Self, RenderError> {
         let gpu = Gpu::headless()?;
         let msaa = match msaa {
             Msaa::Auto => default_msaa_4x(&gpu.adapter),
@@ -44,7 +61,12 @@ impl Headless {
         let readback = Readback::new(&gpu.device, size);
         let (frame, scene) = if panels {
             (
-                Some(FrameRenderer::new(&gpu.device, COLOR_FORMAT_RAW, msaa)),
+                Some(FrameRenderer::new(
+                    &gpu.device,
+                    COLOR_FORMAT_RAW,
+                    msaa,
+                    scene_scale.unwrap_or_else(|| default_scene_scale(&gpu.adapter)),
+                )),
                 None,
             )
         } else {
@@ -59,6 +81,8 @@ impl Headless {
             frame,
             scene,
             msaa_4x: msaa,
+            stages: super::FrameStages::default(),
+            gpu_ms: 0.0,
         })
     }
 
@@ -123,10 +147,16 @@ impl Headless {
         } else {
             return Err(RenderError::Gpu("nothing to render".into()));
         }
+        if let Some(f) = &self.frame {
+            self.stages = f.stages;
+        }
+        let t0 = std::time::Instant::now();
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(RenderError::Gpu(e.to_string()));
         }
-        self.readback.read(&self.gpu.device)
+        let px = self.readback.read(&self.gpu.device);
+        self.gpu_ms = t0.elapsed().as_secs_f64() * 1e3;
+        px
     }
 
     /// Size, pixels.

@@ -51,6 +51,8 @@ pub struct RenderJob {
     pub ui_scale: f32,
     /// Multisampling of the 3D view.
     pub msaa: Msaa,
+    /// Internal resolution of the 3D view with panels, a fraction of its panel (1: full).
+    pub scene_scale: f32,
 }
 
 /// What a finished job reports.
@@ -147,7 +149,7 @@ pub fn render(
     state.ui_scale = job.ui_scale;
     let rpm = live.sim().shaft_speed_rpm();
     let t_gpu = Instant::now();
-    let mut hl = Headless::new(job.size, job.panels, job.msaa)?;
+    let mut hl = Headless::with_scene_scale(job.size, job.panels, job.msaa, Some(job.scene_scale))?;
     let mut first_ms = 0.0;
     for i in 0..job.frames.max(1) {
         if i > 0 {

@@ -13,6 +13,18 @@ pub mod job;
 
 pub use headless::Headless;
 
+/// Where the last frame's CPU time went, ms (for `ballpass bench --render` and the window's
+/// frame report).
+#[derive(Debug, Clone, Copy, Default, serde::Serialize)]
+pub struct FrameStages {
+    /// egui's layout of every panel (`Context::run`), the plots' data preparation included.
+    pub layout_ms: f64,
+    /// Tessellating egui's shapes into triangles.
+    pub tessellate_ms: f64,
+    /// Uploading textures and buffers, recording the 3D view's and egui's passes, submitting.
+    pub encode_ms: f64,
+}
+
 /// egui and its wgpu renderer, with the scene renderer installed as a paint callback resource.
 pub struct FrameRenderer {
     /// The egui context.
@@ -24,11 +36,20 @@ pub struct FrameRenderer {
     frames: u64,
     /// Texture changes of the discarded measuring pass, uploaded with the next paint.
     pending: egui::TexturesDelta,
+    /// The last frame's stage times.
+    pub stages: FrameStages,
 }
 
 impl FrameRenderer {
-    /// For a target of `format` on `device`; `msaa_4x` for the 3D view.
-    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, msaa_4x: bool) -> Self {
+    /// For a target of `format` on `device`; `msaa_4x` and `scene_scale` (the internal
+    /// resolution's linear scale, [`crate::render::renderer::default_scene_scale`]) for the 3D
+    /// view.
+    pub fn new(
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        msaa_4x: bool,
+        scene_scale: f32,
+    ) -> Self {
         let ctx = egui::Context::default();
         ctx.set_visuals(egui::Visuals::dark());
         let mut renderer = egui_wgpu::Renderer::new(
@@ -39,7 +60,7 @@ impl FrameRenderer {
                 ..Default::default()
             },
         );
-        bridge::install(&mut renderer, device, format, msaa_4x);
+        bridge::install(&mut renderer, device, format, msaa_4x, scene_scale);
         Self {
             ctx,
             renderer,
@@ -47,6 +68,7 @@ impl FrameRenderer {
             format,
             frames: 0,
             pending: egui::TexturesDelta::default(),
+            stages: FrameStages::default(),
         }
     }
 
@@ -79,9 +101,11 @@ impl FrameRenderer {
         }
         self.frames += 1;
         let mut actions = Vec::new();
+        let t0 = std::time::Instant::now();
         let out = self.ctx.run_ui(input, |ui| {
             actions = ui::draw(ui, state, data, &mut self.cache);
         });
+        self.stages.layout_ms = t0.elapsed().as_secs_f64() * 1e3;
         (out, actions)
     }
 
@@ -106,8 +130,11 @@ impl FrameRenderer {
                 self.renderer.update_texture(device, queue, *id, image);
             }
         }
+        let t0 = std::time::Instant::now();
         let ppp = out.pixels_per_point;
         let jobs = self.ctx.tessellate(std::mem::take(&mut out.shapes), ppp);
+        let t1 = std::time::Instant::now();
+        self.stages.tessellate_ms = (t1 - t0).as_secs_f64() * 1e3;
         let screen = egui_wgpu::ScreenDescriptor {
             size_in_pixels: size_px,
             pixels_per_point: ppp,
@@ -119,7 +146,15 @@ impl FrameRenderer {
             .renderer
             .update_buffers(device, queue, &mut encoder, &jobs, &screen);
         {
-            let bg = crate::render::scene::palette::BACKGROUND;
+            // The panels' colour: the side panels are drawn without a fill (see
+            // `ui::panels::unfilled`); the 3D view covers the centre with its own background.
+            let fill = self
+                .ctx
+                .global_style()
+                .visuals
+                .panel_fill
+                .to_normalized_gamma_f32();
+            let bg = [fill[0], fill[1], fill[2]];
             let mut pass = encoder
                 .begin_render_pass(&wgpu::RenderPassDescriptor {
                     label: Some("ballpass egui"),
@@ -152,6 +187,7 @@ impl FrameRenderer {
         for id in &delta.free {
             self.renderer.free_texture(id);
         }
+        self.stages.encode_ms = t1.elapsed().as_secs_f64() * 1e3;
         index
     }
 }

@@ -62,14 +62,17 @@ impl egui_wgpu::CallbackTrait for SceneCallback {
     }
 }
 
-/// Puts a renderer into egui-wgpu's callback resources for a target of `format`.
+/// Puts a renderer into egui-wgpu's callback resources for a target of `format`, its 3D view
+/// drawn at `scene_scale` of the panel's resolution.
 pub fn install(
     renderer: &mut egui_wgpu::Renderer,
     device: &wgpu::Device,
     format: wgpu::TextureFormat,
     msaa_4x: bool,
+    scene_scale: f32,
 ) {
     let mut scene = SceneRenderer::new(device, msaa_4x);
+    scene.set_internal_scale(scene_scale);
     scene.prepare_blit(device, format);
     renderer.callback_resources.insert(scene);
     renderer.callback_resources.insert(TargetFormat(format));

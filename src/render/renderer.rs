@@ -86,6 +86,9 @@ pub struct SceneRenderer {
     blit_pipelines: HashMap<wgpu::TextureFormat, wgpu::RenderPipeline>,
     blit_module: wgpu::ShaderModule,
     blit_pipeline_layout: wgpu::PipelineLayout,
+    /// Linear scale of the offscreen 3D view against its panel (1 = full resolution); the blit
+    /// upscales it with linear filtering.
+    internal_scale: f32,
 }
 
 impl SceneRenderer {
@@ -246,7 +249,23 @@ impl SceneRenderer {
             blit_pipelines: HashMap::new(),
             blit_module,
             blit_pipeline_layout,
+            internal_scale: 1.0,
         }
+    }
+
+    /// Sets the internal resolution of the offscreen 3D view (for the egui bridge) as a linear
+    /// fraction of its panel's pixels, clamped to [0.25, 1]: see [`default_scene_scale`].
+    pub fn set_internal_scale(&mut self, scale: f32) {
+        self.internal_scale = if scale.is_finite() {
+            scale.clamp(0.25, 1.0)
+        } else {
+            1.0
+        };
+    }
+
+    /// The internal resolution's linear scale.
+    pub fn internal_scale(&self) -> f32 {
+        self.internal_scale
     }
 
     /// MSAA samples in use (1 or 4).
@@ -428,6 +447,8 @@ impl SceneRenderer {
         snapshot: &SceneSnapshot,
         camera: &Camera,
     ) {
+        let k = self.internal_scale;
+        let size = size.map(|n| ((n as f32 * k).round() as u32).max(1));
         self.ensure_targets(device, size, true);
         self.draw(device, queue, encoder, None, snapshot, camera);
     }
@@ -636,6 +657,22 @@ pub enum Msaa {
 /// (14 against 30 frames/s on 2 cores) for edges that egui's own anti-aliasing does not cover.
 pub fn default_msaa_4x(adapter: &wgpu::Adapter) -> bool {
     adapter.get_info().device_type != wgpu::DeviceType::Cpu && supports_msaa_4x(adapter)
+}
+
+/// Linear scale of the 3D view's internal resolution on a software rasteriser (lavapipe,
+/// llvmpipe, SwiftShader): the fragment work of the 3D view is most of a frame there, and at
+/// this scale it falls to CPU_SCENE_SCALE² of full resolution; the view is upscaled with linear
+/// filtering into its panel. The panels (text, plots) are always drawn at full resolution.
+pub const CPU_SCENE_SCALE: f32 = 0.75;
+
+/// The default internal scale of the 3D view: 1 on hardware GPUs, [`CPU_SCENE_SCALE`] on CPU
+/// adapters.
+pub fn default_scene_scale(adapter: &wgpu::Adapter) -> f32 {
+    if adapter.get_info().device_type == wgpu::DeviceType::Cpu {
+        CPU_SCENE_SCALE
+    } else {
+        1.0
+    }
 }
 
 /// Whether the adapter can render [`COLOR_FORMAT`] and [`DEPTH_FORMAT`] with 4× MSAA.

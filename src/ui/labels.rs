@@ -9,7 +9,8 @@
 
 use egui::{Pos2, Rect, Vec2, pos2, vec2};
 
-/// Gap kept between two labels, points.
+/// Gap kept between two labels side by side, points (text rows above each other need none:
+/// a row's height already includes the line spacing).
 pub const GAP_PT: f32 = 2.0;
 
 /// For each label (its candidates, best first), the index of the candidate it gets, or `None`.
@@ -21,10 +22,11 @@ pub fn place(candidates: &[Vec<Rect>], bounds: Rect, obstacles: &[Rect]) -> Vec<
         .iter()
         .map(|cands| {
             let pick = cands.iter().position(|r| {
+                let gap = vec2(GAP_PT * 0.5, 0.0);
                 bounds.contains_rect(*r)
                     && placed
                         .iter()
-                        .all(|p| !p.expand(GAP_PT * 0.5).intersects(r.expand(GAP_PT * 0.5)))
+                        .all(|p| !p.expand2(gap).intersects(r.expand2(gap)))
             });
             if let Some(k) = pick {
                 placed.push(cands[k]);
@@ -105,11 +107,13 @@ mod tests {
             .map(|(p, c)| c[p.expect("placed")])
             .collect();
         assert!(!any_overlap(&rects), "{rects:?}");
-        // The first keeps its preferred place: right of its line on the top row.
+        // The first keeps its preferred place: right of its line on the top row. The second's
+        // line is 4 points on: left of it would touch the first, so it goes to the next row;
+        // the third (2 points further) touches one of them on either side of the first two
+        // rows and goes to the third.
         assert_eq!(pick[0], Some(0));
-        // The second goes to the other side, the third to the next row.
-        assert_eq!(pick[1], Some(1));
-        assert_eq!(pick[2], Some(2));
+        assert_eq!(pick[1], Some(2));
+        assert_eq!(pick[2], Some(4));
     }
 
     /// A label with no room left is left out, not drawn over another.

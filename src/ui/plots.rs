@@ -23,7 +23,8 @@ pub const FAULT_COLOR: Color32 = Color32::from_rgb(240, 220, 80);
 /// Textures kept between frames.
 #[derive(Default)]
 pub struct PlotCache {
-    waterfall: Option<(u64, Axis, TextureHandle)>,
+    /// The waterfall's texture, for (version, axis), with its (rpm, Hz) extent.
+    waterfall: Option<(u64, Axis, TextureHandle, [f64; 4])>,
 }
 
 impl std::fmt::Debug for PlotCache {
@@ -396,18 +397,17 @@ pub fn waterfall(
 ) {
     let w = &data.waterfall;
     let axis = state.waterfall_axis;
-    let tex = match (&cache.waterfall, waterfall_image(w, axis)) {
-        (Some((v, a, t)), Some((_, ext))) if *v == w.version && *a == axis => {
-            Some((t.clone(), ext))
-        }
-        (_, Some((img, ext))) => {
+    // The image is rebuilt only when the waterfall or the axis changed (a sweep's 90 rows of
+    // 480 bins are 43 000 log10s and a texture upload).
+    let tex = match &cache.waterfall {
+        Some((v, a, t, ext)) if *v == w.version && *a == axis => Some((t.clone(), *ext)),
+        _ => waterfall_image(w, axis).map(|(img, ext)| {
             let t = ui
                 .ctx()
                 .load_texture("waterfall", img, TextureOptions::NEAREST);
-            cache.waterfall = Some((w.version, axis, t.clone()));
-            Some((t, ext))
-        }
-        (_, None) => None,
+            cache.waterfall = Some((w.version, axis, t.clone(), ext));
+            (t, ext)
+        }),
     };
     let (rpm_lo, rpm_hi) = (
         state.sweep_from_rpm,
@@ -625,6 +625,49 @@ fn empty_note(ui: &egui::Ui, plot_frame: &egui::Rect, text: &str) {
     );
 }
 
+/// A line of x-sorted points reduced to what `columns` pixel columns can show: in each column
+/// its first, lowest, highest and last point, in order (the "M4" reduction), so the drawn line
+/// is the same to the pixel — every peak kept — with at most four points a column. A time
+/// signal of 1000 samples in a 190-pixel plot has five a column; a software rasteriser pays for
+/// each of the thin triangles a line becomes.
+pub fn decimate_columns(points: &[[f64; 2]], columns: usize) -> Vec<[f64; 2]> {
+    let (Some(first), Some(last)) = (points.first(), points.last()) else {
+        return Vec::new();
+    };
+    let span = last[0] - first[0];
+    if points.len() <= 4 * columns.max(1) || span <= 0.0 {
+        return points.to_vec();
+    }
+    let col = |x: f64| (((x - first[0]) / span * columns as f64) as usize).min(columns - 1);
+    let mut out = Vec::with_capacity(4 * columns);
+    let mut i = 0;
+    while i < points.len() {
+        let c = col(points[i][0]);
+        let start = i;
+        let (mut lo, mut hi) = (i, i);
+        while i < points.len() && col(points[i][0]) == c {
+            if points[i][1] < points[lo][1] {
+                lo = i;
+            }
+            if points[i][1] > points[hi][1] {
+                hi = i;
+            }
+            i += 1;
+        }
+        let end = i - 1;
+        let mut keep = [start, lo, hi, end];
+        keep.sort_unstable();
+        let mut prev = usize::MAX;
+        for k in keep {
+            if k != prev {
+                out.push(points[k]);
+                prev = k;
+            }
+        }
+    }
+    out
+}
+
 /// Means of x and y over a (t, x, y) record, m.
 fn signal_means(signal: &[[f64; 3]]) -> (f64, f64) {
     let n = signal.len().max(1) as f64;
@@ -641,12 +684,15 @@ pub fn time_signal(ui: &mut egui::Ui, data: &PanelData, height: f32) {
     }
     let (mx, my) = signal_means(&data.signal);
     let t0 = data.signal[0][0];
+    // About as many columns as the plot has pixels (its width less the axis).
+    let columns = ((ui.available_width() - 40.0) * ui.ctx().pixels_per_point()).max(16.0) as usize;
     let pts = |k: usize, m: f64| -> PlotPoints<'static> {
-        data.signal
+        let all: Vec<[f64; 2]> = data
+            .signal
             .iter()
             .map(|p| [(p[0] - t0) * 1e3, (p[k] - m) * 1e6])
-            .collect::<Vec<_>>()
-            .into()
+            .collect();
+        decimate_columns(&all, columns).into()
     };
     let resp = Plot::new("signal")
         .show_background(false)
@@ -672,10 +718,19 @@ pub fn orbit(ui: &mut egui::Ui, data: &PanelData, height: f32) {
         return;
     }
     let (mx, my) = signal_means(&data.signal);
-    let pts: PlotPoints = data
+    let all: Vec<[f32; 2]> = data
         .signal
         .iter()
-        .map(|p| [(p[2] - my) * 1e6, -(p[1] - mx) * 1e6])
+        .map(|p| [((p[2] - my) * 1e6) as f32, (-(p[1] - mx) * 1e6) as f32])
+        .collect();
+    // Points closer than about half a pixel of the orbit's extent add nothing but triangles.
+    let extent = all
+        .iter()
+        .map(|p| p[0].abs().max(p[1].abs()))
+        .fold(0.0, f32::max);
+    let pts: PlotPoints = crate::view::thin_polyline(all, extent / 250.0)
+        .into_iter()
+        .map(|p| [f64::from(p[0]), f64::from(p[1])])
         .collect::<Vec<_>>()
         .into();
     let resp = Plot::new("orbit")
@@ -694,4 +749,51 @@ pub fn orbit(ui: &mut egui::Ui, data: &PanelData, height: f32) {
         "Orbit of the shaft centre about its mean over the last 0.1 s, seen along the shaft \
          (down is the gravity direction x). Near a resonance it opens up along that axis.",
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::decimate_columns;
+
+    /// Every column keeps its extremes and the ends, with at most four points; a short line is
+    /// left alone.
+    #[test]
+    fn decimation_keeps_every_peak() {
+        let pts: Vec<[f64; 2]> = (0..1000)
+            .map(|i| {
+                let t = i as f64 * 0.1;
+                [t, (t * 2.1).sin() + 0.3 * (t * 37.0).sin()]
+            })
+            .collect();
+        let columns = 190;
+        let d = decimate_columns(&pts, columns);
+        assert!(d.len() <= 4 * columns && d.len() < pts.len(), "{}", d.len());
+        assert_eq!(d.first(), pts.first());
+        assert_eq!(d.last(), pts.last());
+        assert!(
+            d.windows(2).all(|w| w[1][0] > w[0][0]),
+            "in order, no repeats"
+        );
+        let span = pts[999][0] - pts[0][0];
+        for c in 0..columns {
+            let in_col = |p: &&[f64; 2]| {
+                ((((p[0] - pts[0][0]) / span) * columns as f64) as usize).min(columns - 1) == c
+            };
+            let max = |v: &mut dyn Iterator<Item = &[f64; 2]>| {
+                v.map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max)
+            };
+            let min = |v: &mut dyn Iterator<Item = &[f64; 2]>| {
+                v.map(|p| p[1]).fold(f64::INFINITY, f64::min)
+            };
+            assert_eq!(
+                max(&mut pts.iter().filter(in_col)),
+                max(&mut d.iter().filter(in_col))
+            );
+            assert_eq!(
+                min(&mut pts.iter().filter(in_col)),
+                min(&mut d.iter().filter(in_col))
+            );
+        }
+        assert_eq!(decimate_columns(&pts[..100], columns).len(), 100);
+    }
 }

@@ -23,6 +23,33 @@ pub enum BallColoring {
     Force,
 }
 
+/// The trail keeps a point only once it is this fraction of the outside diameter from the last
+/// kept one: half the trail's drawn width (`render::scene`, 1.2 % of the OD), so the thinned
+/// line is indistinguishable, while a 0.06 s trail of 600 samples going round the same small
+/// orbit many times becomes about a hundred segments (each an alpha-blended quad, and
+/// overlapping quads are what a software rasteriser pays for).
+pub const TRAIL_STEP_OF_OD: f32 = 0.006;
+
+/// The points of a polyline, each kept once it is at least `min_step` from the last kept one;
+/// the first and the last are always kept.
+pub fn thin_polyline(points: impl IntoIterator<Item = [f32; 2]>, min_step: f32) -> Vec<[f32; 2]> {
+    let mut out: Vec<[f32; 2]> = Vec::new();
+    let mut last_seen = None;
+    for p in points {
+        match out.last() {
+            Some(q) if (p[0] - q[0]).hypot(p[1] - q[1]) < min_step => last_seen = Some(p),
+            _ => {
+                out.push(p);
+                last_seen = None;
+            }
+        }
+    }
+    if let Some(p) = last_seen {
+        out.push(p);
+    }
+    out
+}
+
 /// What the 3D view shows besides the state.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ViewOptions {
@@ -74,13 +101,13 @@ pub fn scene_snapshot(
     let recent = live.recent(live.settings().trail_s);
     let orbit_mag =
         orbit_magnification_used(view.orbit_magnification, &recent, mean, g.bore_diameter_m);
-    let trail = recent
-        .iter()
-        .map(|p| {
+    let trail = thin_polyline(
+        recent.iter().map(|p| {
             let d = to_world(p[1] - mean[0], p[2] - mean[1], orbit_mag);
             [centre[0] + d[0], centre[1] + d[1]]
-        })
-        .collect();
+        }),
+        TRAIL_STEP_OF_OD * mm(g.outside_diameter_m),
+    );
     let angles = live.sim().angles();
     let defects = model
         .defects
@@ -144,5 +171,40 @@ fn orbit_magnification_used(
         (room_m / max_dev_m) as f32
     } else {
         requested
+    }
+}
+
+#[cfg(test)]
+mod thin_tests {
+    use super::thin_polyline;
+
+    /// Points closer than the step are dropped, the ends kept, and no kept segment is shorter
+    /// than the step but the last.
+    #[test]
+    fn thinning_keeps_the_shape() {
+        let circle: Vec<[f32; 2]> = (0..=600)
+            .map(|i| {
+                let a = i as f32 * std::f32::consts::TAU * 13.0 / 600.0;
+                [a.cos(), a.sin()]
+            })
+            .collect();
+        let step = 0.2;
+        let t = thin_polyline(circle.iter().copied(), step);
+        assert_eq!(t.first(), circle.first());
+        assert_eq!(t.last(), circle.last());
+        // 13 turns of circumference 2π at 0.2 apart: about 13·2π/0.2 ≈ 408 if the step were
+        // exact; samples are 0.136 apart, so each kept segment is two samples (0.27).
+        assert!(t.len() < 320 && t.len() > 250, "{}", t.len());
+        for w in t.windows(2).take(t.len() - 2) {
+            assert!((w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]) >= step);
+        }
+        // Every dropped point lies within one step of the thinned line's vertices.
+        for p in &circle {
+            let near = t
+                .iter()
+                .map(|q| (p[0] - q[0]).hypot(p[1] - q[1]))
+                .fold(f32::INFINITY, f32::min);
+            assert!(near < step, "{p:?} is {near} from the thinned line");
+        }
     }
 }

@@ -372,6 +372,21 @@ fn view(ui: &mut egui::Ui, state: &mut UiState, actions: &mut Vec<UiAction>) {
         "50000",
     )
     .on_hover_text("Magnification of the orbit trail about the shaft's mean position.");
+    ui.horizontal(|ui| {
+        ui.label("UI scale");
+        egui::ComboBox::from_id_salt("ui scale")
+            .selected_text(format!("{:.2}×", state.ui_scale))
+            .show_ui(ui, |ui| {
+                for s in [1.0f32, 1.25, 1.5, 1.75, 2.0] {
+                    ui.selectable_value(&mut state.ui_scale, s, format!("{s:.2}×"));
+                }
+            })
+            .response
+            .on_hover_text(
+                "Size of text and controls, for a projector (also `ballpass app --ui-scale`); \
+                 kept for the next session.",
+            );
+    });
     if ui
         .button("screenshot")
         .on_hover_text("Write the current frame to PNG (the headless path); key F12.")

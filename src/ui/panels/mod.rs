@@ -21,9 +21,17 @@ fn c32(c: [f32; 4]) -> Color32 {
     )
 }
 
+/// A side or top panel's frame without its fill: the frame's render pass clears to the panel
+/// colour ([`crate::frame::FrameRenderer::paint`]), so that a software rasteriser does not
+/// shade two thirds of the screen a second time through egui's shader (2–3 ms a frame on
+/// lavapipe at 1280×720).
+fn unfilled(ui: &egui::Ui) -> egui::Frame {
+    egui::Frame::side_top_panel(ui.style()).fill(Color32::TRANSPARENT)
+}
+
 /// Title, status and the current speed.
 pub fn top_bar(ui: &mut egui::Ui, state: &UiState, data: &PanelData) {
-    egui::Panel::top("top").show(ui, |ui| {
+    egui::Panel::top("top").frame(unfilled(ui)).show(ui, |ui| {
         ui.horizontal(|ui| {
             ui.heading("ballpass");
             ui.label(RichText::new(&data.scenario_name).strong());
@@ -92,6 +100,7 @@ pub fn left_panel(
 ) {
     let w = ui.ctx().content_rect().width();
     let shown = egui::Panel::left("controls")
+        .frame(unfilled(ui))
         .exact_size((0.22 * w).clamp(220.0, 360.0))
         .resizable(false)
         .show(ui, |ui| {
@@ -116,6 +125,7 @@ pub fn right_panel(
 ) {
     let w = ui.ctx().content_rect().width();
     let shown = egui::Panel::right("plots")
+        .frame(unfilled(ui))
         .exact_size((0.34 * w).clamp(240.0, 640.0))
         .resizable(false)
         .show(ui, |ui| {
@@ -155,6 +165,7 @@ pub fn right_panel(
 /// Time signal, orbit and contact table.
 pub fn bottom_panel(ui: &mut egui::Ui, _state: &UiState, data: &PanelData) {
     let shown = egui::Panel::bottom("bottom")
+        .frame(unfilled(ui))
         .exact_size((0.285 * ui.ctx().content_rect().height()).clamp(150.0, 320.0))
         .resizable(false)
         .show(ui, |ui| {
