@@ -54,6 +54,9 @@ pub struct App {
     fps: f32,
     /// Frame times, for the line printed at the end of a scripted run.
     frame_times: Vec<f32>,
+    /// Per frame, ms: tick (the animated simulation), acquire (waits for a free swapchain
+    /// image: the GPU), panel data and input, layout, tessellate, encode and submit, present.
+    stage_sums: Vec<[f64; 7]>,
     save_state: Box<dyn FnMut(&crate::ui::UiState)>,
     /// The 3D view's internal resolution scale; `None`: the adapter's default
     /// ([`crate::render::renderer::default_scene_scale`]).
@@ -77,6 +80,7 @@ impl App {
             last_frame: Instant::now(),
             fps: 0.0,
             frame_times: Vec::new(),
+            stage_sums: Vec::new(),
             save_state,
             scene_scale: None,
         }
@@ -108,11 +112,13 @@ impl App {
     /// next texture (and, for a screenshot, into an offscreen one), present, act on the input.
     fn redraw(&mut self, el: &ActiveEventLoop) {
         let dt = self.frame_clock();
+        let t_tick = Instant::now();
         self.controller.tick(dt);
         self.run_script();
         let script_shot = self.pending_script_shot();
         let shot_path = self.screenshot_path();
         let Some(g) = &mut self.gfx else { return };
+        let t_acquire = Instant::now();
         let texture = match g.surface.acquire() {
             Ok(Some(t)) => t,
             Ok(None) => return,
@@ -121,6 +127,7 @@ impl App {
                 return;
             }
         };
+        let t_data = Instant::now();
         let input = g.egui_state.take_egui_input(&g.surface.window);
         let data = self.controller.panel_data(Some(self.fps));
         let (out, actions) = g.frame.layout(input, &mut self.controller.state, &data);
@@ -155,7 +162,20 @@ impl App {
             out,
             None,
         );
+        let t_present = Instant::now();
         g.surface.present(texture);
+        let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
+        let end = Instant::now();
+        let st = g.frame.stages;
+        self.stage_sums.push([
+            ms(t_tick, t_acquire),
+            ms(t_acquire, t_data),
+            ms(t_data, t_present) - st.layout_ms - st.tessellate_ms - st.encode_ms,
+            st.layout_ms,
+            st.tessellate_ms,
+            st.encode_ms,
+            ms(t_present, end),
+        ]);
         g.surface.window.request_redraw();
         if shot && self.script.is_some() {
             self.print_frame_stats();
@@ -224,6 +244,15 @@ impl App {
                 "frames: {n}, mean frame time {:.1} ms ({:.1} frames/s) after the first 5",
                 mean * 1e3,
                 1.0 / mean
+            );
+            let k = self.stage_sums.len().saturating_sub(5).max(1) as f64;
+            let m: Vec<f64> = (0..7)
+                .map(|i| self.stage_sums.iter().skip(5).map(|s| s[i]).sum::<f64>() / k)
+                .collect();
+            println!(
+                "stages (ms): tick {:.1}, acquire {:.1}, data and input {:.1}, layout {:.1}, \
+                 tessellate {:.1}, encode and submit {:.1}, present {:.1}",
+                m[0], m[1], m[2], m[3], m[4], m[5], m[6]
             );
         }
     }

@@ -22,6 +22,8 @@ pub struct WindowRun {
     pub mean_frame_ms: f64,
     /// Frames per second from it.
     pub frames_per_s: f64,
+    /// Where a frame's time went, as the app prints it ("tick …, acquire …, …" in ms).
+    pub stages: String,
 }
 
 /// Runs `exe app` under a fresh Xvfb display of `size` with `extra` arguments, `then_s` seconds
@@ -107,11 +109,17 @@ fn parse(case: &str, stdout: &str) -> Option<WindowRun> {
         .next()?
         .parse()
         .ok()?;
+    let stages = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("stages (ms): "))
+        .unwrap_or("")
+        .to_string();
     Some(WindowRun {
         case: case.to_string(),
         frames,
         mean_frame_ms: ms,
         frames_per_s: 1e3 / ms,
+        stages,
     })
 }
 

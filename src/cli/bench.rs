@@ -45,8 +45,8 @@ pub(super) fn window(json_out: bool, quick: bool) -> Result<ExitCode> {
     );
     for r in &runs {
         println!(
-            "  {:<40} {:>5} frames, mean {:>5.1} ms ({:.1} frames/s)",
-            r.case, r.frames, r.mean_frame_ms, r.frames_per_s
+            "  {:<40} {:>5} frames, mean {:>5.1} ms ({:.1} frames/s)\n  {:<40} ms: {}",
+            r.case, r.frames, r.mean_frame_ms, r.frames_per_s, "", r.stages
         );
     }
     Ok(ExitCode::SUCCESS)

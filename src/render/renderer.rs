@@ -71,7 +71,10 @@ pub struct DrawTarget<'a> {
 
 /// Long-lived GPU state of the 3D view.
 pub struct SceneRenderer {
+    /// Opaque meshes, both faces (the section view).
     opaque: wgpu::RenderPipeline,
+    /// Opaque meshes, back faces culled (the other views).
+    opaque_culled: wgpu::RenderPipeline,
     transparent: wgpu::RenderPipeline,
     globals: wgpu::Buffer,
     globals_bind: wgpu::BindGroup,
@@ -145,7 +148,7 @@ impl SceneRenderer {
                 6 => Float32x4, 7 => Float32x4
             ],
         };
-        let make = |label: &str, transparent: bool| {
+        let make = |label: &str, transparent: bool, cull: bool| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&layout),
@@ -157,9 +160,11 @@ impl SceneRenderer {
                 },
                 primitive: wgpu::PrimitiveState {
                     topology: wgpu::PrimitiveTopology::TriangleList,
-                    // No culling: the section view shows the rings' insides as caps, and the
-                    // trail quads are seen from either side.
-                    cull_mode: None,
+                    // Back faces culled except in the section view, which shows the rings'
+                    // insides as caps, and for the trail quads, seen from either side. (On a
+                    // software rasteriser every back face rasterised and then hidden by the
+                    // depth test costs; culling them saved 1–2 ms of a 17 ms frame.)
+                    cull_mode: cull.then_some(wgpu::Face::Back),
                     ..Default::default()
                 },
                 depth_stencil: Some(wgpu::DepthStencilState {
@@ -188,8 +193,9 @@ impl SceneRenderer {
                 cache: None,
             })
         };
-        let opaque = make("ballpass opaque", false);
-        let transparent = make("ballpass trail", true);
+        let opaque = make("ballpass opaque, two-sided", false, false);
+        let opaque_culled = make("ballpass opaque", false, true);
+        let transparent = make("ballpass trail", true, false);
         let instance_capacity = 256;
         let instances = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("ballpass instances"),
@@ -235,6 +241,7 @@ impl SceneRenderer {
         });
         Self {
             opaque,
+            opaque_culled,
             transparent,
             globals,
             globals_bind,
@@ -554,7 +561,11 @@ impl SceneRenderer {
         });
         pass.set_bind_group(0, &self.globals_bind, &[]);
         pass.set_vertex_buffer(1, self.instances.slice(..));
-        pass.set_pipeline(&self.opaque);
+        pass.set_pipeline(if snapshot.section {
+            &self.opaque
+        } else {
+            &self.opaque_culled
+        });
         for (kind, range) in &ranges {
             if let Some(m) = self.meshes.get(kind) {
                 pass.set_vertex_buffer(0, m.vertices.slice(..));

@@ -550,18 +550,20 @@ pub fn waterfall(
                 );
             }
             if w.rows.len() <= 1 {
+                let live = crate::sim::LiveSettings::default();
+                let steady_s = live.settle_s + live.spectrum_window_s;
                 let text = match w.rows.first() {
                     Some(r) => format!(
-                        "One speed so far ({:.0} rpm): each speed held steady for 0.8 s adds a \
-                         column. Move the speed slider, or press \u{201c}full sweep\u{201d} to fill \
+                        "One speed so far ({:.0} rpm): each speed held steady for {:.1} s adds \
+                         a column. Move the speed slider, or press \u{201c}full sweep\u{201d} to fill \
                          {:.0}–{:.0} rpm in the background.",
-                        r.rpm, rpm_lo, rpm_hi
+                        r.rpm, steady_s, rpm_lo, rpm_hi
                     ),
                     None => format!(
-                        "No speeds yet: each speed held steady for 0.8 s adds a column. Wait, \
+                        "No speeds yet: each speed held steady for {:.1} s adds a column. Wait, \
                          move the speed slider, or press \u{201c}full sweep\u{201d} to fill \
                          {:.0}–{:.0} rpm in the background.",
-                        rpm_lo, rpm_hi
+                        steady_s, rpm_lo, rpm_hi
                     ),
                 };
                 note = Some(text);
