@@ -143,7 +143,7 @@ fn label_size(ctx: &egui::Context, text: &str) -> egui::Vec2 {
 }
 
 /// Places `labels` (in order of importance) clear of each other inside the plot frame and draws
-/// them; records the placed rectangles under `record` (egui's temporary data, for the tests) and
+/// them on dark bands; records the placed rectangles under `record` (egui's temporary data, for the tests) and
 /// returns the texts of those left out for lack of room.
 fn draw_labels(
     p: &mut egui_plot::PlotUi,
@@ -160,6 +160,26 @@ fn draw_labels(
         match pick {
             Some(k) => {
                 let r = l.candidates[k];
+                // A dark band under the text, so that it reads over the lines and the
+                // waterfall's colours.
+                let band = r.expand2(egui::vec2(1.0, 0.0));
+                let corners: Vec<[f64; 2]> = [
+                    band.left_top(),
+                    band.right_top(),
+                    band.right_bottom(),
+                    band.left_bottom(),
+                ]
+                .iter()
+                .map(|c| {
+                    let v = t.value_from_position(*c);
+                    [v.x, v.y]
+                })
+                .collect();
+                p.polygon(
+                    egui_plot::Polygon::new("", PlotPoints::from(corners))
+                        .fill_color(Color32::from_black_alpha(150))
+                        .stroke(egui::Stroke::NONE),
+                );
                 p.text(
                     Text::new("", t.value_from_position(r.left_top()), l.text.clone())
                         .color(l.color)
