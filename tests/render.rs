@@ -434,3 +434,61 @@ fn missing_adapter_names_the_packages() {
     assert!(!err.contains("panicked"), "{err}");
     assert!(!out_file.exists());
 }
+
+/// Kept panels (issue #15): a sequence of frames drawn through the panel cache is the sequence
+/// drawn in full, and panels that did not change were not drawn again. Between frames the
+/// simulation advances 1/60 s (the animation, the contact table and the top bar change every
+/// frame); the analysis publishes every third frame (as the app's worker does, every 40 ms),
+/// so the plots change then; the left panel does not change at all.
+#[test]
+fn kept_panels_give_the_frames_drawn_in_full() {
+    let size = [960, 540];
+    let (s, mut l) = live("6203-inner-race-fault", 3050.0, 0.5);
+    let state = ui_state_for(&s, View::Front, BallColoring::Regime, 40.0);
+    let mut cached = Headless::new(size, true, Msaa::Off).expect("adapter");
+    let mut full = Headless::new(size, true, Msaa::Off).expect("adapter");
+    full.set_panel_cache(false);
+    let mut data = panel_data(&mut l, &state, true);
+    for i in 0..9 {
+        l.advance(1.0 / 60.0).expect("advance");
+        let fresh = panel_data(&mut l, &state, true);
+        if i % 3 == 0 {
+            data = fresh;
+        } else {
+            // Only what the display simulation shows each frame.
+            data.scene = fresh.scene;
+            data.contacts = fresh.contacts;
+            data.rpm_now = fresh.rpm_now;
+        }
+        let a = cached.render(&mut state.clone(), &data).expect("cached");
+        let b = full.render(&mut state.clone(), &data).expect("full");
+        let differing = a
+            .chunks_exact(4)
+            .zip(b.chunks_exact(4))
+            .filter(|(p, q)| (0..3).any(|k| (p[k] as i32 - q[k] as i32).abs() > 2))
+            .count();
+        assert!(
+            differing <= 20,
+            "frame {i}: {differing} pixels differ between the kept panels and the full drawing"
+        );
+        // Regions: 0 top bar, 1 left, 2 right, 3 contact table, 4 bottom. After the first
+        // frames (egui measures and uploads its font), a frame without a publication draws
+        // only the contact table again; one with a publication also the plots (right and
+        // bottom panels) and the top bar (its time), never the left panel.
+        let redrawn = cached.last_panel_redraws();
+        if i >= 2 {
+            if i % 3 == 0 {
+                assert!(!redrawn.contains(&1), "frame {i}: {redrawn:?}");
+                assert!(
+                    redrawn.contains(&2) && redrawn.contains(&4),
+                    "frame {i}: {redrawn:?}"
+                );
+            } else {
+                assert_eq!(redrawn, vec![3], "frame {i}");
+            }
+        }
+    }
+    let (_, frames) = cached.panel_redraws();
+    assert_eq!(frames, 9);
+    assert_eq!(full.panel_redraws(), (0, 0));
+}

@@ -45,8 +45,12 @@ impl WindowSurface {
             .or_else(|| caps.formats.first().copied())
             .ok_or_else(|| RenderError::NoAdapter("the surface supports no format".into()))?;
         let size = window.inner_size();
+        // COPY_DST where the surface allows it: the kept panels are copied into each frame
+        // (`frame::cache`); without it every panel is drawn every frame.
+        let usage =
+            wgpu::TextureUsages::RENDER_ATTACHMENT | (caps.usages & wgpu::TextureUsages::COPY_DST);
         let config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            usage,
             format,
             width: size.width.max(1),
             height: size.height.max(1),

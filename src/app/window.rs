@@ -52,6 +52,9 @@ pub struct App {
     script_changed: bool,
     last_frame: Instant,
     fps: f32,
+    /// The frame rate shown, updated twice a second (a number changing every frame is
+    /// unreadable, and redraws the top bar every frame: see `frame::cache`), and when.
+    fps_shown: (f32, Instant),
     /// Frame times, for the line printed at the end of a scripted run.
     frame_times: Vec<f32>,
     /// Per frame, ms: tick (the animated simulation), acquire (waits for a free swapchain
@@ -79,6 +82,7 @@ impl App {
             script_changed: false,
             last_frame: Instant::now(),
             fps: 0.0,
+            fps_shown: (0.0, Instant::now()),
             frame_times: Vec::new(),
             stage_sums: Vec::new(),
             save_state,
@@ -129,7 +133,10 @@ impl App {
         };
         let t_data = Instant::now();
         let input = g.egui_state.take_egui_input(&g.surface.window);
-        let data = self.controller.panel_data(Some(self.fps));
+        if self.fps_shown.1.elapsed().as_secs_f32() >= 0.5 {
+            self.fps_shown = (self.fps, Instant::now());
+        }
+        let data = self.controller.panel_data(Some(self.fps_shown.0));
         let (out, actions) = g.frame.layout(input, &mut self.controller.state, &data);
         g.egui_state
             .handle_platform_output(&g.surface.window, out.platform_output.clone());
@@ -150,14 +157,11 @@ impl App {
                 println!("screenshot written to {}", path.display());
             }
         }
-        let view = texture
-            .texture
-            .create_view(&wgpu::TextureViewDescriptor::default());
         let size = g.surface.size();
         g.frame.paint(
             &g.surface.gpu.device,
             &g.surface.gpu.queue,
-            &view,
+            &texture.texture,
             size,
             out,
             None,
@@ -249,10 +253,22 @@ impl App {
             let m: Vec<f64> = (0..7)
                 .map(|i| self.stage_sums.iter().skip(5).map(|s| s[i]).sum::<f64>() / k)
                 .collect();
+            let (redraws, cached) = self
+                .gfx
+                .as_ref()
+                .map_or((0, 0), |g| g.frame.panel_redraws());
             println!(
                 "stages (ms): tick {:.1}, acquire {:.1}, data and input {:.1}, layout {:.1}, \
-                 tessellate {:.1}, encode and submit {:.1}, present {:.1}",
-                m[0], m[1], m[2], m[3], m[4], m[5], m[6]
+                 tessellate {:.1}, encode and submit {:.1}, present {:.1}; {cached} paints \
+                 through the kept panels, {:.2} regions drawn a paint",
+                m[0],
+                m[1],
+                m[2],
+                m[3],
+                m[4],
+                m[5],
+                m[6],
+                redraws as f64 / cached.max(1) as f64
             );
         }
     }
@@ -265,7 +281,6 @@ fn screenshot(g: &mut Gfx, out: &egui::FullOutput, path: &std::path::Path) -> an
     let size = g.surface.size();
     let format = g.surface.format();
     let target = target_texture(&gpu.device, size, format);
-    let target_view = target.create_view(&wgpu::TextureViewDescriptor::default());
     let r = Readback::new(&gpu.device, size);
     let mut again = out.clone();
     // Textures are freed by the surface's paint, not twice.
@@ -274,7 +289,7 @@ fn screenshot(g: &mut Gfx, out: &egui::FullOutput, path: &std::path::Path) -> an
     g.frame.paint(
         &gpu.device,
         &gpu.queue,
-        &target_view,
+        &target,
         size,
         again,
         Some(&mut copy),

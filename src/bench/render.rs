@@ -15,6 +15,9 @@ use crate::sim::{LiveSettings, LiveSim, ModalSummary};
 use crate::ui::PanelData;
 use crate::view::BallColoring;
 
+/// How often the app's analysis thread publishes (`app::worker`), s.
+const PUBLISH_INTERVAL_S: f64 = 0.04;
+
 /// One rendering measurement.
 #[derive(Debug, Clone, Serialize)]
 pub struct FrameTiming {
@@ -28,10 +31,14 @@ pub struct FrameTiming {
     pub stages: crate::frame::FrameStages,
     /// Mean wait for the GPU (lavapipe rasterising) and the read back, ms.
     pub gpu_ms: f64,
+    /// Regions of the panels drawn again per frame (of 5: top, left, right, contact table,
+    /// bottom; `frame::cache`), after the first frame.
+    pub panel_redraws_per_frame: f64,
 }
 
-/// Times `frames` headless frames of the default preset at `size` (physics advanced 1/30 s
-/// between frames, frames read back to the CPU as `render` does, PNG encoding not included),
+/// Times `frames` headless frames of the default preset at `size` (physics advanced 1/60 s
+/// between frames and the analysis published every 40 ms as in the app, frames read back to the
+/// CPU as `render` does, PNG encoding not included),
 /// the 3D view with panels at `scene_scale` of its resolution (`None`: the app's default).
 pub fn frame_timing(
     case: &str,
@@ -61,13 +68,25 @@ pub fn frame_timing(
     );
     let waterfall: Arc<crate::sim::Waterfall> = Arc::default();
     let mut hl = Headless::with_scene_scale(size, panels, msaa, scene_scale)?;
+    let mut data = PanelData::of_single(
+        &mut live,
+        Arc::clone(&waterfall),
+        summary.as_ref(),
+        &state,
+        &s.name,
+        DEFAULT_PRESET,
+    );
     let mut first_ms = 0.0;
     let mut total = 0.0;
     let mut stages = crate::frame::FrameStages::default();
     let mut gpu_ms = 0.0;
+    let mut redraws_before = 0;
+    // As in the app at 60 frames/s: the animation advances every frame (3D view, contact
+    // table), the analysis publishes every 40 ms (spectrum, signal, time).
+    let mut published_at = live.sim().time_s();
     for i in 0..frames.max(2) {
-        live.advance(1.0 / 30.0)?;
-        let data = PanelData::of_single(
+        live.advance(1.0 / 60.0)?;
+        let fresh = PanelData::of_single(
             &mut live,
             Arc::clone(&waterfall),
             summary.as_ref(),
@@ -75,6 +94,14 @@ pub fn frame_timing(
             &s.name,
             DEFAULT_PRESET,
         );
+        if live.sim().time_s() - published_at >= PUBLISH_INTERVAL_S - 1e-9 {
+            published_at = live.sim().time_s();
+            data = fresh;
+        } else {
+            data.scene = fresh.scene;
+            data.contacts = fresh.contacts;
+            data.rpm_now = fresh.rpm_now;
+        }
         let t0 = Instant::now();
         std::hint::black_box(hl.render(&mut state, &data)?);
         let ms = t0.elapsed().as_secs_f64() * 1e3;
@@ -87,7 +114,11 @@ pub fn frame_timing(
             stages.encode_ms += hl.stages.encode_ms;
             gpu_ms += hl.gpu_ms;
         }
+        if i == 0 {
+            redraws_before = hl.panel_redraws().0;
+        }
     }
+    let redraws = hl.panel_redraws().0 - redraws_before;
     let n = (frames.max(2) - 1) as f64;
     Ok(FrameTiming {
         case: format!("{case}, MSAA {}×", hl.msaa_samples()),
@@ -99,6 +130,7 @@ pub fn frame_timing(
             encode_ms: stages.encode_ms / n,
         },
         gpu_ms: gpu_ms / n,
+        panel_redraws_per_frame: redraws as f64 / n,
     })
 }
 

@@ -78,7 +78,7 @@ fn render(json_out: bool, quick: bool) -> Result<ExitCode> {
     );
     for f in &t {
         println!(
-            "  {:<40} first {:>6.1} ms   steady {:>6.1} ms ({:.1} frames/s)\n  {:<40} layout {:.1}, tessellate {:.1}, encode and submit {:.1}, GPU and read back {:.1} ms",
+            "  {:<40} first {:>6.1} ms   steady {:>6.1} ms ({:.1} frames/s)\n  {:<40} layout {:.1}, tessellate {:.1}, encode and submit {:.1}, GPU and read back {:.1} ms; {:.2} panel regions drawn a frame",
             f.case,
             f.first_ms,
             f.steady_ms,
@@ -87,7 +87,8 @@ fn render(json_out: bool, quick: bool) -> Result<ExitCode> {
             f.stages.layout_ms,
             f.stages.tessellate_ms,
             f.stages.encode_ms,
-            f.gpu_ms
+            f.gpu_ms,
+            f.panel_redraws_per_frame
         );
     }
     Ok(ExitCode::SUCCESS)

@@ -86,6 +86,26 @@ impl Headless {
         })
     }
 
+    /// Keep panels between frames and draw them only when they change (on by default; see
+    /// [`super::cache`]).
+    pub fn set_panel_cache(&mut self, on: bool) {
+        if let Some(f) = &mut self.frame {
+            f.set_panel_cache(on);
+        }
+    }
+
+    /// The regions (top, left, right, contact table, bottom) drawn again in the last frame.
+    pub fn last_panel_redraws(&self) -> Vec<usize> {
+        self.frame
+            .as_ref()
+            .map_or_else(Vec::new, |f| f.last_panel_redraws())
+    }
+
+    /// Panels drawn again and frames painted through the panel cache so far.
+    pub fn panel_redraws(&self) -> (u64, u64) {
+        self.frame.as_ref().map_or((0, 0), |f| f.panel_redraws())
+    }
+
     /// The adapter in use.
     pub fn adapter_summary(&self) -> String {
         self.gpu.adapter_summary()
@@ -119,7 +139,7 @@ impl Headless {
             frame.paint(
                 &self.gpu.device,
                 &self.gpu.queue,
-                &self.view,
+                &self.texture,
                 self.size,
                 out,
                 Some(&mut |enc: &mut wgpu::CommandEncoder| readback.copy(enc, texture)),

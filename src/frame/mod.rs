@@ -8,6 +8,7 @@ use egui_wgpu::wgpu;
 use crate::render::bridge;
 use crate::ui::{self, PanelData, PlotCache, UiAction, UiState};
 
+pub mod cache;
 pub mod headless;
 pub mod job;
 
@@ -38,6 +39,10 @@ pub struct FrameRenderer {
     pending: egui::TexturesDelta,
     /// The last frame's stage times.
     pub stages: FrameStages,
+    /// The kept panels, with their own renderer (which gets every texture too).
+    panel_cache: Option<cache::PanelCache>,
+    /// Whether to keep panels between frames (for targets that can be copied into).
+    use_cache: bool,
 }
 
 impl FrameRenderer {
@@ -69,6 +74,8 @@ impl FrameRenderer {
             frames: 0,
             pending: egui::TexturesDelta::default(),
             stages: FrameStages::default(),
+            panel_cache: Some(cache::PanelCache::new(device, format)),
+            use_cache: true,
         }
     }
 
@@ -113,22 +120,77 @@ impl FrameRenderer {
         self.pending.append(std::mem::take(&mut out.textures_delta));
     }
 
-    /// Paints `out` into `view` (`size_px` pixels) and submits.
+    /// Whether panels are kept between frames and drawn only when they change ([`cache`]; on
+    /// by default, for targets that can be copied into).
+    pub fn set_panel_cache(&mut self, on: bool) {
+        self.use_cache = on;
+    }
+
+    /// The regions (top, left, right, contact table, bottom) drawn again in the last frame.
+    pub fn last_panel_redraws(&self) -> Vec<usize> {
+        self.panel_cache
+            .as_ref()
+            .map_or_else(Vec::new, |c| c.last_redrawn.clone())
+    }
+
+    /// Panels drawn again and frames painted through the panel cache so far.
+    pub fn panel_redraws(&self) -> (u64, u64) {
+        self.panel_cache
+            .as_ref()
+            .map_or((0, 0), |c| (c.redraws, c.frames))
+    }
+
+    /// The side panels' rectangles this frame (points), as the panels recorded them; the
+    /// contact table's column (inside the bottom panel) is a region of its own.
+    fn panel_rects(&self) -> Option<Vec<egui::Rect>> {
+        use crate::ui::layout_ids as ids;
+        self.ctx.data(|d| {
+            [
+                ids::TOP_PANEL,
+                ids::LEFT_PANEL,
+                ids::RIGHT_PANEL,
+                ids::CONTACTS,
+                ids::BOTTOM_PANEL,
+            ]
+            .iter()
+            .map(|k| d.get_temp::<egui::Rect>(egui::Id::unique(*k)))
+            .collect()
+        })
+    }
+
+    /// Paints `out` into `target` (`size_px` pixels) and submits.
     pub fn paint(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        view: &wgpu::TextureView,
+        target: &wgpu::Texture,
         size_px: [u32; 2],
         mut out: egui::FullOutput,
         extra: Option<&mut dyn FnMut(&mut wgpu::CommandEncoder)>,
     ) -> wgpu::SubmissionIndex {
+        let view = &target.create_view(&wgpu::TextureViewDescriptor::default());
         let mut delta = std::mem::take(&mut self.pending);
         delta.append(std::mem::take(&mut out.textures_delta));
+        let cached = self.use_cache && target.usage().contains(wgpu::TextureUsages::COPY_DST);
+        // Both renderers get every texture (egui sends each one once).
         for (id, images) in &delta.set {
             for image in images {
                 self.renderer.update_texture(device, queue, *id, image);
+                if let Some(c) = &mut self.panel_cache {
+                    c.renderer.update_texture(device, queue, *id, image);
+                }
             }
+        }
+        // A texture set whole (new, resized, or replaced under its id) may change what kept
+        // panels show; a patch (new glyphs added to the font atlas) leaves what was drawn as it
+        // was, and a panel that uses the new glyphs has new vertices anyway.
+        if delta
+            .set
+            .iter()
+            .any(|(_, images)| images.iter().any(|i| i.pos.is_none()))
+            && let Some(c) = &mut self.panel_cache
+        {
+            c.invalidate();
         }
         let t0 = std::time::Instant::now();
         let ppp = out.pixels_per_point;
@@ -142,19 +204,51 @@ impl FrameRenderer {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("ballpass frame"),
         });
-        let user = self
-            .renderer
-            .update_buffers(device, queue, &mut encoder, &jobs, &screen);
+        // The panels' colour: the side panels are drawn without a fill (see
+        // `ui::panels::unfilled`); the 3D view covers the centre with its own background.
+        let fill = self.ctx.global_style().visuals.panel_fill;
+        let mut user = Vec::new();
+        let panels = if cached { self.panel_rects() } else { None };
+        let (live, load) = match (&mut self.panel_cache, panels) {
+            (Some(c), Some(panels)) if cached => {
+                let groups = cache::partition(&jobs, &panels);
+                user = c.update_and_copy(
+                    device,
+                    queue,
+                    &mut encoder,
+                    target,
+                    &jobs,
+                    &groups,
+                    &panels,
+                    &screen,
+                    fill,
+                );
+                let live: Vec<egui::ClippedPrimitive> = jobs
+                    .iter()
+                    .zip(&groups)
+                    .filter(|(_, g)| g.is_none())
+                    .map(|(j, _)| j.clone())
+                    .collect();
+                (live, wgpu::LoadOp::Load)
+            }
+            _ => {
+                let f = fill.to_normalized_gamma_f32();
+                (
+                    jobs,
+                    wgpu::LoadOp::Clear(wgpu::Color {
+                        r: f64::from(f[0]),
+                        g: f64::from(f[1]),
+                        b: f64::from(f[2]),
+                        a: 1.0,
+                    }),
+                )
+            }
+        };
+        user.extend(
+            self.renderer
+                .update_buffers(device, queue, &mut encoder, &live, &screen),
+        );
         {
-            // The panels' colour: the side panels are drawn without a fill (see
-            // `ui::panels::unfilled`); the 3D view covers the centre with its own background.
-            let fill = self
-                .ctx
-                .global_style()
-                .visuals
-                .panel_fill
-                .to_normalized_gamma_f32();
-            let bg = [fill[0], fill[1], fill[2]];
             let mut pass = encoder
                 .begin_render_pass(&wgpu::RenderPassDescriptor {
                     label: Some("ballpass egui"),
@@ -162,12 +256,7 @@ impl FrameRenderer {
                         view,
                         resolve_target: None,
                         ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color {
-                                r: f64::from(bg[0]),
-                                g: f64::from(bg[1]),
-                                b: f64::from(bg[2]),
-                                a: 1.0,
-                            }),
+                            load,
                             store: wgpu::StoreOp::Store,
                         },
                         depth_slice: None,
@@ -178,7 +267,7 @@ impl FrameRenderer {
                     multiview_mask: None,
                 })
                 .forget_lifetime();
-            self.renderer.render(&mut pass, &jobs, &screen);
+            self.renderer.render(&mut pass, &live, &screen);
         }
         if let Some(f) = extra {
             f(&mut encoder);
@@ -186,6 +275,9 @@ impl FrameRenderer {
         let index = queue.submit(user.into_iter().chain(std::iter::once(encoder.finish())));
         for id in &delta.free {
             self.renderer.free_texture(id);
+            if let Some(c) = &mut self.panel_cache {
+                c.renderer.free_texture(id);
+            }
         }
         self.stages.encode_ms = t1.elapsed().as_secs_f64() * 1e3;
         index

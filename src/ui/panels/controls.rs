@@ -14,10 +14,14 @@ use crate::view::BallColoring;
 /// Ids under which the panels record where they put things, for the layout tests (egui's
 /// temporary data; nothing reads them back in the app).
 pub mod layout_ids {
+    /// The top bar's rect (points).
+    pub const TOP_PANEL: &str = "ballpass.layout.top_panel";
     /// The left panel's rect (points).
     pub const LEFT_PANEL: &str = "ballpass.layout.left_panel";
     /// The right panel's rect (points).
     pub const RIGHT_PANEL: &str = "ballpass.layout.right_panel";
+    /// The contact table's column in the bottom panel (points).
+    pub const CONTACTS: &str = "ballpass.layout.contacts";
     /// The bottom panel's rect (points).
     pub const BOTTOM_PANEL: &str = "ballpass.layout.bottom_panel";
 }

@@ -31,7 +31,7 @@ fn unfilled(ui: &egui::Ui) -> egui::Frame {
 
 /// Title, status and the current speed.
 pub fn top_bar(ui: &mut egui::Ui, state: &UiState, data: &PanelData) {
-    egui::Panel::top("top").frame(unfilled(ui)).show(ui, |ui| {
+    let shown = egui::Panel::top("top").frame(unfilled(ui)).show(ui, |ui| {
         ui.horizontal(|ui| {
             ui.heading("ballpass");
             ui.label(RichText::new(&data.scenario_name).strong());
@@ -68,6 +68,11 @@ pub fn top_bar(ui: &mut egui::Ui, state: &UiState, data: &PanelData) {
             }
         });
     });
+    record_rect(
+        ui.ctx(),
+        controls::layout_ids::TOP_PANEL,
+        shown.response.rect,
+    );
 }
 
 /// Records where a panel was laid out (egui's temporary data), for the layout tests.
@@ -174,6 +179,14 @@ pub fn bottom_panel(ui: &mut egui::Ui, _state: &UiState, data: &PanelData) {
             ui.horizontal_top(|ui| {
                 for (i, frac) in [0.36f32, 0.26, 0.38].into_iter().enumerate() {
                     ui.allocate_ui(egui::vec2(w * frac - 8.0, h + 20.0), |ui| {
+                        if i == 2 {
+                            // The contact table's column is a region of its own for the kept
+                            // panels (it changes every frame, the plots beside it at the
+                            // analysis' rate): everything in it is clipped to it.
+                            let r = ui.max_rect().intersect(ui.clip_rect());
+                            ui.set_clip_rect(r);
+                            record_rect(ui.ctx(), controls::layout_ids::CONTACTS, r);
+                        }
                         ui.vertical(|ui| match i {
                             0 => {
                                 ui.strong("Time signal");
