@@ -103,14 +103,9 @@ fn models_of(checked: &Checked) -> Models {
     }
 }
 
-/// The preset selector's text: `preset` while the file is that preset in every key but the
-/// speed, else "custom".
+/// The preset selector's text ([`ScenarioFile::selector_label`]).
 fn preset_label(preset: &str, file: &ScenarioFile) -> String {
-    if file.matches_preset(preset) {
-        preset.to_string()
-    } else {
-        "custom".into()
-    }
+    file.selector_label(Some(preset))
 }
 
 impl Controller {

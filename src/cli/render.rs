@@ -98,10 +98,7 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &RenderArgs, allow_large: bool) -> Re
         "render fewer or smaller frames, an earlier --time, or use a coarser \
          solver.time_step_s",
     )?;
-    let preset_label = match sargs.preset_name() {
-        Some(p) if file.matches_preset(&p) => p,
-        _ => "custom".into(),
-    };
+    let preset_label = file.selector_label(sargs.preset_name().as_deref());
     let job = RenderJob {
         file,
         scenario,

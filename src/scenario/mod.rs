@@ -282,8 +282,17 @@ impl ScenarioFile {
         Self::from_preset(DEFAULT_PRESET, &[])
     }
 
-    /// Whether this is the preset `name` in every key but the speed (the app's preset selector
-    /// shows the name then, "custom" otherwise).
+    /// What the preset selector shows for this file started from `preset` (the app and
+    /// `ballpass render` alike): the preset's name while the file is that preset in every key
+    /// but the speed, else "custom" (also for a file not started from a preset).
+    pub fn selector_label(&self, preset: Option<&str>) -> String {
+        match preset {
+            Some(p) if self.matches_preset(p) => p.to_string(),
+            _ => "custom".into(),
+        }
+    }
+
+    /// Whether this file is the preset `name` in every key but the speed.
     pub fn matches_preset(&self, name: &str) -> bool {
         Self::from_preset(name, &[]).is_ok_and(|mut p| {
             p.operation.shaft_speed_rpm = self.operation.shaft_speed_rpm;
@@ -335,6 +344,27 @@ fn plain_type_message(msg: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The selector (issue #15: `render --preset 6203-inner-race-fault` showed the default
+    /// preset's name): a preset's own file, at any speed, shows its name; an edited key, another
+    /// preset's name or a file not from a preset shows "custom".
+    #[test]
+    fn the_selector_names_the_running_preset() {
+        let mut f = ScenarioFile::from_preset("6203-inner-race-fault", &[]).expect("preset");
+        assert_eq!(
+            f.selector_label(Some("6203-inner-race-fault")),
+            "6203-inner-race-fault"
+        );
+        f.operation.shaft_speed_rpm = 1234.0;
+        assert_eq!(
+            f.selector_label(Some("6203-inner-race-fault")),
+            "6203-inner-race-fault"
+        );
+        assert_eq!(f.selector_label(Some(DEFAULT_PRESET)), "custom");
+        assert_eq!(f.selector_label(None), "custom");
+        f.shaft.damping_n_s_per_m += 1.0;
+        assert_eq!(f.selector_label(Some("6203-inner-race-fault")), "custom");
+    }
 
     #[test]
     fn type_errors_name_no_rust_types() {
