@@ -20,15 +20,24 @@ cd "$(dirname "$0")"
 SECONDS_PER_TARGET="${1:-600}"
 shift || true
 TARGETS=("$@")
-if [ ${#TARGETS[@]} -eq 0 ]; then TARGETS=(scenario_toml set_overrides validation); fi
+if [ ${#TARGETS[@]} -eq 0 ]; then TARGETS=(scenario_toml set_overrides validation measured); fi
 
 # Seed corpora: the shipped presets, and typical --set lines.
-mkdir -p corpus/scenario_toml corpus/set_overrides corpus/validation
+mkdir -p corpus/scenario_toml corpus/set_overrides corpus/validation corpus/measured
 cp ../assets/presets/*.toml corpus/scenario_toml/
 printf 'geometry.radial_clearance_m=5e-6\nmaterials.ball=Si3N4\n' > corpus/set_overrides/seed-1
 printf 'defect.0.kind=outer\ndefect.0.depth_m=20e-6\noperation.shaft_speed_rpm=2500\n' > corpus/set_overrides/seed-2
 printf 'materials.ball={youngs_modulus_pa=2e11, poisson_ratio=0.3, yield_strength_pa=1e9, density_kg_m3=7800}\n' > corpus/set_overrides/seed-3
 printf 'shaft.mass_kg=-5\ncontact.model=kogut-etsion\nsolver.time_step_s=1e-12\n' > corpus/set_overrides/seed-4
+
+# Measured records: CSV seeds, and the first 4 kB of a CWRU MAT-file from beside the repository
+# (the corpus is not committed: the records stay where they are).
+printf 't,x\n0,0.1\n0.0001,0.2\n0.0002,-0.1\n' > corpus/measured/seed-csv2
+printf '0.1\n0.2\n-0.3\n' > corpus/measured/seed-csv1
+if [ -f ../../shared/data/cwru/normal_0_97.mat ]; then
+  head -c 4096 ../../shared/data/cwru/12k_Drive_End_IR007_0_105.mat > corpus/measured/seed-mat
+  tail -c 256 ../../shared/data/cwru/12k_Drive_End_IR007_0_105.mat >> corpus/measured/seed-mat-tail
+fi
 
 # A dictionary of the format's words: every key and table name in the presets and the README's
 # key table, the material names, the defect kinds and the contact laws.

@@ -9,6 +9,7 @@
 //! Layers, each using only those above it in this list (`tests/layers.rs` checks it):
 //! - [`bearing`]: plain descriptions of a bearing case (geometry, materials, defects, the
 //!   contact law, the shaft);
+//! - [`measured`]: measured vibration records read from MAT-files and CSV;
 //! - [`physics`]: contact mechanics, kinematics, equations of motion, modal analysis,
 //!   feasibility;
 //! - [`scenario`]: the TOML bearing case, presets, `--set`, the parameter table, validation;
@@ -30,6 +31,7 @@ pub mod bench;
 pub mod cli;
 pub mod export;
 pub mod frame;
+pub mod measured;
 pub mod physics;
 pub mod render;
 pub mod scenario;
