@@ -34,6 +34,7 @@ printf 'shaft.mass_kg=-5\ncontact.model=kogut-etsion\nsolver.time_step_s=1e-12\n
 # (the corpus is not committed: the records stay where they are).
 printf 't,x\n0,0.1\n0.0001,0.2\n0.0002,-0.1\n' > corpus/measured/seed-csv2
 printf '0.1\n0.2\n-0.3\n' > corpus/measured/seed-csv1
+python3 -c "import wave; w = wave.open('corpus/measured/seed-wav', 'wb'); w.setnchannels(2); w.setsampwidth(2); w.setframerate(12000); w.writeframes(bytes(range(64))); w.close()" 2>/dev/null || true
 if [ -f ../../shared/data/cwru/normal_0_97.mat ]; then
   head -c 4096 ../../shared/data/cwru/12k_Drive_End_IR007_0_105.mat > corpus/measured/seed-mat
   tail -c 256 ../../shared/data/cwru/12k_Drive_End_IR007_0_105.mat >> corpus/measured/seed-mat-tail

@@ -9,6 +9,9 @@
 //! suffix, never by position), any other name picks that variable. The CWRU files do not store
 //! their sampling rate (12 kHz for these records): give it.
 //!
+//! WAV (`hound`): integer PCM scaled to ±1 at full scale, or 32-bit float; the rate from the
+//! file; channel `0`, `1`, … of an interleaved file (default 0).
+//!
 //! CSV: one number a line (the samples; the rate must be given), or two (time in s and value:
 //! the rate is the inverse of the mean step, which must be uniform to 0.1 %); a first line that
 //! is not numbers is a header; blank lines and `#` comments are skipped.
@@ -102,10 +105,12 @@ pub fn read(
     Ok(r)
 }
 
-/// Reads a record from `bytes` (a MAT-file if it starts like one, else CSV text).
+/// Reads a record from `bytes` (a MAT-file or a WAV file if it starts like one, else CSV text).
 pub fn parse(bytes: &[u8], channel: Option<&str>) -> Result<Record, MeasuredError> {
     if bytes.starts_with(b"MATLAB") {
         from_mat(&mat::parse(bytes)?, channel)
+    } else if bytes.starts_with(b"RIFF") {
+        from_wav(bytes, channel)
     } else {
         let text = std::str::from_utf8(bytes).map_err(|e| {
             MeasuredError::Format(format!(
@@ -183,6 +188,83 @@ fn from_mat(vars: &[mat::Variable], channel: Option<&str>) -> Result<Record, Mea
         samples: var.values.clone(),
         fs_hz: None,
         rpm,
+    })
+}
+
+/// Largest number of samples read from a WAV file (its header may claim any length).
+const MAX_WAV_SAMPLES: usize = 64 * 1024 * 1024;
+
+/// A WAV record: one channel of an interleaved file.
+fn from_wav(bytes: &[u8], channel: Option<&str>) -> Result<Record, MeasuredError> {
+    let bad = |w: String| MeasuredError::Format(w);
+    let reader = hound::WavReader::new(std::io::Cursor::new(bytes))
+        .map_err(|e| bad(format!("not a readable WAV file: {e}")))?;
+    let spec = reader.spec();
+    let channels = usize::from(spec.channels.max(1));
+    let ch = match channel {
+        None => 0,
+        Some(c) => c
+            .parse::<usize>()
+            .ok()
+            .filter(|k| *k < channels)
+            .ok_or_else(|| {
+                bad(format!(
+                    "channel {c}: a WAV file's channels are numbered 0 to {}",
+                    channels - 1
+                ))
+            })?,
+    };
+    if spec.sample_rate == 0 {
+        return Err(bad("a sampling rate of 0 Hz in the WAV header".into()));
+    }
+    let mut samples = Vec::new();
+    let push = |k: usize, v: f64, samples: &mut Vec<f64>| {
+        if k % channels == ch {
+            samples.push(v);
+        }
+    };
+    match spec.sample_format {
+        hound::SampleFormat::Float => {
+            for (k, v) in reader.into_samples::<f32>().enumerate() {
+                if k >= MAX_WAV_SAMPLES {
+                    return Err(bad(format!("more than {MAX_WAV_SAMPLES} samples")));
+                }
+                let v = v.map_err(|e| bad(format!("sample {k}: {e}")))?;
+                push(k, f64::from(v), &mut samples);
+            }
+        }
+        hound::SampleFormat::Int => {
+            if !(1..=32).contains(&spec.bits_per_sample) {
+                return Err(bad(format!(
+                    "{} bits a sample: 1 to 32 are read",
+                    spec.bits_per_sample
+                )));
+            }
+            let full = f64::from(2u32.pow(u32::from(spec.bits_per_sample) - 1));
+            for (k, v) in reader.into_samples::<i32>().enumerate() {
+                if k >= MAX_WAV_SAMPLES {
+                    return Err(bad(format!("more than {MAX_WAV_SAMPLES} samples")));
+                }
+                let v = v.map_err(|e| bad(format!("sample {k}: {e}")))?;
+                push(k, f64::from(v) / full, &mut samples);
+            }
+        }
+    }
+    if samples.len() < 2 {
+        return Err(bad(format!(
+            "{} samples in channel {ch}: a record needs at least 2",
+            samples.len()
+        )));
+    }
+    if let Some(k) = samples.iter().position(|v| !v.is_finite()) {
+        return Err(bad(format!("sample {k} is not a finite number")));
+    }
+    Ok(Record {
+        path: PathBuf::new(),
+        channel: format!("wav channel {ch}"),
+        samples,
+        fs_hz: Some(f64::from(spec.sample_rate)),
+        rpm: None,
     })
 }
 
@@ -313,6 +395,38 @@ mod tests {
         assert!(parse(&[0xff, 0xfe, 0x00], None).is_err());
         let e = parse(b"1\n2\n", Some("FE")).unwrap_err().to_string();
         assert!(e.contains("one channel"), "{e}");
+    }
+
+    /// A 16-bit stereo WAV written by hound reads back scaled to full scale, per channel, at
+    /// its rate; a channel it does not have is refused; truncations never panic.
+    #[test]
+    fn wav_channels_and_scale() {
+        let mut buf = std::io::Cursor::new(Vec::new());
+        {
+            let spec = hound::WavSpec {
+                channels: 2,
+                sample_rate: 12_000,
+                bits_per_sample: 16,
+                sample_format: hound::SampleFormat::Int,
+            };
+            let mut w = hound::WavWriter::new(&mut buf, spec).expect("writer");
+            for (a, b) in [(16384i16, -32768i16), (0, 8192), (-16384, 32767)] {
+                w.write_sample(a).expect("a");
+                w.write_sample(b).expect("b");
+            }
+            w.finalize().expect("finalize");
+        }
+        let bytes = buf.into_inner();
+        let r = parse(&bytes, None).expect("channel 0");
+        assert_eq!(r.samples, vec![0.5, 0.0, -0.5]);
+        assert_eq!(r.fs_hz, Some(12_000.0));
+        let r = parse(&bytes, Some("1")).expect("channel 1");
+        assert_eq!(r.samples, vec![-1.0, 0.25, 32767.0 / 32768.0]);
+        let e = parse(&bytes, Some("2")).unwrap_err().to_string();
+        assert!(e.contains("0 to 1"), "{e}");
+        for n in 0..bytes.len() {
+            let _ = parse(&bytes[..n], None);
+        }
     }
 
     #[test]
