@@ -18,28 +18,7 @@ fn restore_sigpipe() {
 #[cfg(not(unix))]
 fn restore_sigpipe() {}
 
-/// Caps glibc's malloc arenas at two. glibc gives threads their own arenas (up to 8 per core)
-/// and keeps freed memory in each; the app's sweeps start and end threads all the time, and in
-/// an hour of random use (`ballpass soak --duration-s 3600`) the resident memory of the same
-/// settled state grew by 12.8 % (2.4 MB) with the default, while the live heap (counted in a
-/// 15-minute run of `tests/soak.rs`) moved between 2.2 and 3.8 MB from sample to sample and
-/// ended 0.27 MB above its first-minute value; with one arena a 15-minute run grew 3.6 %. The
-/// threads here allocate little on their hot paths, so sharing two arenas costs nothing
-/// measurable.
-#[cfg(all(target_os = "linux", target_env = "gnu"))]
-fn cap_malloc_arenas() {
-    // SAFETY: mallopt only sets an allocator parameter; called first thing in main, before any
-    // other thread exists.
-    unsafe {
-        libc::mallopt(libc::M_ARENA_MAX, 2);
-    }
-}
-
-#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
-fn cap_malloc_arenas() {}
-
 fn main() -> ExitCode {
-    cap_malloc_arenas();
     restore_sigpipe();
     // SIGINT and SIGTERM remove unfinished output files before the process ends.
     ballpass::export::interrupt::install();
