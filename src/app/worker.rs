@@ -229,7 +229,7 @@ impl Drop for Worker {
 }
 
 /// Publishing interval: the spectrum shown is at most this old (plus its window).
-const PUBLISH: Duration = Duration::from_millis(40);
+pub const PUBLISH: Duration = Duration::from_millis(40);
 /// Simulation tick: the thread sleeps between ticks.
 const TICK: Duration = Duration::from_millis(8);
 

@@ -15,9 +15,6 @@ use crate::sim::{LiveSettings, LiveSim, ModalSummary};
 use crate::ui::PanelData;
 use crate::view::BallColoring;
 
-/// How often the app's analysis thread publishes (`app::worker`), s.
-const PUBLISH_INTERVAL_S: f64 = 0.04;
-
 /// One rendering measurement.
 #[derive(Debug, Clone, Serialize)]
 pub struct FrameTiming {
@@ -94,7 +91,7 @@ pub fn frame_timing(
             &s.name,
             DEFAULT_PRESET,
         );
-        if live.sim().time_s() - published_at >= PUBLISH_INTERVAL_S - 1e-9 {
+        if live.sim().time_s() - published_at >= crate::app::worker::PUBLISH.as_secs_f64() - 1e-9 {
             published_at = live.sim().time_s();
             data = fresh;
         } else {
@@ -120,8 +117,17 @@ pub fn frame_timing(
     }
     let redraws = hl.panel_redraws().0 - redraws_before;
     let n = (frames.max(2) - 1) as f64;
+    let case = if panels && scene_scale.is_none() {
+        format!(
+            "{case}, MSAA {}×, 3D at {}",
+            hl.msaa_samples(),
+            hl.scene_scale()
+        )
+    } else {
+        format!("{case}, MSAA {}×", hl.msaa_samples())
+    };
     Ok(FrameTiming {
-        case: format!("{case}, MSAA {}×", hl.msaa_samples()),
+        case,
         first_ms,
         steady_ms: total / n,
         stages: crate::frame::FrameStages {
@@ -162,23 +168,9 @@ pub fn frames(frames: usize) -> Result<Vec<FrameTiming>> {
         ("1280x720, 3D only", false, Msaa::Off, Some(1.0)),
         ("1280x720, 3D only", false, Msaa::X4, Some(1.0)),
     ] {
-        let mut f = frame_timing(case, size, panels, msaa, scale, frames)?;
-        if panels && scale.is_none() {
-            f.case = format!("{}, 3D at {}", f.case, hl_scale(scale)?);
-        }
-        t.push(f);
+        t.push(frame_timing(case, size, panels, msaa, scale, frames)?);
     }
     Ok(t)
-}
-
-/// The 3D view's internal scale a headless renderer uses for `scale` on this machine.
-fn hl_scale(scale: Option<f32>) -> Result<f32> {
-    Ok(match scale {
-        Some(s) => s,
-        None => {
-            crate::render::renderer::default_scene_scale(&crate::render::Gpu::headless()?.adapter)
-        }
-    })
 }
 
 /// Time from a speed change (3050 → 2500 rpm) until the live spectrum's strongest x line is

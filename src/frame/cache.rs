@@ -155,20 +155,7 @@ impl PanelCache {
         let format = target.format();
         let fresh = !matches!(&self.texture, Some((_, _, s, f)) if *s == size && *f == format);
         if fresh {
-            let texture = device.create_texture(&wgpu::TextureDescriptor {
-                label: Some("ballpass kept panels"),
-                size: wgpu::Extent3d {
-                    width: size[0],
-                    height: size[1],
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-                view_formats: &[],
-            });
+            let texture = crate::render::readback::target_texture(device, size, format);
             let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
             self.texture = Some((texture, view, size, format));
             self.drawn.clear();

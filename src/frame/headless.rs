@@ -22,6 +22,8 @@ pub struct Headless {
     frame: Option<FrameRenderer>,
     scene: Option<SceneRenderer>,
     msaa_4x: bool,
+    /// The 3D view's internal resolution scale with panels.
+    scene_scale: f32,
     /// The last frame's stage times (the GPU's in `gpu_ms`).
     pub stages: super::FrameStages,
     /// The last frame's wait for the GPU to finish and the copy back to the CPU, ms.
@@ -59,13 +61,14 @@ impl Headless {
         let texture = target_texture(&gpu.device, size, format);
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
         let readback = Readback::new(&gpu.device, size);
+        let scale = scene_scale.unwrap_or_else(|| default_scene_scale(&gpu.adapter));
         let (frame, scene) = if panels {
             (
                 Some(FrameRenderer::new(
                     &gpu.device,
                     COLOR_FORMAT_RAW,
                     msaa,
-                    scene_scale.unwrap_or_else(|| default_scene_scale(&gpu.adapter)),
+                    scale,
                 )),
                 None,
             )
@@ -81,6 +84,7 @@ impl Headless {
             frame,
             scene,
             msaa_4x: msaa,
+            scene_scale: scale,
             stages: super::FrameStages::default(),
             gpu_ms: 0.0,
         })
@@ -182,6 +186,11 @@ impl Headless {
     /// Size, pixels.
     pub fn size(&self) -> [u32; 2] {
         self.size
+    }
+
+    /// The 3D view's internal resolution scale with panels.
+    pub fn scene_scale(&self) -> f32 {
+        self.scene_scale
     }
 
     /// MSAA samples of the 3D view.
