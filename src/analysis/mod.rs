@@ -2,8 +2,10 @@
 //! free vibration, envelope spectra and run-ups. Knows nothing of rendering or UI.
 
 pub mod decimate;
+pub mod diagnose;
 pub mod envelope;
 pub mod runup;
+pub mod sensor;
 pub mod spectrum;
 pub mod sweep;
 

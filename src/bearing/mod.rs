@@ -177,4 +177,62 @@ pub struct Assembly {
     pub outer_race_speed_rpm: f64,
     /// Fixed RK4 step, s.
     pub time_step_s: f64,
+    /// Random slip of the rolling elements: the cage speed varies by a uniform ±fraction,
+    /// drawn anew at every ball spacing (0: none, the default; [`Slip`]).
+    pub slip: Slip,
+}
+
+/// Random slip of the rolling elements (Sawalhi & Randall 2008, MSSP 22:1924; Antoni & Randall
+/// 2003): real balls slip by 1–2 %, so the impacts of a defect are not exactly periodic and the
+/// fault lines of the envelope spectrum smear at the higher harmonics. Modelled as a cage speed
+/// ω_c (1 + ε_k), ε_k uniform in [−fraction, fraction] and drawn anew each time the cage turns
+/// by one ball spacing 2π/Z (mean zero: the kinematic frequencies stay the mean rates; the
+/// spacing of successive impacts varies with a standard deviation of fraction/√3).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Slip {
+    /// Largest relative deviation of the cage speed (0: none).
+    pub fraction: f64,
+    /// Seed of the deviations (runs with the same seed are identical).
+    pub seed: u64,
+}
+
+/// What the sensor sees beyond the shaft (issue #12): an outer ring/housing degree of freedom
+/// driven by the bearing's force, a lightly damped structural resonance between it and the
+/// accelerometer, measurement noise and the sensor's sampling rate ([`crate::bearing`] plain
+/// data; the signal chain is `analysis::sensor`). Off by default (no housing, no resonance, no
+/// noise): the shaft's own acceleration is what is measured.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sensor {
+    /// Mass of the outer ring and housing, kg (0: no housing degree of freedom).
+    pub housing_mass_kg: f64,
+    /// Stiffness of the housing's support, N/m.
+    pub housing_stiffness_n_per_m: f64,
+    /// Damping ratio of the housing on its support.
+    pub housing_damping_ratio: f64,
+    /// Natural frequency of the structural resonance the accelerometer is seen through, Hz
+    /// (0: none).
+    pub resonance_hz: f64,
+    /// Its damping ratio.
+    pub resonance_damping_ratio: f64,
+    /// Signal-to-noise ratio of the measurement noise (white, Gaussian), dB (None: no noise).
+    pub noise_snr_db: Option<f64>,
+    /// The sensor's sampling rate, Hz.
+    pub sample_rate_hz: f64,
+    /// Seed of the noise.
+    pub seed: u64,
+}
+
+impl Default for Sensor {
+    fn default() -> Self {
+        Self {
+            housing_mass_kg: 0.0,
+            housing_stiffness_n_per_m: 0.0,
+            housing_damping_ratio: 0.05,
+            resonance_hz: 0.0,
+            resonance_damping_ratio: 0.02,
+            noise_snr_db: None,
+            sample_rate_hz: 12_000.0,
+            seed: 1,
+        }
+    }
 }

@@ -101,6 +101,9 @@ pub enum Command {
     },
     /// Vibration spectrum at one speed (settle, then record).
     Spectrum(SpectrumArgs),
+    /// Bearing fault diagnosis of a measured record (or of the simulated scenario): kurtogram
+    /// band, squared envelope spectrum, fault lines, scores and a verdict.
+    Diagnose(DiagnoseArgs),
     /// Time history to CSV: time, x, y and every ball's force.
     Simulate(SimulateArgs),
     /// Speed sweep: the waterfall and the resonance speeds.
@@ -206,6 +209,55 @@ pub struct SpectrumArgs {
     pub json: bool,
     /// Spectrum CSV (freq_hz, amplitude_x, amplitude_y).
     #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// `ballpass diagnose`.
+#[derive(Debug, Clone, Args)]
+pub struct DiagnoseArgs {
+    /// A measured record: MATLAB v5 `.mat` (the CWRU files), WAV or CSV. Without it the
+    /// scenario is simulated at --rpm and its sensor signal diagnosed.
+    #[arg(long, value_name = "FILE")]
+    pub measured: Option<PathBuf>,
+    /// Channel of the record: DE, FE or BA (a CWRU file's drive end, fan end, base), a
+    /// variable's name, or a WAV channel number. Default: DE (MAT), 0 (WAV).
+    #[arg(long)]
+    pub channel: Option<String>,
+    /// Sampling rate, Hz (needed where the file does not hold it; CWRU: 12000).
+    #[arg(long, allow_negative_numbers = true)]
+    pub fs: Option<f64>,
+    /// Shaft speed, rpm. Default: the file's RPM variable, else the scenario's speed.
+    #[arg(long, allow_negative_numbers = true)]
+    pub rpm: Option<f64>,
+    /// Simulated record length, s (without --measured).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 10.0)]
+    pub record: f64,
+    /// Settling time before the simulated record, s.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.5)]
+    pub settle: f64,
+    /// Demodulation band, lower edge, Hz (with --band-hi-hz; default: the kurtogram's choice).
+    #[arg(long, allow_negative_numbers = true, requires = "band_hi_hz")]
+    pub band_lo_hz: Option<f64>,
+    /// Demodulation band, upper edge, Hz.
+    #[arg(long, allow_negative_numbers = true, requires = "band_lo_hz")]
+    pub band_hi_hz: Option<f64>,
+    /// Score (and fundamental prominence) needed for a verdict, dB.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 15.0)]
+    pub threshold_db: f64,
+    /// Spectral kurtosis the band needs for a verdict (0 for Gaussian noise).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.5)]
+    pub min_kurtosis: f64,
+    /// Relative search tolerance of the fault frequencies, for slip.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.02)]
+    pub slip_tolerance: f64,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// The envelope spectrum with the fault lines and the verdict, as a PNG.
+    #[arg(long, value_name = "FILE")]
+    pub png: Option<PathBuf>,
+    /// The envelope spectrum as CSV (freq_hz, amplitude).
+    #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
 }
 

@@ -5,6 +5,7 @@
 pub mod args;
 mod bench;
 mod cost;
+mod diagnose;
 mod info;
 mod kinematics;
 mod modal;
@@ -148,6 +149,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Some(Command::Modal { json }) => modal::modal(&sargs.load()?, json),
         Some(Command::Calibrate { fx_hz, json }) => modal::calibrate(&sargs.load()?, fx_hz, json),
         Some(Command::Spectrum(a)) => spectrum::run(&sargs.load()?, &a, big),
+        Some(Command::Diagnose(a)) => diagnose::run(sargs, &a),
         Some(Command::Simulate(a)) => simulate::run(&sargs.load()?, &a, big),
         Some(Command::Sweep(a)) => sweep::run(sargs, &a, big),
         Some(Command::Runup(a)) => runup::run(&sargs.load()?, &a, big),

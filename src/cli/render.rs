@@ -184,3 +184,22 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &RenderArgs, allow_large: bool) -> Re
     }
     Ok(ExitCode::SUCCESS)
 }
+
+/// `ballpass diagnose --png`: the diagnosis figure, 1280×720, written whole or not at all.
+pub(super) fn diagnosis_png(
+    path: &std::path::Path,
+    d: &crate::analysis::diagnose::Diagnosis,
+    source: &str,
+    unit: &str,
+    bearing: &str,
+) -> Result<()> {
+    let size = [1280, 720];
+    let mut h = crate::frame::Headless::new(size, true, crate::render::renderer::Msaa::Off)?;
+    let title = format!("{source} · bearing: {bearing}");
+    let px = h.render_figure(1.0, &mut |ui| {
+        egui::CentralPanel::default().show(ui, |ui| {
+            crate::ui::diagnosis_figure(ui, d, &title, unit);
+        });
+    })?;
+    write_png(path, size, &px)
+}

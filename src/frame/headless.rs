@@ -183,6 +183,43 @@ impl Headless {
         px
     }
 
+    /// Renders a figure: any egui UI `f` filling the frame at `ui_scale` (a renderer made
+    /// with panels), and returns the RGBA8 pixels.
+    pub fn render_figure(
+        &mut self,
+        ui_scale: f32,
+        f: &mut dyn FnMut(&mut egui::Ui),
+    ) -> Result<Vec<u8>, RenderError> {
+        let [w, h] = self.size;
+        let Some(frame) = &mut self.frame else {
+            return Err(RenderError::Gpu(
+                "a figure needs a renderer with panels".into(),
+            ));
+        };
+        let ppp = ui_scale.clamp(0.5, 3.0);
+        let input = egui::RawInput {
+            screen_rect: Some(egui::Rect::from_min_size(
+                egui::Pos2::ZERO,
+                egui::vec2(w as f32 / ppp, h as f32 / ppp),
+            )),
+            max_texture_side: Some(8192),
+            ..Default::default()
+        };
+        let out = frame.layout_ui(input, ppp, &mut |ui, _| f(ui));
+        let readback = &self.readback;
+        let texture = &self.texture;
+        frame.set_panel_cache(false);
+        frame.paint(
+            &self.gpu.device,
+            &self.gpu.queue,
+            &self.texture,
+            self.size,
+            out,
+            Some(&mut |enc: &mut wgpu::CommandEncoder| readback.copy(enc, texture)),
+        );
+        self.readback.read(&self.gpu.device)
+    }
+
     /// Size, pixels.
     pub fn size(&self) -> [u32; 2] {
         self.size

@@ -91,7 +91,30 @@ impl FrameRenderer {
         state: &mut UiState,
         data: &PanelData,
     ) -> (egui::FullOutput, Vec<UiAction>) {
-        let zoom = state.ui_scale.clamp(0.5, 3.0);
+        let mut cache = std::mem::take(&mut self.cache);
+        let mut actions = Vec::new();
+        let zoom = state.ui_scale;
+        let out = self.layout_ui(input, zoom, &mut |ui, measuring| {
+            if measuring {
+                let _ = ui::draw(ui, &mut state.clone(), data, &mut cache);
+            } else {
+                actions = ui::draw(ui, state, data, &mut cache);
+            }
+        });
+        self.cache = cache;
+        (out, actions)
+    }
+
+    /// Lays out any UI `f` for `input` at `zoom` (points to pixels over the input's): the
+    /// app's panels, or a figure (`ballpass diagnose --png`). `f`'s second argument is true
+    /// for the first frame's measuring pass, whose output is discarded.
+    pub fn layout_ui(
+        &mut self,
+        input: egui::RawInput,
+        zoom: f32,
+        f: &mut dyn FnMut(&mut egui::Ui, bool),
+    ) -> egui::FullOutput {
+        let zoom = zoom.clamp(0.5, 3.0);
         if self.frames == 0 {
             // `set_zoom_factor` takes effect at the end of a pass: the measuring pass would be
             // laid out at scale 1 and leave its rects (plot transforms, panel sizes) in memory.
@@ -101,19 +124,14 @@ impl FrameRenderer {
         }
         if self.frames == 0 {
             // First frame: a measuring pass, discarded (its textures are kept).
-            let mut first = self.ctx.run_ui(input.clone(), |ui| {
-                let _ = ui::draw(ui, &mut state.clone(), data, &mut self.cache);
-            });
+            let mut first = self.ctx.run_ui(input.clone(), |ui| f(ui, true));
             self.upload_textures_later(&mut first);
         }
         self.frames += 1;
-        let mut actions = Vec::new();
         let t0 = std::time::Instant::now();
-        let out = self.ctx.run_ui(input, |ui| {
-            actions = ui::draw(ui, state, data, &mut self.cache);
-        });
+        let out = self.ctx.run_ui(input, |ui| f(ui, false));
         self.stages.layout_ms = t0.elapsed().as_secs_f64() * 1e3;
-        (out, actions)
+        out
     }
 
     fn upload_textures_later(&mut self, out: &mut egui::FullOutput) {

@@ -61,6 +61,11 @@ pub struct Simulation {
     crossings: Vec<f64>,
     /// (δ_max + c_r)², m².
     limit_sq_m2: f64,
+    /// The slip's generator and the cage speed factor 1 + ε now ([`crate::bearing::Slip`]).
+    slip_rng: super::rng::SplitMix64,
+    slip_factor: f64,
+    /// Cage rotation left before the next slip draw, rad.
+    slip_left_rad: f64,
 }
 
 impl Simulation {
@@ -86,6 +91,9 @@ impl Simulation {
             ball_offsets: (0..z).map(|j| TAU * j as f64 / z as f64).collect(),
             crossings: Vec::new(),
             limit_sq_m2: lim * lim,
+            slip_rng: super::rng::SplitMix64::new(model.slip.seed),
+            slip_factor: 1.0,
+            slip_left_rad: 0.0,
             model,
         }
     }
@@ -182,6 +190,7 @@ impl Simulation {
         self.model
             .kinematics
             .cage_speed(self.shaft_speed_rad_s, self.outer_speed_rad_s)
+            * self.slip_factor
     }
 
     /// Advances one RK4 step.
@@ -247,9 +256,18 @@ impl Simulation {
             let max = self.ramp_rad_s2 * dt;
             self.shaft_speed_rad_s += dw.clamp(-max, max);
         }
-        let wc = m
+        let mut wc = m
             .kinematics
             .cage_speed(self.shaft_speed_rad_s, self.outer_speed_rad_s);
+        if m.slip.fraction > 0.0 {
+            // Random slip: a new cage speed factor at every ball spacing of cage rotation.
+            if self.slip_left_rad <= 0.0 {
+                self.slip_factor = 1.0 + m.slip.fraction * self.slip_rng.symmetric();
+                self.slip_left_rad += TAU / m.ball_count as f64;
+            }
+            wc *= self.slip_factor;
+            self.slip_left_rad -= (wc * dt).abs();
+        }
         let half = 0.5 * dt;
         let a0 = self.angles.cage_rad;
         let a2 = a0 + wc * dt;

@@ -12,6 +12,7 @@ pub mod law;
 pub mod modal;
 pub mod model;
 pub mod plastic;
+pub mod rng;
 
 /// Work counters: how many bearing models were built and static equilibria solved since the
 /// program started (all threads). The controller benchmark reads them to count the work a UI

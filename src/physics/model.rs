@@ -131,6 +131,8 @@ pub struct BearingModel {
     pub outer_speed_rad_s: f64,
     /// The shaft values the model was built or last patched with.
     pub shaft: Shaft,
+    /// Random slip of the rolling elements (none by default).
+    pub slip: crate::bearing::Slip,
 }
 
 /// Per-ball contact state at one instant.
@@ -210,6 +212,7 @@ impl BearingModel {
             time_step_s: s.time_step_s,
             outer_speed_rad_s: super::kinematics::rpm_to_rad_s(s.outer_race_speed_rpm),
             shaft: s.shaft,
+            slip: s.slip,
         };
         model.set_shaft(&s.shaft);
         Ok(model)

@@ -37,6 +37,10 @@ pub struct ScenarioFile {
     /// Integrator settings.
     #[serde(default)]
     pub solver: SolverFile,
+    /// What the sensor sees: slip, housing, resonance, noise, sampling rate. Default: none of it
+    /// (the paper's noiseless shaft signal).
+    #[serde(default, skip_serializing_if = "SignalFile::is_default")]
+    pub signal: SignalFile,
     /// Localised defects (`[[defect]]` tables). Default: none (a healthy bearing).
     #[serde(default, rename = "defect", skip_serializing_if = "Vec::is_empty")]
     pub defects: Vec<DefectFile>,
@@ -270,6 +274,77 @@ impl Default for SolverFile {
         Self {
             time_step_s: default_dt(),
         }
+    }
+}
+
+/// `[signal]`: the realism of the simulated signal (issue #12). Every default leaves it out.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SignalFile {
+    /// Random slip of the rolling elements: largest relative deviation of the cage speed,
+    /// drawn anew every ball spacing. Default 0 (none).
+    #[serde(default)]
+    pub slip_fraction: f64,
+    /// Seed of the slip and the noise. Default 1.
+    #[serde(default = "default_seed")]
+    pub seed: i64,
+    /// Outer ring and housing mass, kg. Default 0 (no housing degree of freedom).
+    #[serde(default)]
+    pub housing_mass_kg: f64,
+    /// Stiffness of the housing's support, N/m. Default 0.
+    #[serde(default)]
+    pub housing_stiffness_n_per_m: f64,
+    /// Damping ratio of the housing. Default 0.05.
+    #[serde(default = "default_housing_zeta")]
+    pub housing_damping_ratio: f64,
+    /// Natural frequency of the structural resonance seen by the accelerometer, Hz. Default 0
+    /// (none).
+    #[serde(default)]
+    pub resonance_hz: f64,
+    /// Its damping ratio. Default 0.02.
+    #[serde(default = "default_resonance_zeta")]
+    pub resonance_damping_ratio: f64,
+    /// Signal-to-noise ratio of white measurement noise, dB. Default: no noise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise_snr_db: Option<f64>,
+    /// Sensor sampling rate, Hz. Default 12000 (the CWRU records').
+    #[serde(default = "default_sensor_rate")]
+    pub sensor_rate_hz: f64,
+}
+
+fn default_seed() -> i64 {
+    1
+}
+fn default_housing_zeta() -> f64 {
+    0.05
+}
+fn default_resonance_zeta() -> f64 {
+    0.02
+}
+fn default_sensor_rate() -> f64 {
+    12_000.0
+}
+
+impl Default for SignalFile {
+    fn default() -> Self {
+        Self {
+            slip_fraction: 0.0,
+            seed: default_seed(),
+            housing_mass_kg: 0.0,
+            housing_stiffness_n_per_m: 0.0,
+            housing_damping_ratio: default_housing_zeta(),
+            resonance_hz: 0.0,
+            resonance_damping_ratio: default_resonance_zeta(),
+            noise_snr_db: None,
+            sensor_rate_hz: default_sensor_rate(),
+        }
+    }
+}
+
+impl SignalFile {
+    /// Whether every value is its default (the table is then not written).
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
     }
 }
 

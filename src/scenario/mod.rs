@@ -105,6 +105,8 @@ pub struct Scenario {
     /// The published result it reproduces, if it says so (its figures are printed beside the
     /// model's).
     pub reproduces: Option<Reproduces>,
+    /// What the sensor sees beyond the shaft (none of it by default).
+    pub sensor: crate::bearing::Sensor,
 }
 
 /// A scenario validated together with the model its feasibility check built or patched, and that

@@ -596,6 +596,115 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
             field!(solver.time_step_s),
         )
     },
+    p(
+        "signal.slip_fraction",
+        "",
+        Some(0.0),
+        Closed(0.0),
+        Closed(0.05),
+        Change::Model,
+        "Random slip of the rolling elements: the cage speed varies by up to ± this fraction, \
+         drawn anew at every ball spacing (real bearings: 0.01–0.02); 0: none.",
+        field!(signal.slip_fraction),
+    ),
+    Param {
+        integer: true,
+        ..p(
+            "signal.seed",
+            "",
+            Some(1.0),
+            Closed(0.0),
+            Closed(9_007_199_254_740_992.0),
+            Change::Model,
+            "Seed of the slip and the noise: the same seed gives the same signal.",
+            int_field!(signal.seed),
+        )
+    },
+    p(
+        "signal.housing_mass_kg",
+        "kg",
+        Some(0.0),
+        Closed(0.0),
+        Closed(10_000.0),
+        Change::Model,
+        "Outer ring and housing mass, driven by the bearing's force; 0: no housing (the shaft's \
+         acceleration is measured).",
+        field!(signal.housing_mass_kg),
+    ),
+    Param {
+        rule: "> 0 when signal.housing_mass_kg > 0",
+        ..p(
+            "signal.housing_stiffness_n_per_m",
+            "N/m",
+            Some(0.0),
+            Closed(0.0),
+            Closed(1e12),
+            Change::Model,
+            "Stiffness of the housing's support.",
+            field!(signal.housing_stiffness_n_per_m),
+        )
+    },
+    p(
+        "signal.housing_damping_ratio",
+        "",
+        Some(0.05),
+        Closed(0.0),
+        Closed(1.0),
+        Change::Model,
+        "Damping ratio of the housing on its support.",
+        field!(signal.housing_damping_ratio),
+    ),
+    Param {
+        rule: "below 0.4 × signal.sensor_rate_hz and 1/(20 dt)",
+        ..p(
+            "signal.resonance_hz",
+            "Hz",
+            Some(0.0),
+            Closed(0.0),
+            Closed(1e6),
+            Change::Model,
+            "The lightly damped structural resonance between the housing and the \
+             accelerometer, which defect impacts ring (CWRU drive end: about 3 kHz); 0: none.",
+            field!(signal.resonance_hz),
+        )
+    },
+    p(
+        "signal.resonance_damping_ratio",
+        "",
+        Some(0.02),
+        Open(0.0),
+        Closed(1.0),
+        Change::Model,
+        "Damping ratio of that resonance.",
+        field!(signal.resonance_damping_ratio),
+    ),
+    Param {
+        rule: "optional; absent: no noise",
+        ..p(
+            "signal.noise_snr_db",
+            "dB",
+            None,
+            Closed(-20.0),
+            Closed(200.0),
+            Change::Model,
+            "Signal-to-noise ratio of white Gaussian measurement noise added to the sensor \
+             signal (RMS of the signal over RMS of the noise).",
+            opt_field!(signal.noise_snr_db),
+        )
+    },
+    Param {
+        rule: "at most 1/(2 dt); the sensor rate used is 1/(r dt) for the whole r nearest",
+        ..p(
+            "signal.sensor_rate_hz",
+            "Hz",
+            Some(12_000.0),
+            Closed(1000.0),
+            Closed(1e7),
+            Change::Model,
+            "Sampling rate of the sensor signal that diagnose analyses and exports.",
+            field!(signal.sensor_rate_hz),
+        )
+    },
 ];
 
 /// The numeric keys of a `[[defect]]` table (`defect.N.` + key).

@@ -44,6 +44,10 @@ pub const PRESETS: &[(&str, &str)] = &[
         "6205-polymer-hybrid",
         include_str!("../../assets/presets/6205-polymer-hybrid.toml"),
     ),
+    (
+        "6205-2rs-steel",
+        include_str!("../../assets/presets/6205-2rs-steel.toml"),
+    ),
 ];
 
 /// Looks up a preset's TOML text by name (case-insensitive).

@@ -56,6 +56,77 @@ impl fmt::Display for Violation {
     }
 }
 
+/// The relations between the `[signal]` keys and the step (their ranges are checked already).
+fn check_signal(c: &mut Checker, file: &ScenarioFile) {
+    let sg = &file.signal;
+    let dt = file.solver.time_step_s;
+    if sg.housing_mass_kg > 0.0 && !(sg.housing_stiffness_n_per_m > 0.0) {
+        c.push(
+            "signal.housing_stiffness_n_per_m",
+            fmt_num(sg.housing_stiffness_n_per_m),
+            "must be positive when signal.housing_mass_kg > 0 (a housing needs a support)",
+        );
+    }
+    if sg.housing_mass_kg > 0.0 && sg.housing_stiffness_n_per_m > 0.0 && dt > 0.0 {
+        let f = (sg.housing_stiffness_n_per_m / sg.housing_mass_kg).sqrt() / std::f64::consts::TAU;
+        if f * 20.0 * dt > 1.0 {
+            c.push(
+                "signal.housing_stiffness_n_per_m",
+                fmt_num(sg.housing_stiffness_n_per_m),
+                format!(
+                    "puts the housing's natural frequency at {} Hz, which the step {} s does not \
+                     resolve (20 steps a period: at most {} Hz); lower it, raise \
+                     signal.housing_mass_kg or use a finer solver.time_step_s",
+                    fmt_num(f),
+                    fmt_num(dt),
+                    fmt_num(1.0 / (20.0 * dt))
+                ),
+            );
+        }
+    }
+    // A scenario that leaves `[signal]` as it is (the paper's presets at a coarse step) is not
+    // refused for a sensor it does not use; `diagnose` checks the rate when it simulates one.
+    if !sg.is_default()
+        && sg.sensor_rate_hz.is_finite()
+        && dt > 0.0
+        && sg.sensor_rate_hz * 2.0 * dt > 1.0 + 1e-9
+    {
+        c.push(
+            "signal.sensor_rate_hz",
+            fmt_num(sg.sensor_rate_hz),
+            format!(
+                "must be at most half the integration rate, 1/(2 dt) = {} Hz",
+                fmt_num(0.5 / dt)
+            ),
+        );
+    }
+    if sg.resonance_hz > 0.0 && sg.resonance_hz.is_finite() {
+        if sg.resonance_hz > 0.4 * sg.sensor_rate_hz {
+            c.push(
+                "signal.resonance_hz",
+                fmt_num(sg.resonance_hz),
+                format!(
+                    "must be below 0.4 × signal.sensor_rate_hz = {} Hz, or the sensor would \
+                     not see it",
+                    fmt_num(0.4 * sg.sensor_rate_hz)
+                ),
+            );
+        }
+        if dt > 0.0 && sg.resonance_hz * 20.0 * dt > 1.0 {
+            c.push(
+                "signal.resonance_hz",
+                fmt_num(sg.resonance_hz),
+                format!(
+                    "is not resolved by the step {} s (20 steps a period: at most {} Hz); use a \
+                     finer solver.time_step_s",
+                    fmt_num(dt),
+                    fmt_num(1.0 / (20.0 * dt))
+                ),
+            );
+        }
+    }
+}
+
 #[derive(Default)]
 struct Checker {
     out: Vec<Violation>,
@@ -301,9 +372,19 @@ pub(super) fn validate_fields(
         "operation.shaft_speed_rpm",
         "operation.outer_race_speed_rpm",
         "solver.time_step_s",
+        "signal.slip_fraction",
+        "signal.seed",
+        "signal.housing_mass_kg",
+        "signal.housing_stiffness_n_per_m",
+        "signal.housing_damping_ratio",
+        "signal.resonance_hz",
+        "signal.resonance_damping_ratio",
+        "signal.noise_snr_db",
+        "signal.sensor_rate_hz",
     ] {
         c.key(file, key, d);
     }
+    check_signal(&mut c, file);
 
     // --- defects ---
     let mut defects = Vec::new();
@@ -393,9 +474,23 @@ pub(super) fn validate_fields(
             },
             outer_race_speed_rpm: o.outer_race_speed_rpm,
             time_step_s: file.solver.time_step_s,
+            slip: crate::bearing::Slip {
+                fraction: file.signal.slip_fraction,
+                seed: file.signal.seed as u64,
+            },
         },
         shaft_speed_rpm: o.shaft_speed_rpm,
         reproduces: file.reproduces,
+        sensor: crate::bearing::Sensor {
+            housing_mass_kg: file.signal.housing_mass_kg,
+            housing_stiffness_n_per_m: file.signal.housing_stiffness_n_per_m,
+            housing_damping_ratio: file.signal.housing_damping_ratio,
+            resonance_hz: file.signal.resonance_hz,
+            resonance_damping_ratio: file.signal.resonance_damping_ratio,
+            noise_snr_db: file.signal.noise_snr_db,
+            sample_rate_hz: file.signal.sensor_rate_hz,
+            seed: file.signal.seed as u64,
+        },
     })
 }
 

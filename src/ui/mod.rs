@@ -13,7 +13,10 @@ mod state;
 
 pub use data::PanelData;
 pub use panels::layout_ids;
-pub use plots::{PlotCache, SPECTRUM_LABELS, WATERFALL_LABELS, waterfall_image};
+pub use plots::{
+    DIAGNOSIS_LABELS, PlotCache, SPECTRUM_LABELS, WATERFALL_LABELS, diagnosis, diagnosis_figure,
+    fault_color, waterfall_image,
+};
 pub use state::{Axis, UiState};
 
 /// What the user asked for this frame.

@@ -773,6 +773,197 @@ pub fn orbit(ui: &mut egui::Ui, data: &PanelData, height: f32) {
     );
 }
 
+/// Where the diagnosis plot records its placed labels (for the layout tests).
+pub const DIAGNOSIS_LABELS: &str = "ballpass.layout.labels.diagnosis";
+
+/// A fault's colour in the diagnosis plot.
+pub fn fault_color(f: crate::analysis::diagnose::Fault) -> Color32 {
+    use crate::analysis::diagnose::Fault;
+    match f {
+        Fault::Inner => Color32::from_rgb(80, 200, 255),
+        Fault::Outer => Color32::from_rgb(255, 150, 60),
+        Fault::Ball => Color32::from_rgb(235, 90, 200),
+        Fault::Cage => Color32::from_gray(170),
+    }
+}
+
+/// The squared envelope spectrum of a diagnosis with its fault lines: each fault's harmonics
+/// where the kinematics put them (dotted, in the fault's colour), the lines found (a dot, with
+/// the harmonic's label when it stands `threshold` dB over its floor) and the sidebands (small
+/// dots). `unit` is the record's (the spectrum is in its square).
+pub fn diagnosis(
+    ui: &mut egui::Ui,
+    d: &crate::analysis::diagnose::Diagnosis,
+    unit: &str,
+    height: f32,
+) -> Vec<String> {
+    use crate::analysis::diagnose::Fault;
+    let s = &d.envelope_spectrum;
+    let fmax = s.freq_hz.last().copied().unwrap_or(1.0);
+    let top = s.amplitude.iter().skip(2).copied().fold(1e-30, f64::max);
+    let pts: PlotPoints<'static> = s
+        .freq_hz
+        .iter()
+        .zip(&s.amplitude)
+        .skip(1)
+        .map(|(f, a)| [*f, *a])
+        .collect::<Vec<_>>()
+        .into();
+    let resp = Plot::new("diagnosis")
+        .show_background(false)
+        .height(height)
+        .legend(Legend::default().position(egui_plot::Corner::RightTop))
+        .default_x_bounds(0.0, fmax)
+        .default_y_bounds(0.0, top * 1.25)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_scroll(false)
+        .x_axis_label("frequency (Hz)")
+        .y_axis_label(format!("squared envelope ({unit}²)"))
+        .show(ui, |p| {
+            let faults = [Fault::Inner, Fault::Outer, Fault::Ball, Fault::Cage];
+            let rate = |f: Fault| {
+                let c = &d.frequencies_hz;
+                match f {
+                    Fault::Inner => c.bpfi_hz,
+                    Fault::Outer => c.bpfo_hz,
+                    Fault::Ball => 2.0 * c.bsf_hz,
+                    Fault::Cage => c.ftf_hz,
+                }
+            };
+            for f in faults {
+                let r = rate(f);
+                let mut h = 1;
+                while h as f64 * r < fmax && h <= 6 && r > 0.0 {
+                    p.vline(
+                        VLine::new(if h == 1 { f.rate_label() } else { "" }, h as f64 * r)
+                            .color(fault_color(f).gamma_multiply(0.55))
+                            .style(LineStyle::dotted_loose())
+                            .width(1.0),
+                    );
+                    h += 1;
+                }
+            }
+            p.line(
+                Line::new("envelope", pts)
+                    .color(Color32::from_gray(225))
+                    .width(1.2),
+            );
+            let mut marks: Vec<(String, Color32, f64, usize)> = Vec::new();
+            for l in &d.lines {
+                let c = fault_color(l.fault);
+                let strong = l.prominence_db >= d.threshold_db;
+                let dot = egui_plot::Points::new("", vec![[l.freq_hz, l.amplitude]])
+                    .color(if strong { c } else { c.gamma_multiply(0.5) })
+                    .radius(if l.sideband == 0 { 3.5 } else { 2.0 });
+                p.points(dot);
+                if strong && l.sideband == 0 && l.fault != Fault::Cage {
+                    let name = if l.harmonic == 1 {
+                        l.fault.rate_label().to_string()
+                    } else {
+                        format!("{}×{}", l.harmonic, l.fault.rate_label())
+                    };
+                    let fault_rank = match Some(l.fault) == d.fault() {
+                        true => 0,
+                        false => 1,
+                    };
+                    marks.push((name, c, l.freq_hz, fault_rank));
+                }
+            }
+            // The verdict's lines first (they get the best places).
+            marks.sort_by_key(|m| m.3);
+            let t = current_transform(p);
+            let frame = *t.frame();
+            let ctx = p.ctx().clone();
+            let row_h = label_size(&ctx, "BPFO").y + 1.0;
+            let rows = ((0.5 * frame.height() / row_h).floor() as usize).clamp(1, 6);
+            let labels = marks
+                .into_iter()
+                .map(|(text, color, f, row)| {
+                    let size = label_size(&ctx, &text);
+                    PlotLabel {
+                        candidates: super::labels::beside_vertical_line(
+                            t.position_from_point_x(f),
+                            frame.top() + 3.0,
+                            size,
+                            row_h,
+                            row.min(rows - 1),
+                            rows,
+                        ),
+                        text,
+                        color,
+                    }
+                })
+                .collect();
+            let body = egui::TextStyle::Body.resolve(&ctx.global_style());
+            let line_h = ctx.fonts_mut(|f| f.row_height(&body)) + 3.0;
+            let legend = egui::Rect::from_min_max(
+                egui::pos2(frame.right() - 110.0, frame.top()),
+                egui::pos2(frame.right(), frame.top() + 5.0 * line_h + 16.0),
+            );
+            draw_labels(p, labels, &[legend], DIAGNOSIS_LABELS)
+        });
+    resp.response.on_hover_text(
+        "Squared envelope spectrum of the band the kurtogram chose. Dotted: each fault's \
+         frequency and harmonics from the kinematics (BPFI blue, BPFO orange, 2·BSF magenta, \
+         FTF grey); dots: the highest line within the slip tolerance, labelled when it stands \
+         out of the local floor by the verdict threshold; small dots: sidebands (BPFI ± f_s, \
+         2·BSF ± FTF).",
+    );
+    resp.inner
+}
+
+/// A diagnosis as a figure: the verdict, the record, the band and scores, and the envelope
+/// spectrum ([`diagnosis`]). For `ballpass diagnose --png` and the app's measured panel.
+pub fn diagnosis_figure(
+    ui: &mut egui::Ui,
+    d: &crate::analysis::diagnose::Diagnosis,
+    title: &str,
+    unit: &str,
+) {
+    let verdict = match d.verdict {
+        "inner" => "inner race fault",
+        "outer" => "outer race fault",
+        "ball" => "ball fault",
+        _ => "no fault found",
+    };
+    let vc = d
+        .fault()
+        .map_or(Color32::from_rgb(120, 230, 120), fault_color);
+    ui.horizontal(|ui| {
+        ui.heading("Verdict:");
+        ui.heading(egui::RichText::new(verdict).color(vc).strong());
+        ui.label(format!(
+            "   scores: inner {:.1} dB, outer {:.1} dB, ball {:.1} dB (a verdict needs {:.0} dB)",
+            d.scores.inner, d.scores.outer, d.scores.ball, d.threshold_db
+        ));
+    });
+    ui.label(title);
+    let f = &d.frequencies_hz;
+    ui.label(format!(
+        "{:.0} rpm (f_s {:.2} Hz): BPFO {:.2} Hz, BPFI {:.2} Hz, 2·BSF {:.2} Hz, FTF {:.2} Hz · \
+         band {:.0}–{:.0} Hz ({}spectral kurtosis {:.2}) · {:.0} Hz sampling, {:.1} s",
+        d.rpm,
+        f.shaft_hz,
+        f.bpfo_hz,
+        f.bpfi_hz,
+        2.0 * f.bsf_hz,
+        f.ftf_hz,
+        d.band.lo_hz,
+        d.band.hi_hz,
+        if d.band_from_kurtogram {
+            format!("kurtogram level {}, ", d.band.level)
+        } else {
+            "given, ".into()
+        },
+        d.band.kurtosis,
+        d.fs_hz,
+        d.duration_s
+    ));
+    let h = ui.available_height().max(120.0);
+    diagnosis(ui, d, unit, h);
+}
+
 #[cfg(test)]
 mod tests {
     use super::decimate_columns;

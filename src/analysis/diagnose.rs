@@ -1,0 +1,792 @@
+//! Bearing fault diagnosis of one vibration record (issue #12): the demodulation band chosen by
+//! the kurtogram, the squared envelope spectrum of that band, the fault lines searched in it
+//! with a tolerance for slip, a score per fault and a verdict. The same function diagnoses a
+//! measured record (the CWRU data) and a simulated one.
+//!
+//! **Band (the fast kurtogram, Antoni 2007, MSSP 21:108).** The spectral kurtosis of a band is
+//! the kurtosis of its complex envelope c, K = ⟨|c|⁴⟩/⟨|c|²⟩² − 2: zero for stationary Gaussian
+//! noise, large where impacts excite the structure. The bands are Antoni's 1/3-binary tree:
+//! level k (k = 0, 1, 2, …) splits [0, f_s/2] into 2^k bands and level k + 0.6 (k ≥ 1) into
+//! 3·2^(k−1). Antoni computes the tree with quasi-analytic filters; here each band is cut from
+//! one FFT of the record with ideal (brick-wall) edges, the FFT-based variant of the same
+//! estimator, which costs one forward transform and about one inverse transform per level.
+//! Bands narrower than [`DiagnoseConfig::min_band_hz`] (default three times the highest fault
+//! frequency plus the shaft frequency, so the envelope holds the first three harmonics and
+//! their sidebands) are not considered; the band of highest K among the rest is chosen.
+//!
+//! **Envelope spectrum.** The squared envelope |c|² of the chosen band (Randall & Antoni 2011,
+//! MSSP 25:485, recommend the squared envelope), sampled at twice the band's width so that
+//! |c|² does not alias, mean removed, and its amplitude spectrum averaged over Hann segments
+//! with half overlap (Welch; [`DiagnoseConfig::segment_s`], default 2 s: 0.5 Hz lines and,
+//! for a 10 s record, nine averages, which keeps the noise's maxima within about 4 dB of its
+//! median). Unit: the record's unit squared (g² for the CWRU accelerometers).
+//!
+//! **Lines.** For each fault rate f (BPFO, BPFI, 2·BSF — a ball defect strikes both races once
+//! per spin revolution — and FTF for reference) the fundamental is the highest line within
+//! ±[`DiagnoseConfig::slip_tolerance`] (default 2 %: rolling elements slip by 1–2 %, Randall &
+//! Antoni 2011) of f; harmonic h is then searched at h times the fundamental found, within
+//! ±(0.5 % + one line). Sidebands are marked at ±f_s around the inner-race lines (the defect
+//! turns with the shaft through the load zone) and at ±FTF around the ball lines (the ball
+//! turns with the cage). A line's prominence is its height over the local floor, the median of
+//! the envelope spectrum within ±f/2 of it, in dB (20 log₁₀ of the amplitude ratio).
+//!
+//! **Score and verdict.** A fault's score is the mean over its first
+//! [`DiagnoseConfig::harmonics`] harmonics of the prominence, negative values counted as 0, dB.
+//! The verdict is the fault (inner, outer, ball) of highest score when that score and the
+//! prominence of its fundamental both reach [`DiagnoseConfig::threshold_db`] (default 15 dB)
+//! and the band is impulsive, its spectral kurtosis at least [`DiagnoseConfig::min_kurtosis`]
+//! (default 0.5); "none" otherwise. Both defaults were set on the four shared CWRU records and
+//! the simulated 6205 (README, "Diagnosis"): the healthy record's best score is 13 dB, in a band
+//! of kurtosis 0.24, against 29–34 dB and kurtosis 1.6–3.9 for the inner and outer race faults.
+//! A localised defect makes its band impulsive; lines in a nearly Gaussian band are reported,
+//! with their scores, but give no verdict.
+//!
+//! **Measured rates.** Each fault's rate is also estimated from the lines found, the
+//! least-squares slope Σ h f_h / Σ h² of the harmonics' frequencies (each refined by a parabola
+//! through the log amplitudes of its three highest bins), which resolves a shift of the rate
+//! far below the line spacing: slip and the contact angle put the CWRU record 130's BPFO 0.4 %
+//! above the kinematic value.
+
+use rustfft::FftPlanner;
+use rustfft::num_complex::Complex;
+use serde::Serialize;
+
+use super::AnalysisError;
+use super::spectrum::{Spectrum, Window};
+use crate::physics::kinematics::CharacteristicFrequencies;
+
+/// The choices of a diagnosis; [`Default`] gives the documented defaults.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiagnoseConfig {
+    /// Deepest kurtogram level (bands of f_s/2^(level+1)); default 6.
+    pub max_level: u32,
+    /// Narrowest band considered, Hz (None: 3 × the highest fault frequency + f_s).
+    pub min_band_hz: Option<f64>,
+    /// A demodulation band given by the user, Hz (None: the kurtogram chooses).
+    pub band_hz: Option<(f64, f64)>,
+    /// Relative tolerance of the fundamentals' search, for slip (default 0.02).
+    pub slip_tolerance: f64,
+    /// Harmonics per fault (default 3).
+    pub harmonics: usize,
+    /// Score and fundamental prominence needed for a verdict, dB (default 15).
+    pub threshold_db: f64,
+    /// Spectral kurtosis the band needs for a verdict (default 0.5).
+    pub min_kurtosis: f64,
+    /// Highest frequency of the envelope spectrum kept, Hz (None: 3.5 × the highest fault
+    /// frequency, within the band's width).
+    pub max_freq_hz: Option<f64>,
+    /// Welch segment length, s (default 2; at most a quarter of the record).
+    pub segment_s: f64,
+}
+
+impl Default for DiagnoseConfig {
+    fn default() -> Self {
+        Self {
+            max_level: 6,
+            min_band_hz: None,
+            band_hz: None,
+            slip_tolerance: 0.02,
+            harmonics: 3,
+            threshold_db: 15.0,
+            min_kurtosis: 0.5,
+            max_freq_hz: None,
+            segment_s: 2.0,
+        }
+    }
+}
+
+/// A fault kind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Fault {
+    /// Outer race: lines at BPFO.
+    Outer,
+    /// Inner race: BPFI, sidebands ±f_s.
+    Inner,
+    /// Ball: 2·BSF, sidebands ±FTF.
+    Ball,
+    /// Cage: FTF (marked, not scored).
+    Cage,
+}
+
+impl Fault {
+    /// "outer", "inner", "ball", "cage".
+    pub fn name(self) -> &'static str {
+        match self {
+            Fault::Outer => "outer",
+            Fault::Inner => "inner",
+            Fault::Ball => "ball",
+            Fault::Cage => "cage",
+        }
+    }
+
+    /// The label of its rate: "BPFO", "BPFI", "2·BSF", "FTF".
+    pub fn rate_label(self) -> &'static str {
+        match self {
+            Fault::Outer => "BPFO",
+            Fault::Inner => "BPFI",
+            Fault::Ball => "2·BSF",
+            Fault::Cage => "FTF",
+        }
+    }
+}
+
+/// One line found in the envelope spectrum.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Line {
+    /// Whose line.
+    pub fault: Fault,
+    /// Harmonic number (1: the fault rate).
+    pub harmonic: usize,
+    /// Sideband order: −1, 0 (the harmonic itself) or +1 (± f_s for inner, ± FTF for ball).
+    pub sideband: i32,
+    /// Where the kinematics put it, Hz.
+    pub expected_hz: f64,
+    /// Where the highest line of its search window is, Hz.
+    pub freq_hz: f64,
+    /// Its amplitude, the record's unit squared.
+    pub amplitude: f64,
+    /// Its height over the local median, dB.
+    pub prominence_db: f64,
+}
+
+/// One fault's score, dB.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Scores {
+    /// Inner race.
+    pub inner: f64,
+    /// Outer race.
+    pub outer: f64,
+    /// Ball.
+    pub ball: f64,
+}
+
+/// A band of the kurtogram.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Band {
+    /// Kurtogram level (0, 1, 1.6, 2, 2.6, …).
+    pub level: f64,
+    /// Low edge, Hz.
+    pub lo_hz: f64,
+    /// High edge, Hz.
+    pub hi_hz: f64,
+    /// Spectral kurtosis of the band (0 for Gaussian noise).
+    pub kurtosis: f64,
+}
+
+/// A kurtogram level: its bands' kurtosis, low to high frequency.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Level {
+    /// Level (0, 1, 1.6, …).
+    pub level: f64,
+    /// Band width, Hz.
+    pub band_width_hz: f64,
+    /// Kurtosis of each band.
+    pub kurtosis: Vec<f64>,
+    /// Whether its bands were wide enough to be chosen.
+    pub eligible: bool,
+}
+
+/// The diagnosis of a record.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Diagnosis {
+    /// "inner", "outer", "ball" or "none".
+    pub verdict: &'static str,
+    /// Per-fault scores, dB.
+    pub scores: Scores,
+    /// The demodulation band.
+    pub band: Band,
+    /// Whether the band was chosen by the kurtogram (false: given).
+    pub band_from_kurtogram: bool,
+    /// The kurtogram (empty when the band was given).
+    pub kurtogram: Vec<Level>,
+    /// Sampling rate, Hz.
+    pub fs_hz: f64,
+    /// Shaft speed, rpm.
+    pub rpm: f64,
+    /// The fault frequencies used, Hz.
+    pub frequencies_hz: CharacteristicFrequencies,
+    /// The lines found (fault harmonics and sidebands).
+    pub lines: Vec<Line>,
+    /// The squared envelope spectrum.
+    #[serde(skip)]
+    pub envelope_spectrum: Spectrum,
+    /// The record's length, s.
+    pub duration_s: f64,
+    /// The verdict threshold used, dB.
+    pub threshold_db: f64,
+    /// The band's kurtosis needed for a verdict.
+    pub min_kurtosis: f64,
+    /// Each fault's rate estimated from its harmonics found, Hz.
+    pub measured_rates_hz: Rates,
+}
+
+/// A rate per scored fault, Hz.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Rates {
+    /// BPFI.
+    pub inner: f64,
+    /// BPFO.
+    pub outer: f64,
+    /// 2·BSF.
+    pub ball: f64,
+}
+
+impl Diagnosis {
+    /// The verdict's fault, if any.
+    pub fn fault(&self) -> Option<Fault> {
+        match self.verdict {
+            "inner" => Some(Fault::Inner),
+            "outer" => Some(Fault::Outer),
+            "ball" => Some(Fault::Ball),
+            _ => None,
+        }
+    }
+
+    /// The line of `fault`'s harmonic `h` (sideband 0), if searched.
+    pub fn line(&self, fault: Fault, h: usize) -> Option<&Line> {
+        self.lines
+            .iter()
+            .find(|l| l.fault == fault && l.harmonic == h && l.sideband == 0)
+    }
+}
+
+/// The fault rates of `freqs`: (fault, rate Hz, sideband spacing Hz).
+fn rates(freqs: &CharacteristicFrequencies) -> [(Fault, f64, f64); 4] {
+    [
+        (Fault::Outer, freqs.bpfo_hz, 0.0),
+        (Fault::Inner, freqs.bpfi_hz, freqs.shaft_hz),
+        (Fault::Ball, 2.0 * freqs.bsf_hz, freqs.ftf_hz),
+        (Fault::Cage, freqs.ftf_hz, 0.0),
+    ]
+}
+
+/// Diagnoses `samples` taken at `fs_hz` from a bearing whose fault frequencies at its speed
+/// `rpm` are `freqs`.
+pub fn diagnose(
+    samples: &[f64],
+    fs_hz: f64,
+    rpm: f64,
+    freqs: &CharacteristicFrequencies,
+    cfg: &DiagnoseConfig,
+) -> Result<Diagnosis, AnalysisError> {
+    if !(fs_hz > 0.0 && fs_hz.is_finite()) {
+        return Err(AnalysisError::Invalid(format!(
+            "sampling rate {fs_hz} Hz: must be positive"
+        )));
+    }
+    let n = samples.len();
+    let duration_s = n as f64 / fs_hz;
+    let highest = freqs.bpfo_hz.max(freqs.bpfi_hz).max(2.0 * freqs.bsf_hz);
+    if !(highest > 0.0) {
+        return Err(AnalysisError::Invalid(
+            "the bearing does not turn (no fault frequency): give a speed".into(),
+        ));
+    }
+    // At least ten periods of the slowest scored fault rate and 64 samples.
+    let slowest = freqs.bpfo_hz.min(freqs.bpfi_hz).min(2.0 * freqs.bsf_hz);
+    let need_s = (10.0 / slowest).max(64.0 / fs_hz);
+    if duration_s < need_s {
+        return Err(AnalysisError::Invalid(format!(
+            "the record is {duration_s:.3} s long: at least {need_s:.3} s (ten periods of the \
+             slowest fault frequency, {slowest:.2} Hz) are needed"
+        )));
+    }
+    let nyquist = fs_hz / 2.0;
+    if highest * 1.5 > nyquist {
+        return Err(AnalysisError::Invalid(format!(
+            "sampling rate {fs_hz} Hz: too low for the fault frequencies (up to {highest:.1} Hz); \
+             at least {:.0} Hz is needed",
+            highest * 3.0
+        )));
+    }
+    if samples.iter().any(|v| !v.is_finite()) {
+        return Err(AnalysisError::Invalid(
+            "the record has a sample that is not a finite number".into(),
+        ));
+    }
+
+    // One FFT of the whole record, mean removed.
+    let mean = samples.iter().sum::<f64>() / n as f64;
+    let mut planner = FftPlanner::<f64>::new();
+    let mut spec: Vec<Complex<f64>> = samples
+        .iter()
+        .map(|&x| Complex::new(x - mean, 0.0))
+        .collect();
+    planner.plan_fft_forward(n).process(&mut spec);
+    let df = fs_hz / n as f64;
+
+    let min_band = cfg
+        .min_band_hz
+        .unwrap_or(3.0 * highest + freqs.shaft_hz)
+        .min(nyquist);
+    let (band, kurtogram, from_kurtogram) = match cfg.band_hz {
+        Some((lo, hi)) => {
+            if !(lo >= 0.0 && hi > lo && hi <= nyquist) {
+                return Err(AnalysisError::Invalid(format!(
+                    "band [{lo}, {hi}] Hz: must lie within [0, {nyquist}] Hz with lo < hi"
+                )));
+            }
+            if hi - lo < highest {
+                return Err(AnalysisError::Invalid(format!(
+                    "band [{lo}, {hi}] Hz: narrower than the highest fault frequency \
+                     ({highest:.1} Hz), whose lines it could not hold"
+                )));
+            }
+            let c = complex_envelope(&spec, df, lo, hi, 1, &mut planner);
+            let band = Band {
+                level: f64::NAN,
+                lo_hz: lo,
+                hi_hz: hi,
+                kurtosis: kurtosis(&c),
+            };
+            (band, Vec::new(), false)
+        }
+        None => {
+            let (band, levels) =
+                kurtogram(&spec, df, nyquist, cfg.max_level, min_band, &mut planner);
+            (band, levels, true)
+        }
+    };
+
+    // The squared envelope at twice the band's width, and its averaged spectrum.
+    let c = complex_envelope(&spec, df, band.lo_hz, band.hi_hz, 2, &mut planner);
+    let env_rate_hz = c.len() as f64 / duration_s;
+    let sq: Vec<f64> = c.iter().map(|z| z.norm_sqr()).collect();
+    let width = band.hi_hz - band.lo_hz;
+    let max_freq = cfg
+        .max_freq_hz
+        .unwrap_or(3.5 * highest)
+        .min(width)
+        .min(env_rate_hz / 2.0);
+    let segment_s = cfg
+        .segment_s
+        .min(duration_s / 4.0)
+        .max(4.0 / slowest.max(1e-9))
+        .min(duration_s);
+    let ses = welch(&sq, 1.0 / env_rate_hz, segment_s, max_freq, &mut planner);
+
+    // Lines and scores.
+    let res = ses.resolution_hz();
+    let mut lines = Vec::new();
+    let mut scores = Scores::default();
+    let mut fundamental_db = Scores::default();
+    let mut measured = Rates::default();
+    for (fault, rate, side) in rates(freqs) {
+        let mut sum = 0.0;
+        let (mut hf, mut hh) = (0.0, 0.0);
+        let mut f1 = rate;
+        for h in 1..=cfg.harmonics.max(1) {
+            let (centre, half) = if h == 1 {
+                (rate, (cfg.slip_tolerance * rate).max(1.5 * res))
+            } else {
+                let c = h as f64 * f1;
+                (c, 0.005 * c + h as f64 * res)
+            };
+            if centre + half > max_freq {
+                break;
+            }
+            let Some(line) = find_line(&ses, fault, h, 0, h as f64 * rate, centre, half, rate)
+            else {
+                break;
+            };
+            if h == 1 {
+                f1 = line.freq_hz;
+                match fault {
+                    Fault::Inner => fundamental_db.inner = line.prominence_db,
+                    Fault::Outer => fundamental_db.outer = line.prominence_db,
+                    Fault::Ball => fundamental_db.ball = line.prominence_db,
+                    Fault::Cage => {}
+                }
+            }
+            sum += line.prominence_db.max(0.0);
+            hf += h as f64 * line.freq_hz;
+            hh += (h * h) as f64;
+            lines.push(line);
+            if side > 0.0 {
+                for sb in [-1, 1] {
+                    let c = line.freq_hz + sb as f64 * side;
+                    let half = cfg.slip_tolerance * side + res;
+                    if c - half > 2.0 * res
+                        && c + half <= max_freq
+                        && let Some(l) = find_line(
+                            &ses,
+                            fault,
+                            h,
+                            sb,
+                            h as f64 * rate + sb as f64 * side,
+                            c,
+                            half,
+                            rate,
+                        )
+                    {
+                        lines.push(l);
+                    }
+                }
+            }
+        }
+        let score = sum / cfg.harmonics.max(1) as f64;
+        let est = if hh > 0.0 { hf / hh } else { 0.0 };
+        match fault {
+            Fault::Inner => (scores.inner, measured.inner) = (score, est),
+            Fault::Outer => (scores.outer, measured.outer) = (score, est),
+            Fault::Ball => (scores.ball, measured.ball) = (score, est),
+            Fault::Cage => {}
+        }
+    }
+    let candidates = [
+        ("inner", scores.inner, fundamental_db.inner),
+        ("outer", scores.outer, fundamental_db.outer),
+        ("ball", scores.ball, fundamental_db.ball),
+    ];
+    let best = candidates
+        .iter()
+        .copied()
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .filter(|(_, s, p)| {
+            *s >= cfg.threshold_db && *p >= cfg.threshold_db && band.kurtosis >= cfg.min_kurtosis
+        });
+    Ok(Diagnosis {
+        verdict: best.map_or("none", |b| b.0),
+        scores,
+        band,
+        band_from_kurtogram: from_kurtogram,
+        kurtogram,
+        fs_hz,
+        rpm,
+        frequencies_hz: *freqs,
+        lines,
+        envelope_spectrum: ses,
+        duration_s,
+        threshold_db: cfg.threshold_db,
+        min_kurtosis: cfg.min_kurtosis,
+        measured_rates_hz: measured,
+    })
+}
+
+/// The highest line of `ses` within `centre ± half`, with its prominence over the median within
+/// ±`rate`/2 (at least ten lines each side).
+#[allow(clippy::too_many_arguments)]
+fn find_line(
+    ses: &Spectrum,
+    fault: Fault,
+    harmonic: usize,
+    sideband: i32,
+    expected_hz: f64,
+    centre: f64,
+    half: f64,
+    rate: f64,
+) -> Option<Line> {
+    let res = ses.resolution_hz();
+    let idx = |f: f64| ((f / res).round().max(1.0) as usize).min(ses.amplitude.len() - 1);
+    let (a, b) = (idx(centre - half), idx(centre + half));
+    let k = (a..=b).max_by(|&i, &j| ses.amplitude[i].total_cmp(&ses.amplitude[j]))?;
+    let w = (rate / 2.0).max(10.0 * res);
+    let (lo, hi) = (idx(ses.freq_hz[k] - w), idx(ses.freq_hz[k] + w));
+    let mut around: Vec<f64> = ses.amplitude[lo..=hi].to_vec();
+    around.sort_by(f64::total_cmp);
+    let floor = around[around.len() / 2];
+    let amplitude = ses.amplitude[k];
+    // The peak between bins: a parabola through the log amplitudes of the bin and its two
+    // neighbours (for a Hann window within about 1 % of a bin).
+    let mut freq_hz = ses.freq_hz[k];
+    if k > 0 && k + 1 < ses.amplitude.len() {
+        let (l, c, r) = (
+            ses.amplitude[k - 1].max(1e-300).ln(),
+            amplitude.max(1e-300).ln(),
+            ses.amplitude[k + 1].max(1e-300).ln(),
+        );
+        let den = l - 2.0 * c + r;
+        if den < 0.0 {
+            freq_hz += (0.5 * (l - r) / den).clamp(-0.5, 0.5) * res;
+        }
+    }
+    let prominence_db = if floor > 0.0 && amplitude > 0.0 {
+        20.0 * (amplitude / floor).log10()
+    } else {
+        0.0
+    };
+    Some(Line {
+        fault,
+        harmonic,
+        sideband,
+        expected_hz,
+        freq_hz,
+        amplitude,
+        prominence_db,
+    })
+}
+
+/// The complex envelope of [`lo_hz`, `hi_hz`] cut from the record's spectrum `spec` (bin width
+/// `df`), shifted to 0 Hz and sampled at `oversample` times the band's width.
+fn complex_envelope(
+    spec: &[Complex<f64>],
+    df: f64,
+    lo_hz: f64,
+    hi_hz: f64,
+    oversample: usize,
+    planner: &mut FftPlanner<f64>,
+) -> Vec<Complex<f64>> {
+    let n = spec.len();
+    let half = n.div_ceil(2); // bins 1..half are the positive frequencies
+    let k_lo = ((lo_hz / df).ceil() as usize).clamp(1, half);
+    let k_hi = ((hi_hz / df).ceil() as usize).clamp(k_lo + 1, half.max(k_lo + 1));
+    let m = (k_hi - k_lo).max(2) * oversample;
+    let mut buf = vec![Complex::new(0.0, 0.0); m];
+    for (i, k) in (k_lo..k_hi.min(n)).enumerate() {
+        buf[i] = spec[k];
+    }
+    planner.plan_fft_inverse(m).process(&mut buf);
+    // Scaled so that |c| is the band-passed signal's envelope: 2/n (one-sided, doubled).
+    let s = 2.0 / n as f64;
+    buf.iter_mut().for_each(|z| *z *= s);
+    buf
+}
+
+/// K = ⟨|c|⁴⟩/⟨|c|²⟩² − 2.
+fn kurtosis(c: &[Complex<f64>]) -> f64 {
+    let (mut s2, mut s4) = (0.0, 0.0);
+    for z in c {
+        let p = z.norm_sqr();
+        s2 += p;
+        s4 += p * p;
+    }
+    let m = c.len() as f64;
+    if s2 > 0.0 {
+        (s4 / m) / (s2 / m).powi(2) - 2.0
+    } else {
+        0.0
+    }
+}
+
+/// The 1/3-binary kurtogram up to `max_level`, and the band of highest kurtosis among those at
+/// least `min_band_hz` wide.
+fn kurtogram(
+    spec: &[Complex<f64>],
+    df: f64,
+    nyquist: f64,
+    max_level: u32,
+    min_band_hz: f64,
+    planner: &mut FftPlanner<f64>,
+) -> (Band, Vec<Level>) {
+    let mut levels = Vec::new();
+    let mut best: Option<Band> = None;
+    let mut split = |level: f64, nb: usize, levels: &mut Vec<Level>| {
+        let w = nyquist / nb as f64;
+        let eligible = w >= min_band_hz * (1.0 - 1e-9);
+        let kurt: Vec<f64> = (0..nb)
+            .map(|b| {
+                let (lo, hi) = (b as f64 * w, (b + 1) as f64 * w);
+                let c = complex_envelope(spec, df, lo, hi, 1, planner);
+                let k = kurtosis(&c);
+                if eligible && best.is_none_or(|bb| k > bb.kurtosis) {
+                    best = Some(Band {
+                        level,
+                        lo_hz: lo,
+                        hi_hz: hi,
+                        kurtosis: k,
+                    });
+                }
+                k
+            })
+            .collect();
+        levels.push(Level {
+            level,
+            band_width_hz: w,
+            kurtosis: kurt,
+            eligible,
+        });
+    };
+    split(0.0, 1, &mut levels);
+    for k in 1..=max_level {
+        split(k as f64, 1 << k, &mut levels);
+        if k < max_level {
+            split(k as f64 + 0.6, 3 << (k - 1), &mut levels);
+        }
+    }
+    let band = best.unwrap_or(Band {
+        level: 0.0,
+        lo_hz: 0.0,
+        hi_hz: nyquist,
+        kurtosis: levels
+            .first()
+            .and_then(|l| l.kurtosis.first().copied())
+            .unwrap_or(0.0),
+    });
+    (band, levels)
+}
+
+/// Welch's averaged amplitude spectrum of `x` (Hann segments of `segment_s`, half overlap,
+/// each segment's mean removed) up to `max_freq_hz`.
+fn welch(
+    x: &[f64],
+    dt_s: f64,
+    segment_s: f64,
+    max_freq_hz: f64,
+    planner: &mut FftPlanner<f64>,
+) -> Spectrum {
+    let n = x.len();
+    let l = ((segment_s / dt_s).round() as usize).clamp(8, n.max(8));
+    if n < l {
+        return Spectrum::default();
+    }
+    let w = Window::Hann.coefficients(l);
+    let wsum: f64 = w.iter().sum();
+    let fft = planner.plan_fft_forward(l);
+    let df = 1.0 / (l as f64 * dt_s);
+    let kmax = ((max_freq_hz / df).floor() as usize).min(l / 2);
+    let mut power = vec![0.0; kmax + 1];
+    let step = (l / 2).max(1);
+    let mut count = 0usize;
+    let mut buf = vec![Complex::new(0.0, 0.0); l];
+    let mut start = 0;
+    while start + l <= n {
+        let seg = &x[start..start + l];
+        let mean = seg.iter().sum::<f64>() / l as f64;
+        for ((b, &v), &wi) in buf.iter_mut().zip(seg).zip(&w) {
+            *b = Complex::new((v - mean) * wi, 0.0);
+        }
+        fft.process(&mut buf);
+        for (p, b) in power.iter_mut().zip(&buf) {
+            *p += b.norm_sqr();
+        }
+        count += 1;
+        start += step;
+    }
+    let scale = 2.0 / wsum;
+    Spectrum {
+        freq_hz: (0..=kmax).map(|k| k as f64 * df).collect(),
+        amplitude: power
+            .iter()
+            .enumerate()
+            .map(|(k, p)| (p / count as f64).sqrt() * if k == 0 { 1.0 } else { scale })
+            .collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::TAU;
+
+    /// A CWRU-like bearing at 1797 rpm: f_s 29.95 Hz, BPFO 107.4, BPFI 162.2, BSF 70.6, FTF 11.9.
+    fn freqs() -> CharacteristicFrequencies {
+        let fs = 1797.0 / 60.0;
+        CharacteristicFrequencies {
+            shaft_hz: fs,
+            ftf_hz: 0.39828 * fs,
+            bpf_hz: 3.5848 * fs,
+            bpfo_hz: 3.5848 * fs,
+            bpfi_hz: 5.4152 * fs,
+            bsf_hz: 2.3567 * fs,
+        }
+    }
+
+    /// A small deterministic generator (xorshift) for the tests' noise.
+    struct Noise(u64);
+    impl Noise {
+        fn uniform(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn gauss(&mut self) -> f64 {
+            let (u, v) = (self.uniform().max(1e-300), self.uniform());
+            (-2.0 * u.ln()).sqrt() * (TAU * v).cos()
+        }
+    }
+
+    /// Impacts every 1/`rate` s, each ringing a 3.5 kHz resonance (ζ = 3 %) for a few ms, in
+    /// white noise: the textbook signal of a localised fault (Randall & Antoni 2011, Fig. 3),
+    /// 12 kHz, 10 s.
+    fn impacts(rate_hz: f64, amp: f64, modulation_hz: f64, seed: u64) -> Vec<f64> {
+        let fs = 12_000.0;
+        let n = 120_000;
+        let mut noise = Noise(seed);
+        let mut x: Vec<f64> = (0..n).map(|_| noise.gauss()).collect();
+        let (fr, zeta) = (3500.0, 0.03);
+        let wr = TAU * fr;
+        let mut t_imp = 0.013;
+        while t_imp < n as f64 / fs {
+            let a = amp * (1.0 + 0.5 * (TAU * modulation_hz * t_imp).cos());
+            let k0 = (t_imp * fs).ceil() as usize;
+            for (k, v) in x.iter_mut().enumerate().skip(k0).take(120) {
+                let t = k as f64 / fs - t_imp;
+                *v += a * (-zeta * wr * t).exp() * (wr * t).sin();
+            }
+            t_imp += 1.0 / rate_hz;
+        }
+        x
+    }
+
+    #[test]
+    fn gaussian_noise_has_zero_spectral_kurtosis_and_no_fault() {
+        let mut noise = Noise(7);
+        let x: Vec<f64> = (0..120_000).map(|_| noise.gauss()).collect();
+        let d = diagnose(&x, 12_000.0, 1797.0, &freqs(), &DiagnoseConfig::default()).unwrap();
+        assert_eq!(d.verdict, "none", "{:?}", d.scores);
+        // The kurtosis estimate of n samples of Gaussian noise has a standard deviation of about
+        // √(4/n_band); the largest of the ~100 bands stays below 0.3.
+        for l in &d.kurtogram {
+            for k in &l.kurtosis {
+                assert!(k.abs() < 0.3, "level {} K = {k}", l.level);
+            }
+        }
+    }
+
+    #[test]
+    fn finds_the_resonance_band_and_an_outer_race_fault() {
+        let f = freqs();
+        let x = impacts(f.bpfo_hz, 6.0, 0.0, 3);
+        let d = diagnose(&x, 12_000.0, 1797.0, &f, &DiagnoseConfig::default()).unwrap();
+        assert_eq!(d.verdict, "outer", "{:?}", d.scores);
+        assert!(
+            d.band.lo_hz <= 3500.0 && d.band.hi_hz >= 3500.0,
+            "{:?}",
+            d.band
+        );
+        let l = d.line(Fault::Outer, 1).unwrap();
+        // Within one line (0.5 Hz) of the impact rate.
+        assert!((l.freq_hz - f.bpfo_hz).abs() <= d.envelope_spectrum.resolution_hz());
+        assert!(d.line(Fault::Outer, 3).unwrap().prominence_db > 10.0);
+    }
+
+    #[test]
+    fn inner_race_fault_with_shaft_sidebands() {
+        let f = freqs();
+        let x = impacts(f.bpfi_hz, 6.0, f.shaft_hz, 5);
+        let d = diagnose(&x, 12_000.0, 1797.0, &f, &DiagnoseConfig::default()).unwrap();
+        assert_eq!(d.verdict, "inner", "{:?}", d.scores);
+        let sb = d
+            .lines
+            .iter()
+            .find(|l| l.fault == Fault::Inner && l.harmonic == 1 && l.sideband == 1)
+            .unwrap();
+        assert!((sb.freq_hz - (f.bpfi_hz + f.shaft_hz)).abs() < 1.0);
+        assert!(sb.prominence_db > 6.0, "{sb:?}");
+    }
+
+    #[test]
+    fn slip_within_the_tolerance_is_found() {
+        // Impacts 1.5 % slower than the kinematics (the cage slipping): still "outer".
+        let f = freqs();
+        let x = impacts(f.bpfo_hz * 0.985, 6.0, 0.0, 9);
+        let d = diagnose(&x, 12_000.0, 1797.0, &f, &DiagnoseConfig::default()).unwrap();
+        assert_eq!(d.verdict, "outer", "{:?}", d.scores);
+    }
+
+    #[test]
+    fn bad_inputs_are_refused() {
+        let f = freqs();
+        let x = vec![0.0; 1000];
+        assert!(diagnose(&x, 12_000.0, 1797.0, &f, &DiagnoseConfig::default()).is_err());
+        let x = vec![0.0; 120_000];
+        assert!(diagnose(&x, 200.0, 1797.0, &f, &DiagnoseConfig::default()).is_err());
+        let cfg = DiagnoseConfig {
+            band_hz: Some((3000.0, 3050.0)),
+            ..Default::default()
+        };
+        assert!(diagnose(&x, 12_000.0, 1797.0, &f, &cfg).is_err());
+    }
+}

@@ -1,0 +1,252 @@
+//! `ballpass diagnose`: the fault diagnosis of a measured record or of the simulated scenario
+//! ([`crate::analysis::diagnose`]).
+
+use std::path::Path;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use serde_json::json;
+
+use super::args::{DiagnoseArgs, ScenarioArgs};
+use super::{check_out, check_range, check_rpm, print_json, usage};
+use crate::analysis::diagnose::{DiagnoseConfig, Diagnosis, diagnose};
+use crate::export::write_atomic_with;
+use crate::physics::kinematics::Kinematics;
+use crate::scenario::Scenario;
+
+/// The preset `diagnose` uses when none is named: the CWRU records' bearing.
+pub const DIAGNOSE_PRESET: &str = "6205-2rs-steel";
+
+/// What was diagnosed.
+pub(crate) struct Source {
+    /// "file, channel" or "simulated …".
+    pub label: String,
+    /// The samples.
+    pub samples: Vec<f64>,
+    /// Their unit ("g", "m/s²").
+    pub unit: String,
+    /// Sampling rate, Hz.
+    pub fs_hz: f64,
+    /// Shaft speed, rpm.
+    pub rpm: f64,
+}
+
+pub(super) fn run(sargs: &ScenarioArgs, a: &DiagnoseArgs) -> Result<ExitCode> {
+    for (flag, p) in [("--png", &a.png), ("--out", &a.out)] {
+        if let Some(p) = p {
+            check_out(flag, p)?;
+        }
+    }
+    if let Some(f) = a.fs {
+        check_range("--fs", f, 100.0, 10e6, "Hz")?;
+    }
+    if let Some(r) = a.rpm {
+        check_rpm("--rpm", r)?;
+    }
+    check_range("--threshold-db", a.threshold_db, 0.0, 100.0, "dB")?;
+    check_range("--slip-tolerance", a.slip_tolerance, 0.0, 0.1, "")?;
+    check_range("--min-kurtosis", a.min_kurtosis, -2.0, 1000.0, "")?;
+    let sargs = if sargs.preset.is_none() && sargs.scenario.is_none() {
+        ScenarioArgs {
+            preset: Some(DIAGNOSE_PRESET.into()),
+            ..sargs.clone()
+        }
+    } else {
+        sargs.clone()
+    };
+    let s = sargs.load()?;
+    let source = match &a.measured {
+        Some(path) => measured_source(path, a, &s)?,
+        None => simulated_source(&s, a)?,
+    };
+    let cfg = DiagnoseConfig {
+        band_hz: a.band_lo_hz.zip(a.band_hi_hz),
+        threshold_db: a.threshold_db,
+        slip_tolerance: a.slip_tolerance,
+        min_kurtosis: a.min_kurtosis,
+        ..Default::default()
+    };
+    let d = diagnosis_of(&s, &source, &cfg)?;
+    if let Some(out) = &a.out {
+        write_atomic_with(out, |w| {
+            writeln!(
+                w,
+                "freq_hz,envelope_amplitude_{}2",
+                source.unit.replace('/', "_")
+            )?;
+            let e = &d.envelope_spectrum;
+            for (f, v) in e.freq_hz.iter().zip(&e.amplitude) {
+                writeln!(w, "{f},{v:e}")?;
+            }
+            Ok::<(), std::io::Error>(())
+        })?;
+    }
+    if let Some(png) = &a.png {
+        super::render::diagnosis_png(png, &d, &source.label, &source.unit, &s.name)?;
+    }
+    if a.json {
+        let mut v = serde_json::to_value(&d)?;
+        v["band_hz"] = json!([d.band.lo_hz, d.band.hi_hz]);
+        v["record"] = json!({
+            "source": source.label,
+            "samples": source.samples.len(),
+            "unit": source.unit,
+        });
+        v["bearing"] = json!(s.name);
+        return print_json(&v);
+    }
+    print_text(&d, &source, &s.name);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Reads the measured record of `a` for scenario `s`.
+fn measured_source(path: &Path, a: &DiagnoseArgs, s: &Scenario) -> Result<Source> {
+    let r = crate::measured::read(path, a.channel.as_deref(), a.fs, a.rpm)
+        .map_err(|e| super::UsageError(e.to_string()))?;
+    let Some(fs_hz) = r.fs_hz else {
+        return usage(format!(
+            "--measured {}: the file does not hold its sampling rate: give --fs (the CWRU \
+             records: --fs 12000)",
+            path.display()
+        ));
+    };
+    let rpm = r.rpm.unwrap_or(s.shaft_speed_rpm);
+    check_rpm("the record's speed (--rpm)", rpm)?;
+    let unit = if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("mat"))
+    {
+        "g"
+    } else {
+        "unit"
+    };
+    Ok(Source {
+        label: format!("{}, {}", path.display(), r.channel),
+        samples: r.samples,
+        unit: unit.into(),
+        fs_hz,
+        rpm,
+    })
+}
+
+/// The simulated sensor signal of scenario `s` at `a`'s speed.
+fn simulated_source(s: &Scenario, a: &DiagnoseArgs) -> Result<Source> {
+    if a.channel.is_some() || a.fs.is_some() {
+        return usage("--channel and --fs are for a --measured record");
+    }
+    check_range("--record", a.record, 0.5, 100.0, "s")?;
+    check_range("--settle", a.settle, 0.0, 100.0, "s")?;
+    let rpm = a.rpm.unwrap_or(s.shaft_speed_rpm);
+    let dt = s.assembly.time_step_s;
+    if s.sensor.sample_rate_hz * 2.0 * dt > 1.0 + 1e-9 {
+        return usage(format!(
+            "signal.sensor_rate_hz = {}: must be at most half the integration rate, 1/(2 dt) = \
+             {} Hz; use a finer solver.time_step_s or a lower signal.sensor_rate_hz",
+            s.sensor.sample_rate_hz,
+            0.5 / dt
+        ));
+    }
+    let model = std::sync::Arc::new(crate::physics::BearingModel::new(&s.assembly)?);
+    super::check_step_at("--rpm", rpm, &model)?;
+    let sig =
+        crate::analysis::sensor::sensor_signal(&model, &s.sensor, rpm, a.settle, a.record, None)?;
+    Ok(Source {
+        label: format!("simulated {} at {rpm} rpm ({})", s.name, sig.describe()),
+        fs_hz: sig.fs_hz,
+        samples: sig.samples_m_s2,
+        unit: "m/s²".into(),
+        rpm,
+    })
+}
+
+/// The diagnosis of `source` with `s`'s fault frequencies at the source's speed.
+pub(crate) fn diagnosis_of(
+    s: &Scenario,
+    source: &Source,
+    cfg: &DiagnoseConfig,
+) -> Result<Diagnosis> {
+    let freqs = Kinematics::new(&s.assembly.geometry)
+        .frequencies(source.rpm, s.assembly.outer_race_speed_rpm);
+    Ok(diagnose(
+        &source.samples,
+        source.fs_hz,
+        source.rpm,
+        &freqs,
+        cfg,
+    )?)
+}
+
+fn print_text(d: &Diagnosis, src: &Source, bearing: &str) {
+    let f = &d.frequencies_hz;
+    println!(
+        "record: {} — {} samples at {} Hz ({:.2} s), {} rpm",
+        src.label,
+        src.samples.len(),
+        d.fs_hz,
+        d.duration_s,
+        d.rpm
+    );
+    println!(
+        "bearing: {bearing}: f_s {:.2} Hz, BPFO {:.2} Hz, BPFI {:.2} Hz, 2·BSF {:.2} Hz, FTF {:.2} Hz",
+        f.shaft_hz,
+        f.bpfo_hz,
+        f.bpfi_hz,
+        2.0 * f.bsf_hz,
+        f.ftf_hz
+    );
+    let how = if d.band_from_kurtogram {
+        format!("kurtogram level {}, ", d.band.level)
+    } else {
+        "given, ".into()
+    };
+    println!(
+        "band: {:.0}–{:.0} Hz ({how}spectral kurtosis {:.2})",
+        d.band.lo_hz, d.band.hi_hz, d.band.kurtosis
+    );
+    println!(
+        "lines of the squared envelope spectrum ({}², dB over the local median):",
+        src.unit
+    );
+    for l in &d.lines {
+        let name = match l.sideband {
+            0 => format!("{}×{}", l.harmonic, l.fault.rate_label()),
+            s => format!(
+                "{}×{} {}{}",
+                l.harmonic,
+                l.fault.rate_label(),
+                if s < 0 { "−" } else { "+" },
+                if l.fault == crate::analysis::diagnose::Fault::Inner {
+                    "f_s"
+                } else {
+                    "FTF"
+                }
+            ),
+        };
+        println!(
+            "  {:<6} {:<16} expected {:>8.2} Hz   found {:>8.2} Hz   {:>10.3e}   {:>+6.1} dB",
+            l.fault.name(),
+            name,
+            l.expected_hz,
+            l.freq_hz,
+            l.amplitude,
+            l.prominence_db
+        );
+    }
+    println!(
+        "scores (dB): inner {:.1}   outer {:.1}   ball {:.1}   (a verdict needs {:.0} dB and a \
+         band kurtosis of {})",
+        d.scores.inner, d.scores.outer, d.scores.ball, d.threshold_db, d.min_kurtosis
+    );
+    let m = &d.measured_rates_hz;
+    println!(
+        "rates from the harmonics found (× f_s; kinematic in brackets): BPFI {:.3} ({:.3}), \
+         BPFO {:.3} ({:.3}), 2·BSF {:.3} ({:.3})",
+        m.inner / f.shaft_hz,
+        f.bpfi_hz / f.shaft_hz,
+        m.outer / f.shaft_hz,
+        f.bpfo_hz / f.shaft_hz,
+        m.ball / f.shaft_hz,
+        2.0 * f.bsf_hz / f.shaft_hz
+    );
+    println!("verdict: {}", d.verdict);
+}

@@ -1,0 +1,278 @@
+//! Diagnosis (issue #12): the shared CWRU records get the verdicts the literature gives them,
+//! the simulated 6205 with realism on gets the verdict of its defect from the same command, and
+//! the simulated fault lines lie where the measured ones are.
+//!
+//! The CWRU records are read from `../shared/data/cwru/` (or `$BALLPASS_CWRU_DIR`), never
+//! copied into the repository; where they are absent those tests say so and check nothing.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use ballpass::analysis::diagnose::{DiagnoseConfig, Diagnosis, Fault, diagnose};
+use ballpass::physics::kinematics::Kinematics;
+use ballpass::scenario::Scenario;
+
+fn dir() -> Option<PathBuf> {
+    let d = std::env::var_os("BALLPASS_CWRU_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data/cwru"));
+    if d.join("normal_0_97.mat").is_file() {
+        Some(d)
+    } else {
+        eprintln!(
+            "the CWRU records are not at {} (set BALLPASS_CWRU_DIR): nothing checked",
+            d.display()
+        );
+        None
+    }
+}
+
+/// The record's diagnosis with the `6205-2rs-steel` preset's kinematics at its RPM variable.
+fn measured(file: &str) -> Option<Diagnosis> {
+    let path = dir()?.join(file);
+    let r = ballpass::measured::read(&path, Some("DE"), Some(12_000.0), None).unwrap();
+    let s = Scenario::from_preset("6205-2rs-steel", &[]).unwrap();
+    let rpm = r.rpm.unwrap();
+    let f = Kinematics::new(&s.assembly.geometry).frequencies(rpm, 0.0);
+    Some(diagnose(&r.samples, 12_000.0, rpm, &f, &DiagnoseConfig::default()).unwrap())
+}
+
+fn ballpass(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_ballpass"))
+        .args(args)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .expect("run ballpass")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = ballpass(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn healthy_record_97_gives_none() {
+    let Some(d) = measured("normal_0_97.mat") else {
+        return;
+    };
+    assert_eq!(d.verdict, "none", "{:?}", d.scores);
+}
+
+/// Record 105's strongest envelope line is at 161.7 Hz (the data's README), BPFI 162.2 Hz: the
+/// line found lies within 1 % of the kinematic BPFI (slip and contact angle shift it by
+/// 0.3 %), with its ±f_s sidebands.
+#[test]
+fn inner_race_record_105_gives_inner_at_bpfi() {
+    let Some(d) = measured("12k_Drive_End_IR007_0_105.mat") else {
+        return;
+    };
+    assert_eq!(d.verdict, "inner", "{:?}", d.scores);
+    let l = d.line(Fault::Inner, 1).unwrap();
+    let bpfi = d.frequencies_hz.bpfi_hz;
+    assert!((l.freq_hz / bpfi - 1.0).abs() < 0.01, "{l:?}");
+    assert!((l.freq_hz - 161.7).abs() < 0.5, "{l:?}");
+    for sb in [-1, 1] {
+        let s = d
+            .lines
+            .iter()
+            .find(|x| x.fault == Fault::Inner && x.harmonic == 1 && x.sideband == sb)
+            .unwrap();
+        assert!(s.prominence_db > 10.0, "{s:?}");
+    }
+}
+
+/// Record 130 (outer race at 6 o'clock): "outer", the line at BPFO and its 2nd and 3rd
+/// harmonics all standing out, and BPFO/f_s measured at about 3.599 (the README of the data),
+/// 0.3–0.4 % above the kinematic 3.5848.
+#[test]
+fn outer_race_record_130_gives_outer_with_harmonics() {
+    let Some(d) = measured("12k_Drive_End_OR007@6_0_130.mat") else {
+        return;
+    };
+    assert_eq!(d.verdict, "outer", "{:?}", d.scores);
+    for h in 1..=3 {
+        let l = d.line(Fault::Outer, h).unwrap();
+        assert!(
+            (l.freq_hz / (h as f64 * d.frequencies_hz.bpfo_hz) - 1.0).abs() < 0.01,
+            "{l:?}"
+        );
+        assert!(l.prominence_db > 20.0, "{l:?}");
+    }
+    let ratio = d.measured_rates_hz.outer / d.frequencies_hz.shaft_hz;
+    assert!((ratio - 3.599).abs() < 0.005, "BPFO/f_s = {ratio}");
+    assert!(ratio > 3.5848, "above the kinematic ratio: {ratio}");
+}
+
+/// Record 118's ball fault does not stand out by envelope analysis (Smith & Randall 2015); the
+/// diagnosis reports what it finds: its band is nearly Gaussian (kurtosis below 0.5) and no
+/// score reaches the threshold, so the verdict is "none" — not the ball, honestly.
+#[test]
+fn ball_record_118_is_reported_as_it_is() {
+    let Some(d) = measured("12k_Drive_End_B007_0_118.mat") else {
+        return;
+    };
+    eprintln!(
+        "118: verdict {}, scores {:?}, band {:?}",
+        d.verdict, d.scores, d.band
+    );
+    assert_eq!(d.verdict, "none");
+    assert!(d.band.kurtosis < 0.5);
+}
+
+/// A CWRU-sized defect (0.007 in wide, 0.011 in deep, as the data centre's EDM pits) on each
+/// surface of the simulated 6205 with realism on (slip ±1 %, housing, 3.3 kHz resonance,
+/// 20 dB SNR, 12 kHz), through `ballpass diagnose --json`: each gives its own verdict, and the
+/// healthy bearing "none".
+#[test]
+fn simulated_defects_get_their_verdicts() {
+    let cases: [(&[&str], &str); 4] = [
+        (&[], "none"),
+        (
+            &[
+                "defect.0.kind=inner",
+                "defect.0.width_deg=0.656",
+                "defect.0.depth_m=0.28e-3",
+            ],
+            "inner",
+        ),
+        (
+            &[
+                "defect.0.kind=outer",
+                "defect.0.width_deg=0.434",
+                "defect.0.depth_m=0.28e-3",
+            ],
+            "outer",
+        ),
+        (
+            &[
+                "defect.0.kind=ball",
+                "defect.0.width_deg=2.57",
+                "defect.0.depth_m=0.28e-3",
+            ],
+            "ball",
+        ),
+    ];
+    for (sets, want) in cases {
+        let mut args = vec!["diagnose", "--json", "--record", "5"];
+        for s in sets {
+            args.extend(["--set", s]);
+        }
+        let v = json(&args);
+        assert_eq!(v["verdict"], want, "{sets:?}: scores {}", v["scores"]);
+        for key in ["scores", "band_hz", "rpm", "fs_hz", "lines"] {
+            assert!(!v[key].is_null(), "{key}");
+        }
+        assert_eq!(v["fs_hz"], 12_000.0);
+    }
+}
+
+/// The simulated BPFI and BPFO lines (rates from their harmonics) lie within 1 % of records
+/// 105's and 130's at the same speed. Both follow the same kinematics; what separates them is
+/// the measured rig's slip and contact angle (0.3–0.4 %), which the model's mean-zero slip does
+/// not shift.
+#[test]
+fn simulated_lines_lie_within_one_percent_of_the_measured() {
+    let (Some(m105), Some(m130)) = (
+        measured("12k_Drive_End_IR007_0_105.mat"),
+        measured("12k_Drive_End_OR007@6_0_130.mat"),
+    ) else {
+        return;
+    };
+    for (kind, width, rpm, m) in [
+        ("inner", "0.656", m105.rpm, m105.measured_rates_hz.inner),
+        ("outer", "0.434", m130.rpm, m130.measured_rates_hz.outer),
+    ] {
+        let rpm_s = format!("{rpm}");
+        let sets = [
+            format!("defect.0.kind={kind}"),
+            format!("defect.0.width_deg={width}"),
+            "defect.0.depth_m=0.28e-3".to_string(),
+        ];
+        let mut args = vec!["diagnose", "--json", "--record", "5", "--rpm", &rpm_s];
+        for s in &sets {
+            args.extend(["--set", s]);
+        }
+        let v = json(&args);
+        let sim = v["measured_rates_hz"][kind].as_f64().unwrap();
+        eprintln!("{kind}: simulated {sim:.3} Hz, measured {m:.3} Hz at {rpm} rpm");
+        assert!((sim / m - 1.0).abs() < 0.01, "{kind}: {sim} vs {m}");
+    }
+}
+
+/// `--png` draws the figure: 1280×720, the verdict in the inner race's colour in the title
+/// row, no outer-race colour there, and the envelope spectrum's light trace in the plot.
+#[test]
+fn png_shows_the_verdict_and_the_spectrum() {
+    let Some(d) = dir() else {
+        return;
+    };
+    let out = std::env::temp_dir().join(format!("ballpass-diag-{}.png", std::process::id()));
+    let rec = d.join("12k_Drive_End_IR007_0_105.mat");
+    let o = ballpass(&[
+        "diagnose",
+        "--measured",
+        rec.to_str().unwrap(),
+        "--fs",
+        "12000",
+        "--png",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let img = image::open(&out).unwrap().to_rgba8();
+    let _ = std::fs::remove_file(&out);
+    assert_eq!(img.dimensions(), (1280, 720));
+    let count = |y0: u32, y1: u32, f: &dyn Fn([u8; 4]) -> bool| {
+        (y0..y1)
+            .flat_map(|y| (0..1280).map(move |x| (x, y)))
+            .filter(|&(x, y)| f(img.get_pixel(x, y).0))
+            .count()
+    };
+    let near = |c: [u8; 4], t: [u8; 3]| (0..3).all(|k| (c[k] as i32 - t[k] as i32).abs() < 40);
+    let blue = count(0, 30, &|c| near(c, [80, 200, 255]));
+    let orange = count(0, 30, &|c| near(c, [255, 150, 60]));
+    assert!(
+        blue > 50,
+        "verdict text in the inner race's colour: {blue} pixels"
+    );
+    assert_eq!(orange, 0);
+    let light = count(80, 690, &|c| c[0] > 200 && c[1] > 200 && c[2] > 200);
+    assert!(light > 500, "the envelope trace: {light} light pixels");
+}
+
+/// Bad input: a record without its rate, a missing file, a channel a record lacks — exit 2
+/// with the file or flag named.
+#[test]
+fn bad_input_is_a_usage_error() {
+    let Some(d) = dir() else {
+        return;
+    };
+    let rec = d.join("normal_0_97.mat");
+    let o = ballpass(&["diagnose", "--measured", rec.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--fs"));
+    let o = ballpass(&[
+        "diagnose",
+        "--measured",
+        "/nonexistent.mat",
+        "--fs",
+        "12000",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("/nonexistent.mat"));
+    let o = ballpass(&[
+        "diagnose",
+        "--measured",
+        rec.to_str().unwrap(),
+        "--fs",
+        "12000",
+        "--channel",
+        "BA",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("BA"));
+}
