@@ -276,3 +276,50 @@ fn bad_input_is_a_usage_error() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("BA"));
 }
+
+/// `spectrum --measured` overlays record 130 and the simulated 6205 with an outer-race defect
+/// at the record's speed: one frequency grid (0.5 Hz lines) for both, each side's verdict
+/// "outer", and the simulated BPFO line within 1 % of the measured one.
+#[test]
+fn spectrum_measured_overlays_record_and_simulation() {
+    let Some(d) = dir() else {
+        return;
+    };
+    let rec = d.join("12k_Drive_End_OR007@6_0_130.mat");
+    let v = json(&[
+        "spectrum",
+        "--measured",
+        rec.to_str().unwrap(),
+        "--fs",
+        "12000",
+        "--envelope",
+        "--max-freq-hz",
+        "500",
+        "--record",
+        "5",
+        "--json",
+        "--set",
+        "defect.0.kind=outer",
+        "--set",
+        "defect.0.width_deg=0.434",
+        "--set",
+        "defect.0.depth_m=0.28e-3",
+    ]);
+    let f = v["freq_hz"].as_array().unwrap();
+    assert!((f[1].as_f64().unwrap() - 0.5).abs() < 1e-9);
+    assert!(f.last().unwrap().as_f64().unwrap() <= 500.0);
+    let n = f.len();
+    assert_eq!(v["measured"]["amplitude"].as_array().unwrap().len(), n);
+    assert_eq!(v["simulated"]["amplitude"].as_array().unwrap().len(), n);
+    assert_eq!(v["rpm"], 1796.0);
+    for side in ["measured", "simulated"] {
+        assert_eq!(v[side]["diagnosis"]["verdict"], "outer", "{side}");
+    }
+    let m = v["measured"]["diagnosis"]["measured_rates_hz"]["outer"]
+        .as_f64()
+        .unwrap();
+    let s = v["simulated"]["diagnosis"]["measured_rates_hz"]["outer"]
+        .as_f64()
+        .unwrap();
+    assert!((s / m - 1.0).abs() < 0.01, "{s} vs {m}");
+}

@@ -618,7 +618,7 @@ fn kurtogram(
 
 /// Welch's averaged amplitude spectrum of `x` (Hann segments of `segment_s`, half overlap,
 /// each segment's mean removed) up to `max_freq_hz`.
-fn welch(
+pub fn welch(
     x: &[f64],
     dt_s: f64,
     segment_s: f64,

@@ -183,9 +183,22 @@ pub struct AppArgs {
 /// `ballpass spectrum`.
 #[derive(Debug, Clone, Args)]
 pub struct SpectrumArgs {
-    /// Shaft speed, rpm.
+    /// Shaft speed, rpm (with --measured: default the record's RPM variable).
     #[arg(long, allow_negative_numbers = true)]
-    pub rpm: f64,
+    pub rpm: Option<f64>,
+    /// A measured record (MAT, WAV or CSV) to show beside the simulated sensor signal at the
+    /// same speed (default preset then: 6205-2rs-steel, the CWRU bearing).
+    #[arg(long, value_name = "FILE")]
+    pub measured: Option<PathBuf>,
+    /// Channel of the measured record: DE, FE, BA, a variable's name or a WAV channel.
+    #[arg(long, requires = "measured")]
+    pub channel: Option<String>,
+    /// Sampling rate of the measured record, Hz (where the file does not hold it).
+    #[arg(long, allow_negative_numbers = true, requires = "measured")]
+    pub fs: Option<f64>,
+    /// With --measured: the overlay figure as a PNG.
+    #[arg(long, value_name = "FILE", requires = "measured")]
+    pub png: Option<PathBuf>,
     /// Settling time before recording, s.
     #[arg(long, allow_negative_numbers = true, default_value_t = 0.5)]
     pub settle: f64,

@@ -46,17 +46,9 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &DiagnoseArgs) -> Result<ExitCode> {
     check_range("--threshold-db", a.threshold_db, 0.0, 100.0, "dB")?;
     check_range("--slip-tolerance", a.slip_tolerance, 0.0, 0.1, "")?;
     check_range("--min-kurtosis", a.min_kurtosis, -2.0, 1000.0, "")?;
-    let sargs = if sargs.preset.is_none() && sargs.scenario.is_none() {
-        ScenarioArgs {
-            preset: Some(DIAGNOSE_PRESET.into()),
-            ..sargs.clone()
-        }
-    } else {
-        sargs.clone()
-    };
-    let s = sargs.load()?;
+    let s = scenario_for_measured(sargs)?;
     let source = match &a.measured {
-        Some(path) => measured_source(path, a, &s)?,
+        Some(path) => measured_source(path, a.channel.as_deref(), a.fs, a.rpm, &s)?,
         None => simulated_source(&s, a)?,
     };
     let cfg = DiagnoseConfig {
@@ -99,9 +91,49 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &DiagnoseArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Reads the measured record of `a` for scenario `s`.
-fn measured_source(path: &Path, a: &DiagnoseArgs, s: &Scenario) -> Result<Source> {
-    let r = crate::measured::read(path, a.channel.as_deref(), a.fs, a.rpm)
+/// The scenario of the arguments, the CWRU bearing ([`DIAGNOSE_PRESET`]) when none is named.
+pub(super) fn scenario_for_measured(sargs: &ScenarioArgs) -> Result<Scenario> {
+    let sargs = if sargs.preset.is_none() && sargs.scenario.is_none() {
+        ScenarioArgs {
+            preset: Some(DIAGNOSE_PRESET.into()),
+            ..sargs.clone()
+        }
+    } else {
+        sargs.clone()
+    };
+    Ok(sargs.load()?)
+}
+
+/// The sensor rate must be at most half the integration rate.
+pub(super) fn check_sensor_rate(s: &Scenario) -> Result<()> {
+    let dt = s.assembly.time_step_s;
+    if s.sensor.sample_rate_hz * 2.0 * dt > 1.0 + 1e-9 {
+        return usage(format!(
+            "signal.sensor_rate_hz = {}: must be at most half the integration rate, 1/(2 dt) = \
+             {} Hz; use a finer solver.time_step_s or a lower signal.sensor_rate_hz",
+            s.sensor.sample_rate_hz,
+            0.5 / dt
+        ));
+    }
+    Ok(())
+}
+
+/// Reads the measured record at `path` (channel, rate and speed given or from the file) for
+/// scenario `s` (whose speed serves when neither gives one).
+pub(super) fn measured_source(
+    path: &Path,
+    channel: Option<&str>,
+    fs: Option<f64>,
+    rpm: Option<f64>,
+    s: &Scenario,
+) -> Result<Source> {
+    if let Some(f) = fs {
+        check_range("--fs", f, 100.0, 10e6, "Hz")?;
+    }
+    if let Some(r) = rpm {
+        check_rpm("--rpm", r)?;
+    }
+    let r = crate::measured::read(path, channel, fs, rpm)
         .map_err(|e| super::UsageError(e.to_string()))?;
     let Some(fs_hz) = r.fs_hz else {
         return usage(format!(
@@ -137,15 +169,7 @@ fn simulated_source(s: &Scenario, a: &DiagnoseArgs) -> Result<Source> {
     check_range("--record", a.record, 0.5, 100.0, "s")?;
     check_range("--settle", a.settle, 0.0, 100.0, "s")?;
     let rpm = a.rpm.unwrap_or(s.shaft_speed_rpm);
-    let dt = s.assembly.time_step_s;
-    if s.sensor.sample_rate_hz * 2.0 * dt > 1.0 + 1e-9 {
-        return usage(format!(
-            "signal.sensor_rate_hz = {}: must be at most half the integration rate, 1/(2 dt) = \
-             {} Hz; use a finer solver.time_step_s or a lower signal.sensor_rate_hz",
-            s.sensor.sample_rate_hz,
-            0.5 / dt
-        ));
-    }
+    check_sensor_rate(s)?;
     let model = std::sync::Arc::new(crate::physics::BearingModel::new(&s.assembly)?);
     super::check_step_at("--rpm", rpm, &model)?;
     let sig =

@@ -148,7 +148,13 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Some(Command::Kinematics { rpm, json }) => kinematics::run(&sargs.load()?, rpm, json),
         Some(Command::Modal { json }) => modal::modal(&sargs.load()?, json),
         Some(Command::Calibrate { fx_hz, json }) => modal::calibrate(&sargs.load()?, fx_hz, json),
-        Some(Command::Spectrum(a)) => spectrum::run(&sargs.load()?, &a, big),
+        Some(Command::Spectrum(a)) => {
+            if a.measured.is_some() {
+                spectrum::run_measured(sargs, &a)
+            } else {
+                spectrum::run(&sargs.load()?, &a, big)
+            }
+        }
         Some(Command::Diagnose(a)) => diagnose::run(sargs, &a),
         Some(Command::Simulate(a)) => simulate::run(&sargs.load()?, &a, big),
         Some(Command::Sweep(a)) => sweep::run(sargs, &a, big),

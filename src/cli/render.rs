@@ -203,3 +203,24 @@ pub(super) fn diagnosis_png(
     })?;
     write_png(path, size, &px)
 }
+
+/// `ballpass spectrum --measured … --png`: the measured and simulated spectra overlaid (and
+/// both diagnoses' verdicts), 1280×720.
+pub(super) fn comparison_png(
+    path: &std::path::Path,
+    c: &crate::analysis::compare::Comparison,
+    envelope: bool,
+    max_freq_hz: f64,
+    bearing: &str,
+) -> Result<()> {
+    let size = [1280, 720];
+    let mut h = crate::frame::Headless::new(size, true, crate::render::renderer::Msaa::Off)?;
+    let px = h.render_figure(1.0, &mut |ui| {
+        egui::CentralPanel::default().show(ui, |ui| {
+            crate::ui::comparison_header(ui, c, bearing);
+            let h = ui.available_height().max(120.0);
+            crate::ui::comparison(ui, c, envelope, max_freq_hz, h);
+        });
+    })?;
+    write_png(path, size, &px)
+}

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use anyhow::Result;
 use serde_json::json;
 
-use super::args::SpectrumArgs;
+use super::args::{ScenarioArgs, SpectrumArgs};
 use super::cost::{self, Cost};
 use super::{check_out, check_range, check_rpm, check_step_at, print_json, usage};
 use crate::analysis::envelope::envelope;
@@ -21,12 +21,20 @@ pub(super) fn run(s: &Scenario, a: &SpectrumArgs, allow_large: bool) -> Result<E
     if let Some(out) = &a.out {
         check_out("--out", out)?;
     }
-    check_rpm("--rpm", a.rpm)?;
+    let Some(rpm) = a.rpm else {
+        return usage("--rpm is required (or --measured FILE, whose speed is used)");
+    };
+    let a = &SpectrumArgs {
+        rpm: Some(rpm),
+        ..a.clone()
+    };
+    let a_rpm = rpm;
+    check_rpm("--rpm", a_rpm)?;
     check_range("--settle", a.settle, 0.0, 1000.0, "s")?;
     check_range("--record", a.record, 0.01, 1000.0, "s")?;
     check_range("--max-freq-hz", a.max_freq_hz, 1.0, 1e6, "Hz")?;
     let model = Arc::new(BearingModel::new(&s.assembly)?);
-    check_step_at("--rpm", a.rpm, &model)?;
+    check_step_at("--rpm", a_rpm, &model)?;
     if a.envelope {
         check_envelope_band(a.band_lo_hz, a.band_hi_hz, model.time_step_s)?;
     }
@@ -52,10 +60,10 @@ pub(super) fn run(s: &Scenario, a: &SpectrumArgs, allow_large: bool) -> Result<E
         allow_large,
         "use a shorter --record or --settle, or a coarser solver.time_step_s",
     )?;
-    let rec = steady_record(&model, a.rpm, a.settle, a.record, spec, None)?;
+    let rec = steady_record(&model, a_rpm, a.settle, a.record, spec, None)?;
     let freqs = model
         .kinematics
-        .frequencies(a.rpm, s.assembly.outer_race_speed_rpm);
+        .frequencies(a_rpm, s.assembly.outer_race_speed_rpm);
     let mut an = SpectrumAnalyzer::new();
     // The envelope signals (envelope mode) or the displacements, and the lines read at their
     // exact frequencies (no scalloping loss): the fault frequencies of the envelope, the BPF of
@@ -98,7 +106,7 @@ pub(super) fn run(s: &Scenario, a: &SpectrumArgs, allow_large: bool) -> Result<E
     let py = sy.peak_in(lo, a.max_freq_hz);
     if a.json {
         let mut v = json!({
-            "rpm": a.rpm,
+            "rpm": a_rpm,
             "envelope": a.envelope,
             "unit": unit,
             "freq_hz": sx.freq_hz,
@@ -125,7 +133,7 @@ pub(super) fn run(s: &Scenario, a: &SpectrumArgs, allow_large: bool) -> Result<E
     println!(
         "{} at {} rpm: settled {} s, recorded {} s ({:.2} Hz bins){}",
         s.name,
-        a.rpm,
+        a_rpm,
         a.settle,
         a.record,
         sx.resolution_hz(),
@@ -204,4 +212,183 @@ fn check_envelope_band(lo_hz: f64, hi_hz: f64, dt_s: f64) -> Result<()> {
         ));
     }
     Ok(())
+}
+
+/// `ballpass spectrum --measured FILE`: the record beside the scenario's simulated sensor signal
+/// at the record's speed ([`crate::analysis::compare`]).
+pub(super) fn run_measured(sargs: &ScenarioArgs, a: &SpectrumArgs) -> Result<ExitCode> {
+    for (flag, p) in [("--out", &a.out), ("--png", &a.png)] {
+        if let Some(p) = p {
+            check_out(flag, p)?;
+        }
+    }
+    check_range("--max-freq-hz", a.max_freq_hz, 1.0, 1e6, "Hz")?;
+    check_range("--record", a.record, 0.5, 100.0, "s")?;
+    let s = super::diagnose::scenario_for_measured(sargs)?;
+    let Some(path) = &a.measured else {
+        return usage("--measured FILE is required here");
+    };
+    let src = super::diagnose::measured_source(path, a.channel.as_deref(), a.fs, a.rpm, &s)?;
+    let model = Arc::new(BearingModel::new(&s.assembly)?);
+    check_step_at("the record's speed", src.rpm, &model)?;
+    super::diagnose::check_sensor_rate(&s)?;
+    let freqs = model
+        .kinematics
+        .frequencies(src.rpm, s.assembly.outer_race_speed_rpm);
+    let unit_m_s2 = if src.unit == "g" {
+        crate::analysis::compare::STANDARD_GRAVITY_M_S2
+    } else {
+        1.0
+    };
+    let c = crate::analysis::compare::compare(
+        crate::analysis::compare::MeasuredInput {
+            samples: &src.samples,
+            fs_hz: src.fs_hz,
+            rpm: src.rpm,
+            unit_m_s2,
+            unit: &src.unit,
+            label: &src.label,
+        },
+        &model,
+        &s.sensor,
+        &freqs,
+        &crate::analysis::diagnose::DiagnoseConfig::default(),
+        a.record
+            .max(src.samples.len() as f64 / src.fs_hz)
+            .min(100.0),
+        None,
+    )?;
+    let pick = |side: &crate::analysis::compare::Side| {
+        if a.envelope {
+            side.diagnosis.envelope_spectrum.clone()
+        } else {
+            side.spectrum.clone()
+        }
+    };
+    let (m, sim) = (pick(&c.measured), pick(&c.simulated));
+    let fmax = a.max_freq_hz.min(m.freq_hz.last().copied().unwrap_or(0.0));
+    let grid: Vec<f64> = m
+        .freq_hz
+        .iter()
+        .copied()
+        .take_while(|f| *f <= fmax)
+        .collect();
+    let sim_on_grid: Vec<f64> = grid
+        .iter()
+        .map(|f| crate::analysis::compare::value_at(&sim, *f))
+        .collect();
+    let unit = if a.envelope {
+        format!("{}2", src.unit)
+    } else {
+        src.unit.clone()
+    };
+    if let Some(out) = &a.out {
+        write_atomic_with(out, |w| -> std::io::Result<()> {
+            writeln!(w, "freq_hz,measured_{unit},simulated_{unit}")?;
+            for (i, f) in grid.iter().enumerate() {
+                writeln!(w, "{f},{:e},{:e}", m.amplitude[i], sim_on_grid[i])?;
+            }
+            Ok(())
+        })?;
+    }
+    if let Some(png) = &a.png {
+        super::render::comparison_png(png, &c, a.envelope, fmax, &s.name)?;
+    }
+    let lines = |d: &crate::analysis::diagnose::Diagnosis| {
+        json!({
+            "verdict": d.verdict,
+            "scores": d.scores,
+            "band_hz": [d.band.lo_hz, d.band.hi_hz],
+            "measured_rates_hz": d.measured_rates_hz,
+            "fs_hz": d.fs_hz,
+        })
+    };
+    if a.json {
+        return print_json(&json!({
+            "rpm": c.rpm,
+            "envelope": a.envelope,
+            "unit": unit,
+            "frequencies_hz": freqs,
+            "freq_hz": grid,
+            "measured": {"label": c.measured.label, "amplitude": &m.amplitude[..grid.len()],
+                         "diagnosis": lines(&c.measured.diagnosis)},
+            "simulated": {"label": c.simulated.label, "amplitude": sim_on_grid,
+                          "diagnosis": lines(&c.simulated.diagnosis)},
+        }));
+    }
+    println!("measured:  {} at {} rpm", c.measured.label, c.rpm);
+    println!("simulated: {} — {}", s.name, c.simulated.label);
+    println!(
+        "  BPFO {:.2} Hz  BPFI {:.2}  2·BSF {:.2}  FTF {:.2}  f_s {:.2}",
+        freqs.bpfo_hz,
+        freqs.bpfi_hz,
+        2.0 * freqs.bsf_hz,
+        freqs.ftf_hz,
+        freqs.shaft_hz
+    );
+    println!("  {:<34} {:>18} {:>18}", "", "measured", "simulated");
+    let (dm, ds) = (&c.measured.diagnosis, &c.simulated.diagnosis);
+    println!("  {:<34} {:>18} {:>18}", "verdict", dm.verdict, ds.verdict);
+    println!(
+        "  {:<34} {:>18} {:>18}",
+        "envelope band (Hz)",
+        format!("{:.0}–{:.0}", dm.band.lo_hz, dm.band.hi_hz),
+        format!("{:.0}–{:.0}", ds.band.lo_hz, ds.band.hi_hz)
+    );
+    for (name, fm, fs_) in [
+        (
+            "BPFI from its harmonics (Hz)",
+            dm.measured_rates_hz.inner,
+            ds.measured_rates_hz.inner,
+        ),
+        (
+            "BPFO from its harmonics (Hz)",
+            dm.measured_rates_hz.outer,
+            ds.measured_rates_hz.outer,
+        ),
+        (
+            "2·BSF from its harmonics (Hz)",
+            dm.measured_rates_hz.ball,
+            ds.measured_rates_hz.ball,
+        ),
+    ] {
+        println!("  {name:<34} {fm:>18.2} {fs_:>18.2}");
+    }
+    println!(
+        "  {:<34} {:>18} {:>18}",
+        "scores inner/outer/ball (dB)",
+        format!(
+            "{:.0}/{:.0}/{:.0}",
+            dm.scores.inner, dm.scores.outer, dm.scores.ball
+        ),
+        format!(
+            "{:.0}/{:.0}/{:.0}",
+            ds.scores.inner, ds.scores.outer, ds.scores.ball
+        )
+    );
+    println!(
+        "  {} spectrum ({unit}) at the fault frequencies: {}",
+        if a.envelope {
+            "squared envelope"
+        } else {
+            "amplitude"
+        },
+        [
+            ("BPFO", freqs.bpfo_hz),
+            ("BPFI", freqs.bpfi_hz),
+            ("2·BSF", 2.0 * freqs.bsf_hz)
+        ]
+        .iter()
+        .map(|(n, f)| format!(
+            "{n} {:.3e} / {:.3e}",
+            crate::analysis::compare::value_at(&m, *f),
+            crate::analysis::compare::value_at(&sim, *f)
+        ))
+        .collect::<Vec<_>>()
+        .join(", ")
+    );
+    if let Some(out) = &a.out {
+        println!("  wrote {}", out.display());
+    }
+    Ok(ExitCode::SUCCESS)
 }

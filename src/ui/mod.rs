@@ -14,8 +14,9 @@ mod state;
 pub use data::PanelData;
 pub use panels::layout_ids;
 pub use plots::{
-    DIAGNOSIS_LABELS, PlotCache, SPECTRUM_LABELS, WATERFALL_LABELS, diagnosis, diagnosis_figure,
-    fault_color, waterfall_image,
+    DIAGNOSIS_LABELS, MEASURED_COLOR, PlotCache, SIMULATED_COLOR, SPECTRUM_LABELS,
+    WATERFALL_LABELS, comparison, comparison_header, diagnosis, diagnosis_figure, fault_color,
+    waterfall_image,
 };
 pub use state::{Axis, UiState};
 

@@ -964,6 +964,153 @@ pub fn diagnosis_figure(
     diagnosis(ui, d, unit, h);
 }
 
+/// Colour of the measured trace beside the simulated one.
+pub const MEASURED_COLOR: Color32 = Color32::from_rgb(240, 240, 240);
+/// Colour of the simulated trace beside the measured one.
+pub const SIMULATED_COLOR: Color32 = Color32::from_rgb(120, 230, 120);
+
+/// A measured record's spectrum beside the simulated one (log amplitude): the amplitude spectra
+/// or, with `envelope`, the squared envelope spectra, with the fault frequencies and their first
+/// harmonics dotted in each fault's colour, up to `max_freq_hz`.
+pub fn comparison(
+    ui: &mut egui::Ui,
+    c: &crate::analysis::compare::Comparison,
+    envelope: bool,
+    max_freq_hz: f64,
+    height: f32,
+) {
+    use crate::analysis::diagnose::Fault;
+    let pick = |side: &crate::analysis::compare::Side| {
+        if envelope {
+            side.diagnosis.envelope_spectrum.clone()
+        } else {
+            side.spectrum.clone()
+        }
+    };
+    let (m, sim) = (pick(&c.measured), pick(&c.simulated));
+    let fmax = max_freq_hz
+        .min(m.freq_hz.last().copied().unwrap_or(1.0))
+        .max(1.0);
+    let series = |s: &crate::analysis::spectrum::Spectrum| -> PlotPoints<'static> {
+        s.freq_hz
+            .iter()
+            .zip(&s.amplitude)
+            .skip(1)
+            .take_while(|(f, _)| **f <= fmax)
+            .map(|(f, a)| [*f, log_amp(*a)])
+            .collect::<Vec<_>>()
+            .into()
+    };
+    let top = m
+        .amplitude
+        .iter()
+        .chain(&sim.amplitude)
+        .skip(1)
+        .copied()
+        .fold(1e-13, f64::max);
+    let ymax = log_amp(top) + 0.4;
+    let unit = if envelope {
+        format!("{}²", c.unit)
+    } else {
+        c.unit.clone()
+    };
+    let f = &c.measured.diagnosis.frequencies_hz;
+    Plot::new(("comparison", envelope))
+        .show_background(false)
+        .height(height)
+        .legend(Legend::default().position(egui_plot::Corner::RightTop))
+        .default_x_bounds(0.0, fmax)
+        .default_y_bounds(ymax - 6.0, ymax)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_scroll(false)
+        .x_axis_label("frequency (Hz)")
+        .y_axis_label(if envelope {
+            format!("squared envelope ({unit})")
+        } else {
+            format!("amplitude ({unit})")
+        })
+        .y_axis_formatter(log_axis)
+        .show(ui, |p| {
+            for (fault, rate) in [
+                (Fault::Inner, f.bpfi_hz),
+                (Fault::Outer, f.bpfo_hz),
+                (Fault::Ball, 2.0 * f.bsf_hz),
+            ] {
+                for h in 1..=3 {
+                    let x = h as f64 * rate;
+                    if x > 0.0 && x < fmax {
+                        p.vline(
+                            VLine::new(if h == 1 { fault.rate_label() } else { "" }, x)
+                                .color(fault_color(fault).gamma_multiply(0.7))
+                                .style(LineStyle::dotted_loose()),
+                        );
+                    }
+                }
+            }
+            p.line(
+                Line::new("simulated", series(&sim))
+                    .color(SIMULATED_COLOR)
+                    .width(1.2),
+            );
+            p.line(
+                Line::new("measured", series(&m))
+                    .color(MEASURED_COLOR)
+                    .width(1.2),
+            );
+        });
+}
+
+/// The heading of a comparison: both sources, their verdicts and bands.
+pub fn comparison_header(
+    ui: &mut egui::Ui,
+    c: &crate::analysis::compare::Comparison,
+    bearing: &str,
+) {
+    let verdict = |d: &crate::analysis::diagnose::Diagnosis| {
+        let col = d
+            .fault()
+            .map_or(Color32::from_rgb(120, 230, 120), fault_color);
+        egui::RichText::new(d.verdict).color(col).strong()
+    };
+    ui.horizontal(|ui| {
+        ui.label(
+            egui::RichText::new("measured")
+                .color(MEASURED_COLOR)
+                .strong(),
+        );
+        ui.label(format!("{} ·", c.measured.label));
+        ui.label("verdict");
+        ui.label(verdict(&c.measured.diagnosis));
+        ui.label(format!(
+            "· band {:.0}–{:.0} Hz",
+            c.measured.diagnosis.band.lo_hz, c.measured.diagnosis.band.hi_hz
+        ));
+    });
+    ui.horizontal(|ui| {
+        ui.label(
+            egui::RichText::new("simulated")
+                .color(SIMULATED_COLOR)
+                .strong(),
+        );
+        ui.label(format!("{bearing}, {} ·", c.simulated.label));
+        ui.label("verdict");
+        ui.label(verdict(&c.simulated.diagnosis));
+        ui.label(format!(
+            "· band {:.0}–{:.0} Hz",
+            c.simulated.diagnosis.band.lo_hz, c.simulated.diagnosis.band.hi_hz
+        ));
+    });
+    let f = &c.measured.diagnosis.frequencies_hz;
+    ui.label(format!(
+        "{:.0} rpm: BPFO {:.2} Hz, BPFI {:.2} Hz, 2·BSF {:.2} Hz (dotted: 1×–3×)",
+        c.rpm,
+        f.bpfo_hz,
+        f.bpfi_hz,
+        2.0 * f.bsf_hz
+    ));
+}
+
 #[cfg(test)]
 mod tests {
     use super::decimate_columns;
