@@ -306,7 +306,8 @@ fn spectrum_measured_overlays_record_and_simulation() {
         "defect.0.depth_m=0.28e-3",
     ]);
     let f = v["freq_hz"].as_array().unwrap();
-    assert!((f[1].as_f64().unwrap() - 0.5).abs() < 1e-9);
+    // Welch segments of 2 s at the envelope's rate (twice the band, rounded to whole samples).
+    assert!((f[1].as_f64().unwrap() - 0.5).abs() < 0.01);
     assert!(f.last().unwrap().as_f64().unwrap() <= 500.0);
     let n = f.len();
     assert_eq!(v["measured"]["amplitude"].as_array().unwrap().len(), n);
