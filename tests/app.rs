@@ -227,3 +227,70 @@ fn drawing_the_slider_keeps_an_exact_speed() {
     assert_eq!(h.state().0.state.target_rpm(), 1234.5);
     assert!((h.state().0.display().sim().target_shaft_speed_rpm() - 1234.5).abs() < 1e-9);
 }
+
+/// A measured record opened in the app (issue #12): typed into the "Measured record" section
+/// and opened with its button, it is compared in the background while the UI keeps drawing;
+/// then the window shows both verdicts, and the record's is the literature's (record 105:
+/// inner race) beside the running 6205's healthy simulation ("none").
+#[test]
+fn a_measured_record_opens_beside_the_simulation() {
+    let rec = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data/cwru/12k_Drive_End_IR007_0_105.mat");
+    let rec = std::env::var_os("BALLPASS_CWRU_DIR")
+        .map(|d| std::path::PathBuf::from(d).join("12k_Drive_End_IR007_0_105.mat"))
+        .unwrap_or(rec);
+    if !rec.is_file() {
+        eprintln!("{} is absent: nothing checked", rec.display());
+        return;
+    }
+    let state = UiState {
+        scenario: ballpass::scenario::ScenarioFile::from_preset("6205-2rs-steel", &[]).unwrap(),
+        preset: "6205-2rs-steel".into(),
+        measured_path: rec.display().to_string(),
+        ..UiState::default()
+    };
+    let ctrl = Controller::new(state, false);
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(
+            |ui, c: &mut Ctx| c.0.ui(ui, &mut c.1, None),
+            (ctrl, PlotCache::default()),
+        );
+    h.step();
+    // The section sits below the fold of the left panel's scroll area (tests/layout.rs scrolls
+    // to every control): its button is found, and its action handed to the controller.
+    h.get_by_label("open record");
+    h.state_mut().0.handle(ballpass::ui::UiAction::OpenMeasured);
+    h.step();
+    assert!(
+        h.state().0.measured_running(),
+        "the comparison runs in the background: {:?}",
+        h.state_mut().0.panel_data(None).error
+    );
+    let mut frames = 0;
+    for _ in 0..600 {
+        h.state_mut().0.tick(0.01);
+        h.step();
+        frames += 1;
+        if !h.state().0.measured_running() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    assert!(!h.state().0.measured_running(), "done");
+    assert!(frames > 1, "the UI drew {frames} frames meanwhile");
+    let c = h.state().0.measured().cloned().expect("a comparison");
+    assert_eq!(c.measured.diagnosis.verdict, "inner");
+    assert_eq!(c.simulated.diagnosis.verdict, "none");
+    assert_eq!(c.rpm, 1797.0);
+    h.step();
+    // The window is up, with its controls.
+    h.get_by_label("Measured record beside the simulation");
+    h.get_by_label("envelope spectra");
+    h.get_by_label("close record");
+    h.state_mut()
+        .0
+        .handle(ballpass::ui::UiAction::CloseMeasured);
+    h.step();
+    assert!(h.state().0.measured().is_none());
+}

@@ -492,3 +492,57 @@ fn kept_panels_give_the_frames_drawn_in_full() {
     assert_eq!(frames, 9);
     assert_eq!(full.panel_redraws(), (0, 0));
 }
+
+/// The app's measured window (issue #12) as drawn: record 105 opened beside the running 6205,
+/// rendered headless at 1280×800 — the window's measured trace (light grey) and simulated
+/// trace (green) are both in the centre, where the 3D view would otherwise be.
+#[test]
+fn measured_window_shows_both_traces() {
+    let rec = std::env::var_os("BALLPASS_CWRU_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data/cwru"))
+        .join("12k_Drive_End_IR007_0_105.mat");
+    if !rec.is_file() {
+        eprintln!("{} is absent: nothing checked", rec.display());
+        return;
+    }
+    let state = UiState {
+        scenario: ScenarioFile::from_preset("6205-2rs-steel", &[]).unwrap(),
+        preset: "6205-2rs-steel".into(),
+        measured_path: rec.display().to_string(),
+        ..UiState::default()
+    };
+    let mut c = ballpass::app::controller::Controller::new(state, false);
+    c.handle(ballpass::ui::UiAction::OpenMeasured);
+    for _ in 0..1000 {
+        c.tick(0.01);
+        if !c.measured_running() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    assert!(c.measured().is_some(), "{:?}", c.error());
+    let size = [1280, 800];
+    let mut hl = Headless::new(size, true, Msaa::Off).expect("adapter");
+    let data = c.panel_data(None);
+    let mut st = c.state.clone();
+    let _ = hl.render(&mut st, &data).expect("render");
+    let px = hl.render(&mut st, &data).expect("render");
+    if let Some(dir) = std::env::var_os("BALLPASS_KEEP_RENDERS") {
+        write_png(&PathBuf::from(dir).join("measured-window.png"), size, &px).unwrap();
+    }
+    let f = Frame { size, px };
+    let (mut light, mut green) = (0, 0);
+    for y in 200..700 {
+        for x in 400..900 {
+            let p = f.at(x as f32, y as f32);
+            if p[0] > 215 && p[1] > 215 && p[2] > 215 {
+                light += 1;
+            }
+            if (p[0] as i32 - 120).abs() < 30 && p[1] > 200 && (p[2] as i32 - 120).abs() < 30 {
+                green += 1;
+            }
+        }
+    }
+    assert!(light > 300 && green > 300, "light {light}, green {green}");
+}

@@ -18,7 +18,9 @@
 //! 3. **Sampling**: decimated (anti-aliased, [`super::decimate`]) by the whole factor r nearest
 //!    1/(f_sensor dt), so the rate is 1/(r dt) (exactly f_sensor when dt divides it: the
 //!    `6205-2rs-steel` preset's step is 1/192 kHz, 16 steps a 12 kHz sample), passing 0.4 f_s.
-//! 4. **Noise**: white Gaussian noise of standard deviation RMS(signal)/10^(SNR/20).
+//! 4. **Noise**: white Gaussian noise of standard deviation RMS(signal)/10^(SNR/20), and a
+//!    floor of its own (`signal.noise_rms_m_s2`: the machine's other sources, the sensor and
+//!    its amplifier, which a measurement of a healthy bearing shows), the two independent.
 //!
 //! The housing and the resonance are integrated with the shaft, one RK4 step per shaft step
 //! (the contact force linearly interpolated within the step). The sensor points along x, the
@@ -64,6 +66,9 @@ impl SensorSignal {
         if let Some(snr) = s.noise_snr_db {
             parts.push(format!("SNR {snr} dB"));
         }
+        if s.noise_rms_m_s2 > 0.0 {
+            parts.push(format!("noise floor {} m/s² RMS", s.noise_rms_m_s2));
+        }
         if self.slip_fraction > 0.0 {
             parts.push(format!("slip ±{}%", self.slip_fraction * 100.0));
         }
@@ -72,6 +77,81 @@ impl SensorSignal {
         }
         parts.push(format!("{:.0} Hz sampling", self.fs_hz));
         parts.join(", ")
+    }
+}
+
+/// The housing and the resonance along one direction, stepped with the shaft: state
+/// (x_h, ẋ_h, z, ż), m and m/s.
+#[derive(Debug, Clone)]
+pub struct SensorChain {
+    housing: bool,
+    resonance: bool,
+    mass_kg: f64,
+    stiffness_n_per_m: f64,
+    damping_n_s_per_m: f64,
+    omega_r: f64,
+    zeta_r: f64,
+    dt_s: f64,
+    state: [f64; 4],
+}
+
+impl SensorChain {
+    /// For `sensor` at step `dt_s`, at rest.
+    pub fn new(sensor: &Sensor, dt_s: f64) -> Self {
+        let (k, m) = (sensor.housing_stiffness_n_per_m, sensor.housing_mass_kg);
+        let housing = m > 0.0 && k > 0.0;
+        Self {
+            housing,
+            resonance: sensor.resonance_hz > 0.0,
+            mass_kg: m,
+            stiffness_n_per_m: k,
+            damping_n_s_per_m: if housing {
+                2.0 * sensor.housing_damping_ratio * (k * m).sqrt()
+            } else {
+                0.0
+            },
+            omega_r: std::f64::consts::TAU * sensor.resonance_hz,
+            zeta_r: sensor.resonance_damping_ratio,
+            dt_s,
+            state: [0.0; 4],
+        }
+    }
+
+    /// One step: the dynamic bearing force on the housing goes from `f0_n` to `f1_n` (linearly)
+    /// and the shaft's mean acceleration over the step is `a_shaft_m_s2`; returns what the
+    /// sensor reads at the step's end, m/s².
+    pub fn step(&mut self, f0_n: f64, f1_n: f64, a_shaft_m_s2: f64) -> f64 {
+        if !self.housing && !self.resonance {
+            return a_shaft_m_s2;
+        }
+        let (m, k, c) = (self.mass_kg, self.stiffness_n_per_m, self.damping_n_s_per_m);
+        let (wr, zr) = (self.omega_r, self.zeta_r);
+        let housing = self.housing;
+        let resonance = self.resonance;
+        let a_h = |s: &[f64; 4], f: f64| (f - c * s[1] - k * s[0]) / m;
+        let input = |stage: usize| match stage {
+            0 => f0_n,
+            1 | 2 => 0.5 * (f0_n + f1_n),
+            _ => f1_n,
+        };
+        self.state = rk4_step(&self.state, self.dt_s, |stage, s| {
+            let base = if housing {
+                a_h(s, input(stage))
+            } else {
+                a_shaft_m_s2
+            };
+            let zdd = if resonance {
+                -base - 2.0 * zr * wr * s[3] - wr * wr * s[2]
+            } else {
+                0.0
+            };
+            [s[1], if housing { base } else { 0.0 }, s[3], zdd]
+        });
+        if resonance {
+            -2.0 * zr * wr * self.state[3] - wr * wr * self.state[2]
+        } else {
+            a_h(&self.state, f1_n)
+        }
     }
 }
 
@@ -104,19 +184,8 @@ pub fn sensor_signal(
         Decimator::with_factor(r, dt, 0.4 * fs)
     };
     let mut sim = start_at_equilibrium(model, rpm)?;
-    let housing = sensor.housing_mass_kg > 0.0;
-    let resonance = sensor.resonance_hz > 0.0;
-    let (kh, mh) = (sensor.housing_stiffness_n_per_m, sensor.housing_mass_kg);
-    let ch = if housing {
-        2.0 * sensor.housing_damping_ratio * (kh * mh).sqrt()
-    } else {
-        0.0
-    };
-    let wr = std::f64::consts::TAU * sensor.resonance_hz;
-    let zr = sensor.resonance_damping_ratio;
+    let mut chain = SensorChain::new(sensor, model.time_step_s);
     let f_static = model.force_x_n;
-    // [x_h, v_h, z, ż] along x.
-    let mut st = [0.0f64; 4];
     let settle_steps = steps_for(settle_s, dt);
     let n_out = steps_for(record_s, dt * r as f64);
     let mut out = Vec::with_capacity(n_out);
@@ -132,51 +201,27 @@ pub fn sensor_signal(
         let v1 = sim.state()[2];
         let a_shaft = (v1 - v0) / dt; // the shaft's mean acceleration over the step
         v0 = v1;
-        let y = if housing || resonance {
-            let f1 = if housing {
-                sim.contact_force_n()[0] - f_static
-            } else {
-                0.0
-            };
-            let input = |stage: usize| match stage {
-                0 => f0,
-                1 | 2 => 0.5 * (f0 + f1),
-                _ => f1,
-            };
-            let a_h = |s: &[f64; 4], f: f64| (f - ch * s[1] - kh * s[0]) / mh;
-            st = rk4_step(&st, dt, |stage, s| {
-                let base = if housing {
-                    a_h(s, input(stage))
-                } else {
-                    a_shaft
-                };
-                let zdd = if resonance {
-                    -base - 2.0 * zr * wr * s[3] - wr * wr * s[2]
-                } else {
-                    0.0
-                };
-                [s[1], if housing { base } else { 0.0 }, s[3], zdd]
-            });
-            f0 = f1;
-            if resonance {
-                -2.0 * zr * wr * st[3] - wr * wr * st[2]
-            } else {
-                a_h(&st, f1)
-            }
+        let f1 = if chain.housing {
+            sim.contact_force_n()[0] - f_static
         } else {
-            a_shaft
+            0.0
         };
+        let y = chain.step(f0, f1, a_shaft);
+        f0 = f1;
         if let Some(v) = dec.push(y)
             && step > settle_steps
         {
             out.push(v);
         }
     }
-    if let Some(snr) = sensor.noise_snr_db {
+    if sensor.noise_snr_db.is_some() || sensor.noise_rms_m_s2 > 0.0 {
         let n = out.len().max(1) as f64;
         let mean = out.iter().sum::<f64>() / n;
         let rms = (out.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt();
-        let sigma = rms / 10f64.powf(snr / 20.0);
+        let relative = sensor
+            .noise_snr_db
+            .map_or(0.0, |snr| rms / 10f64.powf(snr / 20.0));
+        let sigma = relative.hypot(sensor.noise_rms_m_s2);
         let mut rng = SplitMix64::new(sensor.seed ^ 0x6e6f_6973_6500_0000);
         for v in &mut out {
             *v += sigma * rng.gauss();
@@ -235,12 +280,62 @@ mod tests {
         assert!((f / 3000.0 - 1.0).abs() < 0.03, "peak at {f} Hz");
     }
 
-    /// Noise at 0 dB SNR doubles the variance (signal and noise of equal power), within 1 %
-    /// (the noise's own variance estimate over 6000 samples scatters by √(2/6000) = 1.8 % of
-    /// its half: 0.9 % of the total).
+    /// Noise at 0 dB SNR doubles the variance (signal and noise of equal power), within 2.5 %:
+    /// over 6000 samples the noise's variance estimate scatters by √(2/6000) = 1.8 % of its
+    /// half (0.9 % of the total) and the signal–noise cross term by about as much.
+    /// The chain against its transfer functions, driven by a sine force of 1 N at 800 Hz:
+    /// the housing's acceleration amplitude is ω²/|k − mω² + icω| (a 10 kg housing on
+    /// 3.95e8 N/m, ζ 5 %: natural frequency 1 kHz), and through a 3.3 kHz resonance (ζ 2 %) the
+    /// sensor reads it times the base-excitation transmissibility
+    /// |ω_r² + 2iζω_rω| / |ω_r² − ω² + 2iζω_rω|. RK4 at 192 kHz is exact to far below the 0.1 %
+    /// allowed (the phase error per step of a 800 Hz sine is (ω dt)⁵/120 ≈ 1e-9).
+    #[test]
+    fn chain_follows_its_transfer_functions() {
+        use std::f64::consts::TAU;
+        let dt = 1.0 / 192_000.0;
+        let mut sensor = Sensor {
+            housing_mass_kg: 10.0,
+            housing_stiffness_n_per_m: 3.95e8,
+            housing_damping_ratio: 0.05,
+            resonance_hz: 0.0,
+            ..Sensor::default()
+        };
+        let f_hz = 800.0;
+        let w = TAU * f_hz;
+        let run = |sensor: &Sensor| {
+            let mut ch = SensorChain::new(sensor, dt);
+            let n = (0.2 / dt) as usize; // 0.2 s: the transients (τ ≤ 10 ms) are gone
+            let mut peak: f64 = 0.0;
+            for i in 0..n {
+                let (t0, t1) = (i as f64 * dt, (i + 1) as f64 * dt);
+                let y = ch.step((w * t0).sin(), (w * t1).sin(), 0.0);
+                if t1 > 0.15 {
+                    peak = peak.max(y.abs());
+                }
+            }
+            peak
+        };
+        let (m, k): (f64, f64) = (10.0, 3.95e8);
+        let c = 2.0 * 0.05 * (k * m).sqrt();
+        let h = w * w / ((k - m * w * w).powi(2) + (c * w).powi(2)).sqrt();
+        let got = run(&sensor);
+        assert!((got / h - 1.0).abs() < 1e-3, "housing {got} vs {h}");
+        sensor.resonance_hz = 3300.0;
+        sensor.resonance_damping_ratio = 0.02;
+        let wr = TAU * 3300.0;
+        let num = (wr.powi(4) + (2.0 * 0.02 * wr * w).powi(2)).sqrt();
+        let den = ((wr * wr - w * w).powi(2) + (2.0 * 0.02 * wr * w).powi(2)).sqrt();
+        let got = run(&sensor);
+        assert!((got / (h * num / den) - 1.0).abs() < 1e-3, "sensor {got}");
+    }
+
     #[test]
     fn noise_has_the_stated_snr() {
-        let (m, sensor) = model(&["signal.resonance_hz=0", "signal.housing_mass_kg=0"]);
+        let (m, sensor) = model(&[
+            "signal.resonance_hz=0",
+            "signal.housing_mass_kg=0",
+            "signal.noise_rms_m_s2=0",
+        ]);
         let clean = sensor_signal(
             &m,
             &Sensor {

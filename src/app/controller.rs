@@ -17,6 +17,7 @@ use std::thread::JoinHandle;
 use super::changes;
 use super::worker::{Analysis, Command, Models, Worker};
 use crate::analysis::AnalysisError;
+use crate::analysis::compare::Comparison;
 use crate::analysis::sweep::{SweepConfig, SweepResult, default_threads, run_sweep};
 use crate::export::{csv, write_atomic, write_atomic_with};
 use crate::physics::BearingModel;
@@ -57,6 +58,68 @@ struct SweepJob {
     handle: Option<JoinHandle<Result<SweepResult, AnalysisError>>>,
 }
 
+/// A measured record being read and compared with the simulation in the background.
+struct MeasuredJob {
+    cancel: Arc<AtomicBool>,
+    handle: Option<JoinHandle<Result<Comparison, String>>>,
+}
+
+/// Reads the record at `path` and compares it with `model`/`sensor` at the record's speed
+/// (`fallback_rpm` when the file has none): what the measured job runs.
+fn compare_record(
+    path: &str,
+    channel: &str,
+    fs_hz: f64,
+    fallback_rpm: f64,
+    model: &Arc<BearingModel>,
+    sensor: &crate::bearing::Sensor,
+    cancel: &AtomicBool,
+) -> Result<Comparison, String> {
+    use crate::analysis::compare::{MeasuredInput, STANDARD_GRAVITY_M_S2, compare};
+    let channel = (!channel.trim().is_empty()).then_some(channel.trim());
+    let mut r =
+        crate::measured::read(Path::new(path), channel, None, None).map_err(|e| e.to_string())?;
+    let fs = *r.fs_hz.get_or_insert(fs_hz);
+    let rpm = r.rpm.unwrap_or(fallback_rpm);
+    let (lo, hi) = crate::scenario::params::speed_range_rpm();
+    if !(rpm > 0.0 && rpm >= lo && rpm <= hi) {
+        return Err(format!(
+            "{path}: speed {rpm} rpm: must be in ({lo}, {hi}] rpm"
+        ));
+    }
+    crate::physics::feasibility::check_speed(model, rpm)
+        .map_err(|e| format!("{path} at {rpm} rpm: {e} (solver.time_step_s)"))?;
+    if sensor.sample_rate_hz * 2.0 * model.time_step_s > 1.0 + 1e-9 {
+        return Err(format!(
+            "signal.sensor_rate_hz = {}: must be at most 1/(2 dt) = {} Hz",
+            sensor.sample_rate_hz,
+            0.5 / model.time_step_s
+        ));
+    }
+    let mat = Path::new(path)
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("mat"));
+    let freqs = model.kinematics.frequencies(rpm, model.outer_rpm());
+    let label = format!("{path}, {}", r.channel);
+    compare(
+        MeasuredInput {
+            samples: &r.samples,
+            fs_hz: fs,
+            rpm,
+            unit_m_s2: if mat { STANDARD_GRAVITY_M_S2 } else { 1.0 },
+            unit: if mat { "g" } else { "unit" },
+            label: &label,
+        },
+        model,
+        sensor,
+        &freqs,
+        &crate::analysis::diagnose::DiagnoseConfig::default(),
+        10.0,
+        Some(cancel),
+    )
+    .map_err(|e| format!("{path}: {e}"))
+}
+
 /// The scenario that runs: its file (what Save writes), validated form, model and summary.
 struct Running {
     file: ScenarioFile,
@@ -75,6 +138,8 @@ pub struct Controller {
     display: LiveSim,
     analysis: AnalysisRunner,
     sweep: Option<SweepJob>,
+    measured_job: Option<MeasuredJob>,
+    measured: Option<Arc<Comparison>>,
     error: Option<String>,
     status: Option<String>,
     screenshot_requested: bool,
@@ -152,6 +217,8 @@ impl Controller {
             display,
             analysis,
             sweep: None,
+            measured_job: None,
+            measured: None,
             error,
             status: None,
             screenshot_requested: false,
@@ -361,6 +428,13 @@ impl Controller {
             UiAction::Screenshot => self.screenshot_requested = true,
             UiAction::OpenScenario(path) => self.open(&path),
             UiAction::SaveScenario(path) => self.save(&path),
+            UiAction::OpenMeasured => self.open_measured(),
+            UiAction::CloseMeasured => {
+                if let Some(j) = self.measured_job.take() {
+                    j.cancel.store(true, Ordering::Relaxed);
+                }
+                self.measured = None;
+            }
         }
     }
 
@@ -436,6 +510,69 @@ impl Controller {
         });
     }
 
+    fn open_measured(&mut self) {
+        if self.measured_job.is_some() {
+            return;
+        }
+        let path = self.state.measured_path.trim().to_string();
+        if path.is_empty() {
+            self.error = Some("measured record: type the path of a .mat, .wav or .csv file".into());
+            return;
+        }
+        let channel = self.state.measured_channel.clone();
+        let fs = self.state.measured_fs_hz;
+        let rpm = self.state.target_rpm();
+        let model = Arc::clone(&self.running.models.model);
+        let sensor = self.running.scenario.sensor;
+        let cancel = Arc::new(AtomicBool::new(false));
+        let c2 = Arc::clone(&cancel);
+        let handle = std::thread::Builder::new()
+            .name("ballpass-measured".into())
+            .spawn(move || compare_record(&path, &channel, fs, rpm, &model, &sensor, &c2))
+            .ok();
+        self.status = Some("reading and comparing the measured record…".into());
+        self.measured_job = Some(MeasuredJob { cancel, handle });
+    }
+
+    fn poll_measured(&mut self) {
+        let finished = self
+            .measured_job
+            .as_ref()
+            .is_some_and(|j| j.handle.as_ref().is_none_or(|h| h.is_finished()));
+        if !finished {
+            return;
+        }
+        let Some(mut job) = self.measured_job.take() else {
+            return;
+        };
+        match job.handle.take().map(|h| h.join()) {
+            Some(Ok(Ok(c))) => {
+                self.status = Some(format!(
+                    "measured record: verdict {} (simulated: {})",
+                    c.measured.diagnosis.verdict, c.simulated.diagnosis.verdict
+                ));
+                self.measured = Some(Arc::new(c));
+                self.error = None;
+            }
+            Some(Ok(Err(e))) => {
+                if !job.cancel.load(Ordering::Relaxed) {
+                    self.error = Some(e);
+                }
+            }
+            Some(Err(_)) | None => self.error = Some("the measured record's thread stopped".into()),
+        }
+    }
+
+    /// Whether a measured record is being compared.
+    pub fn measured_running(&self) -> bool {
+        self.measured_job.is_some()
+    }
+
+    /// The measured record's comparison, when one is open.
+    pub fn measured(&self) -> Option<&Arc<Comparison>> {
+        self.measured.as_ref()
+    }
+
     fn poll_sweep(&mut self) {
         let finished = self
             .sweep
@@ -500,6 +637,7 @@ impl Controller {
             a.advance(dt);
         }
         self.poll_sweep();
+        self.poll_measured();
     }
 
     /// What the panels show now.
@@ -521,6 +659,8 @@ impl Controller {
             .sweep
             .as_ref()
             .map(|j| (j.done.load(Ordering::Relaxed), j.total));
+        data.measured = self.measured.clone();
+        data.measured_busy = self.measured_job.is_some();
         data
     }
 
@@ -537,6 +677,9 @@ impl Controller {
 impl Drop for Controller {
     fn drop(&mut self) {
         if let Some(j) = &self.sweep {
+            j.cancel.store(true, Ordering::Relaxed);
+        }
+        if let Some(j) = &self.measured_job {
             j.cancel.store(true, Ordering::Relaxed);
         }
     }

@@ -216,6 +216,10 @@ pub struct Sensor {
     pub resonance_damping_ratio: f64,
     /// Signal-to-noise ratio of the measurement noise (white, Gaussian), dB (None: no noise).
     pub noise_snr_db: Option<f64>,
+    /// A noise floor of its own, RMS, m/s² (0: none): the background every measurement has
+    /// (the machine's other sources, the sensor, the amplifier), independent of the bearing's
+    /// signal, so a healthy bearing's spectrum has a floor as a measured one does.
+    pub noise_rms_m_s2: f64,
     /// The sensor's sampling rate, Hz.
     pub sample_rate_hz: f64,
     /// Seed of the noise.
@@ -231,6 +235,7 @@ impl Default for Sensor {
             resonance_hz: 0.0,
             resonance_damping_ratio: 0.02,
             noise_snr_db: None,
+            noise_rms_m_s2: 0.0,
             sample_rate_hz: 12_000.0,
             seed: 1,
         }

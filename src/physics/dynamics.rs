@@ -815,4 +815,64 @@ mod tests {
         let err = sim.step().expect_err("must diverge");
         assert!(err.to_string().contains("no longer finite"), "{err}");
     }
+
+    /// The times at which the cage has turned by each whole ball spacing 2π/Z over `n` steps
+    /// at 3050 rpm (linear interpolation within the step).
+    fn ball_spacing_times(model: Arc<BearingModel>, n: usize) -> Vec<f64> {
+        let z = model.ball_count as f64;
+        let dt = model.time_step_s;
+        let mut sim = at_3050(model);
+        let (mut total, mut prev) = (0.0, sim.angles().cage_rad);
+        let mut times = Vec::new();
+        for i in 0..n {
+            sim.step().unwrap();
+            let a = sim.angles().cage_rad;
+            let d = wrap_tau(a - prev + TAU).min(TAU);
+            let d = if d > std::f64::consts::PI { d - TAU } else { d };
+            let before = total;
+            total += d;
+            prev = a;
+            let k = (total / (TAU / z)).floor();
+            if k > (before / (TAU / z)).floor() {
+                let at = k * TAU / z;
+                times.push((i as f64 + (at - before) / (total - before)) * dt);
+            }
+        }
+        times
+    }
+
+    /// Random slip (signal.slip_fraction = 0.02): each ball spacing is passed at a cage speed
+    /// (1 + ε) ω_c with ε uniform in ±2 %, so the intervals' relative standard deviation is
+    /// 0.02/√3 = 1.155 % and their mean the kinematic one. Over 211 intervals (1 s at 3050 rpm)
+    /// the standard deviation's estimate scatters by 1/√(2·211) = 4.9 %, allowed 15 %; the mean by
+    /// 1.155 %/√211 = 0.08 %, allowed 0.3 %. Without slip the intervals are all equal (1e-9).
+    #[test]
+    fn slip_jitters_the_ball_passes_as_stated() {
+        let base = default_model(&[]);
+        let wc = base
+            .kinematics
+            .cage_speed(super::super::kinematics::rpm_to_rad_s(3050.0), 0.0);
+        let t0 = TAU / base.ball_count as f64 / wc;
+        let stats = |t: &[f64]| {
+            let iv: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+            let n = iv.len() as f64;
+            let mean = iv.iter().sum::<f64>() / n;
+            let sd = (iv.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt();
+            (iv.len(), mean, sd)
+        };
+        let (_, mean, sd) = stats(&ball_spacing_times(base, 100_000));
+        assert!(
+            (mean / t0 - 1.0).abs() < 1e-9 && sd / t0 < 1e-9,
+            "{mean} {sd}"
+        );
+        let slipping = default_model(&["signal.slip_fraction=0.02", "signal.seed=7"]);
+        let (n, mean, sd) = stats(&ball_spacing_times(slipping, 100_000));
+        assert!(n > 200, "{n} intervals");
+        assert!((mean / t0 - 1.0).abs() < 3e-3, "mean {mean} vs {t0}");
+        let rel = sd / mean;
+        assert!(
+            (rel / (0.02 / 3f64.sqrt()) - 1.0).abs() < 0.15,
+            "relative sd {rel}"
+        );
+    }
 }

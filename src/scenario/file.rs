@@ -307,6 +307,9 @@ pub struct SignalFile {
     /// Signal-to-noise ratio of white measurement noise, dB. Default: no noise.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub noise_snr_db: Option<f64>,
+    /// RMS of a noise floor independent of the signal, m/s². Default 0 (none).
+    #[serde(default)]
+    pub noise_rms_m_s2: f64,
     /// Sensor sampling rate, Hz. Default 12000 (the CWRU records').
     #[serde(default = "default_sensor_rate")]
     pub sensor_rate_hz: f64,
@@ -336,6 +339,7 @@ impl Default for SignalFile {
             resonance_hz: 0.0,
             resonance_damping_ratio: default_resonance_zeta(),
             noise_snr_db: None,
+            noise_rms_m_s2: 0.0,
             sensor_rate_hz: default_sensor_rate(),
         }
     }

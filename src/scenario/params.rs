@@ -692,6 +692,18 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
             opt_field!(signal.noise_snr_db),
         )
     },
+    p(
+        "signal.noise_rms_m_s2",
+        "m/s²",
+        Some(0.0),
+        Closed(0.0),
+        Closed(1e6),
+        Change::Model,
+        "RMS of white Gaussian noise independent of the signal: the background of a real \
+         measurement (other sources, sensor, amplifier), so a healthy bearing's spectrum has a \
+         floor; added to the SNR's noise.",
+        field!(signal.noise_rms_m_s2),
+    ),
     Param {
         rule: "at most 1/(2 dt); the sensor rate used is 1/(r dt) for the whole r nearest",
         ..p(

@@ -380,6 +380,7 @@ pub(super) fn validate_fields(
         "signal.resonance_hz",
         "signal.resonance_damping_ratio",
         "signal.noise_snr_db",
+        "signal.noise_rms_m_s2",
         "signal.sensor_rate_hz",
     ] {
         c.key(file, key, d);
@@ -488,6 +489,7 @@ pub(super) fn validate_fields(
             resonance_hz: file.signal.resonance_hz,
             resonance_damping_ratio: file.signal.resonance_damping_ratio,
             noise_snr_db: file.signal.noise_snr_db,
+            noise_rms_m_s2: file.signal.noise_rms_m_s2,
             sample_rate_hz: file.signal.sensor_rate_hz,
             seed: file.signal.seed as u64,
         },

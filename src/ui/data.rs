@@ -54,6 +54,10 @@ pub struct PanelData {
     pub status: Option<String>,
     /// The simulation runs slower than real time (a very fine step).
     pub lagging: bool,
+    /// A measured record beside the simulation, when one was opened.
+    pub measured: Option<Arc<crate::analysis::compare::Comparison>>,
+    /// The measured record is being read and compared (in the background).
+    pub measured_busy: bool,
 }
 
 impl PanelData {
@@ -112,6 +116,8 @@ impl PanelData {
             error: analysis.error,
             status: None,
             lagging: analysis.lagging || display.lagging(),
+            measured: None,
+            measured_busy: false,
         }
     }
 }

@@ -56,6 +56,11 @@ pub enum UiAction {
     OpenScenario(String),
     /// Write the running scenario to a TOML file.
     SaveScenario(String),
+    /// Read the measured record of [`UiState::measured_path`] and compare it with the running
+    /// scenario at the record's speed (in the background).
+    OpenMeasured,
+    /// Forget the measured record.
+    CloseMeasured,
 }
 
 /// Draws one frame of the whole UI into `ui` (the root). Returns the user's actions.
@@ -71,6 +76,7 @@ pub fn draw(
     panels::right_panel(ui, state, data, cache, &mut actions);
     panels::bottom_panel(ui, state, data);
     panels::central_view(ui, state, data);
+    panels::measured_window(ui, state, data, &mut actions);
     if ui.input(|i| i.key_pressed(egui::Key::F12)) {
         actions.push(UiAction::Screenshot);
     }

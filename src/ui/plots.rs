@@ -991,13 +991,13 @@ pub fn comparison(
     let fmax = max_freq_hz
         .min(m.freq_hz.last().copied().unwrap_or(1.0))
         .max(1.0);
-    let series = |s: &crate::analysis::spectrum::Spectrum| -> PlotPoints<'static> {
+    let series = |s: &crate::analysis::spectrum::Spectrum, ymin: f64| -> PlotPoints<'static> {
         s.freq_hz
             .iter()
             .zip(&s.amplitude)
             .skip(1)
             .take_while(|(f, _)| **f <= fmax)
-            .map(|(f, a)| [*f, log_amp(*a)])
+            .map(|(f, a)| [*f, log_amp(*a).max(ymin)])
             .collect::<Vec<_>>()
             .into()
     };
@@ -1009,6 +1009,14 @@ pub fn comparison(
         .copied()
         .fold(1e-13, f64::max);
     let ymax = log_amp(top) + 0.4;
+    // Low enough for both floors (a healthy simulation's envelope may lie decades under a
+    // measured record's): a decade under the lower median, at most ten decades in all.
+    let median = |s: &crate::analysis::spectrum::Spectrum| {
+        let mut v: Vec<f64> = s.amplitude.iter().skip(1).copied().collect();
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied().unwrap_or(1e-13)
+    };
+    let ymin = (log_amp(median(&m).min(median(&sim))) - 1.0).clamp(ymax - 10.0, ymax - 3.0);
     let unit = if envelope {
         format!("{}²", c.unit)
     } else {
@@ -1020,7 +1028,7 @@ pub fn comparison(
         .height(height)
         .legend(Legend::default().position(egui_plot::Corner::RightTop))
         .default_x_bounds(0.0, fmax)
-        .default_y_bounds(ymax - 6.0, ymax)
+        .default_y_bounds(ymin, ymax)
         .allow_drag(false)
         .allow_zoom(false)
         .allow_scroll(false)
@@ -1049,12 +1057,12 @@ pub fn comparison(
                 }
             }
             p.line(
-                Line::new("simulated", series(&sim))
+                Line::new("simulated", series(&sim, ymin))
                     .color(SIMULATED_COLOR)
                     .width(1.2),
             );
             p.line(
-                Line::new("measured", series(&m))
+                Line::new("measured", series(&m, ymin))
                     .color(MEASURED_COLOR)
                     .width(1.2),
             );

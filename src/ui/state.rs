@@ -55,6 +55,16 @@ pub struct UiState {
     pub defects_enabled: bool,
     /// UI scale (pixels per point) for projectors.
     pub ui_scale: f32,
+    /// A measured record to show beside the simulation (MAT, WAV or CSV).
+    pub measured_path: String,
+    /// Its channel (DE, FE, BA, a variable's name or a WAV channel number).
+    pub measured_channel: String,
+    /// Its sampling rate where the file does not hold it, Hz.
+    pub measured_fs_hz: f64,
+    /// The measured window shows envelope spectra (else amplitude spectra).
+    pub measured_envelope: bool,
+    /// The measured window is open.
+    pub measured_open: bool,
 }
 
 impl UiState {
@@ -105,6 +115,11 @@ impl Default for UiState {
             export_path: "waterfall.csv".into(),
             defects_enabled: true,
             ui_scale: 1.0,
+            measured_path: String::new(),
+            measured_channel: "DE".into(),
+            measured_fs_hz: 12_000.0,
+            measured_envelope: true,
+            measured_open: true,
         }
     }
 }

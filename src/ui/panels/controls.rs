@@ -106,6 +106,9 @@ pub fn controls(
     section(ui, "Speed", |ui| speed(ui, state, actions));
     section(ui, "Bearing", |ui| bearing(ui, state, data, actions));
     section(ui, "Derived quantities", |ui| derived(ui, data));
+    section(ui, "Measured record", |ui| {
+        super::measured::measured_controls(ui, state, data, actions)
+    });
     section(ui, "View", |ui| view(ui, state, actions));
 }
 

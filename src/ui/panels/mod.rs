@@ -2,6 +2,7 @@
 //! contact table (bottom), and the 3D view in the centre.
 
 mod controls;
+mod measured;
 mod view3d;
 
 use egui::{Color32, RichText, Sense};
@@ -11,6 +12,7 @@ use super::{Axis, PanelData, UiAction, UiState};
 use crate::view::regime_color;
 
 pub use controls::layout_ids;
+pub use measured::measured_window;
 pub use view3d::central_view;
 
 fn c32(c: [f32; 4]) -> Color32 {
