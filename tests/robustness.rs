@@ -146,6 +146,47 @@ prop_compose! {
     }
 }
 
+prop_compose! {
+    /// The `[signal]` table: default half the time (the paper's cases), else random realism.
+    fn signal()(
+        on in any::<bool>(),
+        slip in prop_oneof![Just(0.0), 0.0..=0.05f64],
+        seed in 0i64..1000,
+        housing_mass in maybe_zero(1e-3, 1e4),
+        housing_k in prop_oneof![3 => maybe_zero(1e2, 1e9), 1 => log_uniform(1e2, 1e12)],
+        housing_zeta in 0.0..=1.0f64,
+        resonance in prop_oneof![3 => maybe_zero(10.0, 2e4), 1 => log_uniform(10.0, 1e6)],
+        resonance_zeta in 1e-4..=1.0f64,
+        snr in prop_oneof![Just(None), (-20.0..=200.0f64).prop_map(Some)],
+        noise in maybe_zero(1e-6, 1e3),
+        rate in prop_oneof![3 => Just(12_000.0), 1 => log_uniform(1000.0, 1e7)],
+    ) -> ballpass::scenario::SignalFile {
+        if !on {
+            return ballpass::scenario::SignalFile::default();
+        }
+        ballpass::scenario::SignalFile {
+            slip_fraction: slip,
+            seed,
+            housing_mass_kg: housing_mass,
+            housing_stiffness_n_per_m: housing_k,
+            housing_damping_ratio: housing_zeta,
+            resonance_hz: resonance,
+            resonance_damping_ratio: resonance_zeta,
+            noise_snr_db: snr,
+            noise_rms_m_s2: noise,
+            sensor_rate_hz: rate,
+        }
+    }
+}
+
+/// A random scenario with a random `[signal]` table.
+fn scenario_with_signal() -> impl Strategy<Value = (ScenarioFile, u64)> {
+    (scenario(), signal()).prop_map(|((mut f, seed), sg)| {
+        f.signal = sg;
+        (f, seed)
+    })
+}
+
 /// Runs `model` from its static equilibrium at `rpm` for `duration_s` (at most `max_steps`).
 fn runs(
     model: Arc<BearingModel>,
@@ -173,6 +214,7 @@ fn names_keys(e: &ScenarioError) -> Result<(), String> {
                     "solver.",
                     "defect.",
                     "contact.",
+                    "signal.",
                 ];
                 if !known.iter().any(|k| v.key.starts_with(k)) {
                     return Err(format!("a refusal that names no key: {v}"));
@@ -192,7 +234,7 @@ proptest! {
     })]
 
     #[test]
-    fn accepted_scenarios_run_and_refusals_name_keys((file, _seed) in scenario()) {
+    fn accepted_scenarios_run_and_refusals_name_keys((file, _seed) in scenario_with_signal()) {
         match Scenario::check(&file, "random") {
             Err(e) => {
                 if let Err(msg) = names_keys(&e) {
@@ -206,6 +248,24 @@ proptest! {
                 prop_assert!(summary.range.is_some(), "the ball-pass range failed\n{file:#?}");
                 // 20 ms of simulated time, or 20 000 steps.
                 let rpm = checked.scenario.shaft_speed_rpm;
+                // The sensor chain of an accepted `[signal]` (housing, resonance, noise) gives
+                // finite samples over 5 ms (where that is at most 20 000 steps).
+                let sensor = checked.scenario.sensor;
+                if !file.signal.is_default() && 0.005 / model.time_step_s <= 20_000.0 {
+                    match ballpass::analysis::sensor::sensor_signal(&model, &sensor, rpm, 0.0, 0.005, None) {
+                        Ok(sig) => prop_assert!(
+                            sig.samples_m_s2.iter().all(|v| v.is_finite()),
+                            "a sensor signal that is not finite\n{file:#?}"
+                        ),
+                        Err(e) => {
+                            let e = e.to_string();
+                            prop_assert!(
+                                e.contains("limit") && e.contains("shaft.load_x_n"),
+                                "the sensor run stopped naming no key: {e}\n{file:#?}"
+                            );
+                        }
+                    }
+                }
                 if let Err(e) = runs(Arc::clone(&model), [eq.x, eq.y], rpm, 0.02, 20_000) {
                     let quarter = Arc::new(model.with_time_step_s(model.time_step_s / 4.0));
                     match runs(quarter, [eq.x, eq.y], rpm, 0.02, 80_000) {
@@ -242,7 +302,10 @@ fn outcome_shares() {
     let mut runner = TestRunner::deterministic();
     let mut counts = std::collections::BTreeMap::<String, usize>::new();
     for _ in 0..n {
-        let (file, _) = scenario().new_tree(&mut runner).expect("tree").current();
+        let (file, _) = scenario_with_signal()
+            .new_tree(&mut runner)
+            .expect("tree")
+            .current();
         let key = match Scenario::check(&file, "random") {
             Ok(_) => "accepted".to_string(),
             Err(ScenarioError::Invalid { violations, .. }) => {

@@ -25,7 +25,7 @@ use thiserror::Error;
 
 pub use file::{
     ContactFile, DefectFile, GeometryFile, MaterialSpec, MaterialsFile, OperationFile, Reproduces,
-    ScenarioFile, ShaftFile, SolverFile,
+    ScenarioFile, ShaftFile, SignalFile, SolverFile,
 };
 pub use overrides::apply_override;
 pub use presets::{DEFAULT_PRESET, PRESETS, preset_text};
