@@ -324,3 +324,36 @@ fn spectrum_measured_overlays_record_and_simulation() {
         .unwrap();
     assert!((s / m - 1.0).abs() < 0.01, "{s} vs {m}");
 }
+
+/// The exported sensor signal (`simulate --sensor`, CSV with a time column and WAV) reads back
+/// through `diagnose --measured` at its rate (12 kHz) with the verdict of its defect: the
+/// export and the analysis see the same signal.
+#[test]
+fn exported_sensor_signal_diagnoses_the_same() {
+    let dir = std::env::temp_dir().join(format!("ballpass-sensor-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for ext in ["csv", "wav"] {
+        let out = dir.join(format!("inner.{ext}"));
+        let o = ballpass(&[
+            "--preset",
+            "6205-2rs-steel",
+            "simulate",
+            "--sensor",
+            "--duration",
+            "5",
+            "--set",
+            "defect.0.kind=inner",
+            "--set",
+            "defect.0.width_deg=0.656",
+            "--set",
+            "defect.0.depth_m=0.28e-3",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v = json(&["diagnose", "--measured", out.to_str().unwrap(), "--json"]);
+        assert_eq!(v["verdict"], "inner", "{ext}: {}", v["scores"]);
+        assert!((v["fs_hz"].as_f64().unwrap() - 12_000.0).abs() < 1e-6);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

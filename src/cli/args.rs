@@ -292,6 +292,11 @@ pub struct SimulateArgs {
     /// Start from the static equilibrium instead of the centre.
     #[arg(long)]
     pub from_equilibrium: bool,
+    /// Write the sensor signal instead (the scenario's `[signal]`: housing, resonance, noise,
+    /// at signal.sensor_rate_hz, after 0.5 s of settling from the static equilibrium):
+    /// `time_s,acceleration_m_s2`, or a 32-bit float WAV in m/s² when --out ends in .wav.
+    #[arg(long)]
+    pub sensor: bool,
 }
 
 /// `ballpass sweep`.

@@ -23,6 +23,9 @@ pub(super) fn run(s: &Scenario, a: &SimulateArgs, allow_large: bool) -> Result<E
     }
     let model = Arc::new(BearingModel::new(&s.assembly)?);
     check_step_at("--rpm", rpm, &model)?;
+    if a.sensor {
+        return sensor(s, a, &model, rpm, allow_large);
+    }
     let steps = a.duration / model.time_step_s;
     let row_bytes = 4.0 * 16.0 + 13.0 * model.ball_count as f64;
     let bytes = (steps / a.every as f64 + 1.0) * row_bytes;
@@ -66,6 +69,61 @@ pub(super) fn run(s: &Scenario, a: &SimulateArgs, allow_large: bool) -> Result<E
         "{} at {rpm} rpm: {n} RK4 steps of {:e} s, {rows} rows written to {}",
         s.name,
         model.time_step_s,
+        a.out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `simulate --sensor`: the sensor signal ([`crate::analysis::sensor`]) to CSV or WAV.
+fn sensor(
+    s: &Scenario,
+    a: &SimulateArgs,
+    model: &Arc<BearingModel>,
+    rpm: f64,
+    allow_large: bool,
+) -> Result<ExitCode> {
+    super::diagnose::check_sensor_rate(s)?;
+    if a.every != 1 || a.from_equilibrium {
+        return usage(
+            "--every and --from-equilibrium do not apply to --sensor (it is sampled at \
+             signal.sensor_rate_hz, from the static equilibrium)",
+        );
+    }
+    let settle = 0.5;
+    let fs = s.sensor.sample_rate_hz;
+    let samples = a.duration * fs;
+    cost::check(
+        "--duration",
+        Cost {
+            steps: (a.duration + settle) / model.time_step_s,
+            bytes_written: samples * 32.0,
+            memory_bytes: samples * 8.0,
+        },
+        allow_large,
+        "use a shorter --duration",
+    )?;
+    let sig = analysis::sensor::sensor_signal(model, &s.sensor, rpm, settle, a.duration, None)?;
+    let wav = a
+        .out
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("wav"));
+    if wav {
+        crate::export::wav::write_f32(&a.out, sig.fs_hz, &sig.samples_m_s2)?;
+    } else {
+        write_atomic_with(&a.out, |w| -> std::io::Result<()> {
+            writeln!(w, "time_s,acceleration_m_s2")?;
+            for (i, v) in sig.samples_m_s2.iter().enumerate() {
+                writeln!(w, "{},{v:e}", i as f64 / sig.fs_hz)?;
+            }
+            Ok(())
+        })?;
+    }
+    println!(
+        "{} at {rpm} rpm: sensor signal ({}), {} samples at {} Hz written to {}",
+        s.name,
+        sig.describe(),
+        sig.samples_m_s2.len(),
+        sig.fs_hz,
         a.out.display()
     );
     Ok(ExitCode::SUCCESS)

@@ -7,6 +7,7 @@ pub mod atomic;
 pub mod csv;
 pub mod interrupt;
 pub mod png;
+pub mod wav;
 
 pub use atomic::{
     AtomicDir, AtomicFile, ExportError, check_output_dir, check_output_file, write_atomic,

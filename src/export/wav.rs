@@ -1,0 +1,49 @@
+//! WAV files (`hound`), written whole or not at all: the samples are encoded in memory and the
+//! file is written through [`super::write_atomic`].
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+
+/// Writes `samples` at `rate_hz` as a mono 32-bit float WAV (values as given: a physical
+/// signal, not normalised).
+pub fn write_f32(path: &Path, rate_hz: f64, samples: &[f64]) -> Result<()> {
+    let bytes = encode_f32(rate_hz, samples)
+        .with_context(|| format!("encoding {} as WAV", path.display()))?;
+    Ok(super::write_atomic(path, &bytes)?)
+}
+
+/// The WAV file's bytes: mono, 32-bit float, `rate_hz` rounded to a whole number of hertz.
+pub fn encode_f32(rate_hz: f64, samples: &[f64]) -> hound::Result<Vec<u8>> {
+    let spec = hound::WavSpec {
+        channels: 1,
+        sample_rate: rate_hz.round().clamp(1.0, u32::MAX as f64) as u32,
+        bits_per_sample: 32,
+        sample_format: hound::SampleFormat::Float,
+    };
+    let mut cur = std::io::Cursor::new(Vec::with_capacity(44 + 4 * samples.len()));
+    {
+        let mut w = hound::WavWriter::new(&mut cur, spec)?;
+        for &v in samples {
+            w.write_sample(v as f32)?;
+        }
+        w.finalize()?;
+    }
+    Ok(cur.into_inner())
+}
+
+#[cfg(test)]
+mod tests {
+    /// What is written reads back through ballpass's own reader: rate and samples (f32).
+    #[test]
+    fn round_trips_through_the_reader() {
+        let x: Vec<f64> = (0..1000).map(|i| (i as f64 * 0.01).sin() * 3.0).collect();
+        let bytes = super::encode_f32(12_000.0, &x).unwrap();
+        let r = crate::measured::parse(&bytes, None).unwrap();
+        assert_eq!(r.fs_hz, Some(12_000.0));
+        assert_eq!(r.samples.len(), 1000);
+        for (a, b) in r.samples.iter().zip(&x) {
+            assert!((a - b).abs() <= 1e-6 * b.abs().max(1.0));
+        }
+    }
+}
