@@ -177,6 +177,7 @@ const KEY_PREFIXES: &[&str] = &[
     "solver.",
     "defect.",
     "contact.",
+    "signal.",
 ];
 
 /// A refusal of a well-formed scenario (every key known, every type right) names, in each of

@@ -30,7 +30,7 @@ pub fn factor_for(dt_s: f64, bandwidth_hz: f64) -> usize {
 
 /// I₀, the modified Bessel function of the first kind of order 0, by its power series (it
 /// converges for every argument; 1e-17 relative within 60 terms for x ≤ 30).
-fn bessel_i0(x: f64) -> f64 {
+pub(crate) fn bessel_i0(x: f64) -> f64 {
     let q = 0.25 * x * x;
     let mut term = 1.0;
     let mut sum = 1.0;

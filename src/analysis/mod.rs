@@ -1,6 +1,7 @@
 //! Signal analysis of simulated runs: spectra, steady-state records, speed sweeps (waterfalls),
 //! free vibration, envelope spectra and run-ups. Knows nothing of rendering or UI.
 
+pub mod audio;
 pub mod compare;
 pub mod decimate;
 pub mod diagnose;

@@ -110,6 +110,8 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Run-up: one transient ramp from A to B rpm, as a spectrogram.
     Runup(RunupArgs),
+    /// The sound of the bearing: the simulated vibration as a 16-bit WAV at an audio rate.
+    Audio(AudioArgs),
     /// Render the app's frame offscreen to PNG (3D view and panels).
     Render(RenderArgs),
     /// Benchmarks of the numeric core (steps per second, the paper sweep's time).
@@ -335,6 +337,47 @@ pub struct SweepArgs {
     /// A second preset swept on the same speeds.
     #[arg(long, value_name = "NAME")]
     pub compare_preset: Option<String>,
+}
+
+/// Which quantity `ballpass audio` plays.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+pub enum AudioSignalArg {
+    /// The acceleration (the scenario's sensor chain; impacts knock).
+    #[default]
+    Acceleration,
+    /// The shaft's velocity.
+    Velocity,
+    /// The shaft's displacement (the ball-pass hum).
+    Displacement,
+}
+
+/// `ballpass audio`.
+#[derive(Debug, Clone, Args)]
+pub struct AudioArgs {
+    /// Shaft speed, rpm (a steady hum). Default: the scenario's.
+    #[arg(long, allow_negative_numbers = true, conflicts_with_all = ["from", "to"])]
+    pub rpm: Option<f64>,
+    /// Run-up: first speed, rpm (with --to; the speed ramps linearly over --duration).
+    #[arg(long, allow_negative_numbers = true, requires = "to")]
+    pub from: Option<f64>,
+    /// Run-up: last speed, rpm.
+    #[arg(long, allow_negative_numbers = true, requires = "from")]
+    pub to: Option<f64>,
+    /// Length, s.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 3.0)]
+    pub duration: f64,
+    /// Output WAV file.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// What is heard.
+    #[arg(long, value_enum, default_value_t = AudioSignalArg::Acceleration)]
+    pub signal: AudioSignalArg,
+    /// Audio sampling rate, Hz.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 48_000.0)]
+    pub rate: f64,
+    /// The horizontal axis (y) instead of the vertical (x).
+    #[arg(long)]
+    pub y: bool,
 }
 
 /// `ballpass runup`.

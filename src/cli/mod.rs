@@ -3,6 +3,7 @@
 //! them into the plain configs the library takes; runtime failures exit with 1.
 
 pub mod args;
+mod audio;
 mod bench;
 mod cost;
 mod diagnose;
@@ -159,6 +160,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Some(Command::Simulate(a)) => simulate::run(&sargs.load()?, &a, big),
         Some(Command::Sweep(a)) => sweep::run(sargs, &a, big),
         Some(Command::Runup(a)) => runup::run(&sargs.load()?, &a, big),
+        Some(Command::Audio(a)) => audio::run(&sargs.load()?, &a, big),
         Some(Command::Render(a)) => render::run(sargs, &a, big),
         Some(Command::Bench {
             json,
