@@ -335,3 +335,65 @@ fn messages_a_person_understands() {
     let err = stderr(&out);
     assert_eq!(err.matches("No such file").count(), 1, "{err}");
 }
+
+/// Animations, WAVs and sensor exports are written whole or not at all (issue #13): a disk that
+/// fills up leaves no GIF, animated PNG, WAV or CSV and no temporary; an MP4 without ffmpeg is
+/// refused before any work, naming the package.
+#[test]
+fn animations_and_sounds_leave_nothing_on_a_full_disk() {
+    let d = scratch("anim");
+    let runs: [&[&str]; 4] = [
+        &["render", "--frames", "4", "--size", "160x100", "--out"],
+        &[
+            "render",
+            "--frames",
+            "4",
+            "--size",
+            "160x100",
+            "--no-panels",
+            "--out",
+        ],
+        &["audio", "--duration", "0.5", "--out"],
+        &[
+            "--preset",
+            "6205-2rs-steel",
+            "simulate",
+            "--sensor",
+            "--duration",
+            "0.5",
+            "--out",
+        ],
+    ];
+    for (args, name) in runs.iter().zip(["a.gif", "a.png", "a.wav", "s.csv"]) {
+        let out = bin()
+            .env("BALLPASS_FAULT_INJECT", "disk-full-after:2000")
+            .args(*args)
+            .arg(d.join(name))
+            .output()
+            .expect("run");
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(1), "{name}: {err}");
+        assert!(err.contains("No space left") && err.contains(name), "{err}");
+        assert!(entries(&d).is_empty(), "{name} left: {:?}", entries(&d));
+    }
+    if !std::process::Command::new("ffmpeg")
+        .arg("-version")
+        .output()
+        .is_ok_and(|o| o.status.success())
+    {
+        let t0 = Instant::now();
+        let out = bin()
+            .args(["render", "--frames", "4", "--out"])
+            .arg(d.join("a.mp4"))
+            .output()
+            .expect("run");
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains("ffmpeg") && err.contains("apt-get install ffmpeg"),
+            "{err}"
+        );
+        assert!(t0.elapsed() < Duration::from_secs(5));
+        assert!(entries(&d).is_empty());
+    }
+}

@@ -546,3 +546,63 @@ fn measured_window_shows_both_traces() {
     }
     assert!(light > 300 && green > 300, "light {light}, green {green}");
 }
+
+/// `render --frames 12 --out a.gif` (issue #13): a looping GIF of 12 frames of the requested
+/// size, and consecutive frames differ where the balls moved — in the bearing, not in the
+/// background corners (the 3D view alone, slow motion 0.02: the cage turns 5° a frame).
+#[test]
+fn gif_has_its_frames_and_they_move() {
+    let dir = std::env::temp_dir().join(format!("ballpass-gif-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("a.gif");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_ballpass"))
+        .args([
+            "render",
+            "--frames",
+            "12",
+            "--fps",
+            "30",
+            "--slow-motion",
+            "0.02",
+            "--size",
+            "320x180",
+            "--no-panels",
+            "--out",
+        ])
+        .arg(&out)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let bytes = std::fs::read(&out).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut opts = gif::DecodeOptions::new();
+    opts.set_color_output(gif::ColorOutput::RGBA);
+    let mut d = opts.read_info(&bytes[..]).unwrap();
+    assert_eq!(d.repeat(), gif::Repeat::Infinite);
+    let mut frames = Vec::new();
+    while let Some(f) = d.read_next_frame().unwrap() {
+        assert_eq!((f.width, f.height), (320, 180));
+        frames.push(f.buffer.to_vec());
+    }
+    assert_eq!(frames.len(), 12);
+    for w in frames.windows(2) {
+        let (mut inside, mut corners) = (0, 0);
+        for y in 0..180 {
+            for x in 0..320 {
+                let i = 4 * (y * 320 + x);
+                let diff = (0..3).any(|k| (w[0][i + k] as i32 - w[1][i + k] as i32).abs() > 40);
+                if diff {
+                    let (dx, dy) = (x as f32 - 160.0, y as f32 - 90.0);
+                    if (dx * dx + dy * dy).sqrt() < 90.0 {
+                        inside += 1;
+                    } else if (x < 40 || x > 280) && (y < 30 || y > 150) {
+                        corners += 1;
+                    }
+                }
+            }
+        }
+        assert!(inside > 30, "{inside} pixels changed in the bearing");
+        assert_eq!(corners, 0, "the background corners stay");
+    }
+}

@@ -467,15 +467,21 @@ pub struct RenderArgs {
     /// Image size, WIDTHxHEIGHT pixels.
     #[arg(long, default_value = "1280x720")]
     pub size: String,
-    /// Output PNG (one frame).
+    /// Output PNG (one frame); with --frames an animation: FILE.gif (looping GIF), FILE.png
+    /// (looping animated PNG) or FILE.mp4 (through ffmpeg, where installed).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Number of frames of a sequence (written as DIR/frame_0000.png …).
+    /// Number of frames of a sequence (DIR/frame_0000.png … with --out-dir, or an animation
+    /// with --out).
     #[arg(long)]
     pub frames: Option<usize>,
-    /// Frames per second of simulated time in a sequence.
+    /// Frames per second of a sequence (of an animation's playback).
     #[arg(long, allow_negative_numbers = true, default_value_t = 30.0)]
     pub fps: f64,
+    /// Slow motion: simulated seconds per second of playback (0.02 as in the app shows the
+    /// balls roll; 1: real time, where a fast cage strobes).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
+    pub slow_motion: f64,
     /// Folder of a sequence.
     #[arg(long)]
     pub out_dir: Option<PathBuf>,

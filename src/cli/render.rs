@@ -8,6 +8,7 @@ use anyhow::{Result, bail};
 use super::args::RenderArgs;
 use super::{ScenarioArgs, UsageError, check_range, check_rpm};
 use crate::export::AtomicDir;
+use crate::export::anim::{AnimFormat, AnimWriter};
 use crate::export::png::write_png;
 use crate::frame::job::{self, RenderJob};
 use crate::scenario::Scenario;
@@ -33,6 +34,7 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &RenderArgs, allow_large: bool) -> Re
     let size = parse_size(&a.size)?;
     check_range("--time", a.time, 0.0, 1000.0, "s")?;
     check_range("--fps", a.fps, 0.1, 1000.0, "frames/s")?;
+    check_range("--slow-motion", a.slow_motion, 0.0001, 1.0, "")?;
     check_range("--magnification", f64::from(a.magnification), 1.0, 1e5, "")?;
     check_range("--ui-scale", f64::from(a.ui_scale), 0.5, 3.0, "")?;
     check_range("--scene-scale", f64::from(a.scene_scale), 0.25, 1.0, "")?;
@@ -46,30 +48,67 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &RenderArgs, allow_large: bool) -> Re
             "--color-by = {other}: must be regime or force"
         ))),
     };
+    let check_frames = |n: usize| -> Result<()> {
+        if n == 0 || n > 100_000 {
+            bail!(UsageError(format!(
+                "--frames = {n}: must be in [1, 100000]"
+            )));
+        }
+        Ok(())
+    };
+    let mut animation = None;
     let sequence = match (a.frames, &a.out_dir, &a.out) {
         (Some(n), Some(dir), None) => {
-            if n == 0 || n > 100_000 {
-                bail!(UsageError(format!(
-                    "--frames = {n}: must be in [1, 100000]"
-                )));
-            }
+            check_frames(n)?;
             super::check_out_dir("--out-dir", dir)?;
             Some((n, dir.clone()))
+        }
+        (Some(n), None, Some(out)) => {
+            check_frames(n)?;
+            let Some(format) = AnimFormat::for_path(out) else {
+                bail!(UsageError(format!(
+                    "--out = {}: an animation is FILE.gif, FILE.png (animated PNG) or FILE.mp4; \
+                     a numbered sequence takes --out-dir DIR",
+                    out.display()
+                )));
+            };
+            if format == AnimFormat::Mp4 && !crate::export::anim::ffmpeg_available() {
+                bail!(UsageError(format!(
+                    "--out = {}: an MP4 needs ffmpeg, which is not installed (apt-get install \
+                     ffmpeg); FILE.gif or FILE.png make an animation without it",
+                    out.display()
+                )));
+            }
+            if format == AnimFormat::Gif && (size[0] > 65535 || size[1] > 65535) {
+                bail!(UsageError(
+                    "--size: a GIF is at most 65535 pixels a side".into()
+                ));
+            }
+            super::check_out("--out", out)?;
+            animation = Some((n, out.clone(), format));
+            None
         }
         (None, None, Some(out)) => {
             super::check_out("--out", out)?;
             None
         }
-        (Some(_), None, _) | (None, Some(_), _) => {
+        (None, Some(_), _) => {
             bail!(UsageError(
-                "--frames and --out-dir go together (a sequence)".into()
+                "--out-dir needs --frames N (a numbered sequence)".into()
             ))
         }
         (Some(_), Some(_), Some(_)) => {
             bail!(UsageError(
-                "give either --out (one frame) or --frames with --out-dir".into()
+                "give --out FILE (one frame, or with --frames an animation) or --frames with \
+                 --out-dir, not both"
+                    .into()
             ))
         }
+        (Some(_), None, None) => bail!(UsageError(
+            "--frames needs --out FILE.gif|.png|.mp4 (an animation) or --out-dir DIR (a \
+             numbered sequence)"
+                .into()
+        )),
         (None, None, None) => bail!(UsageError(
             "--out FILE.png (or --frames N --out-dir DIR) is required".into()
         )),
@@ -80,7 +119,14 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &RenderArgs, allow_large: bool) -> Re
         file.operation.shaft_speed_rpm = rpm;
     }
     let scenario = Scenario::from_file(file.clone(), &origin)?;
-    let frames = sequence.as_ref().map_or(1, |(n, _)| *n) as f64;
+    let n_frames = sequence
+        .as_ref()
+        .map(|(n, _)| *n)
+        .or(animation.as_ref().map(|(n, _, _)| *n))
+        .unwrap_or(1);
+    let frames = n_frames as f64;
+    // Frames are `slow_motion / fps` simulated seconds apart.
+    let sim_fps = a.fps / a.slow_motion;
     let dt = scenario.assembly.time_step_s;
     let sweep_steps = if a.waterfall_step > 0.0 {
         (4500.0 / a.waterfall_step + 1.0) * 0.8 / dt
@@ -90,7 +136,7 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &RenderArgs, allow_large: bool) -> Re
     super::cost::check(
         "--time/--frames/--fps",
         super::cost::Cost {
-            steps: (a.time + (frames - 1.0) / a.fps) / dt + sweep_steps,
+            steps: (a.time + (frames - 1.0) / sim_fps) / dt + sweep_steps,
             bytes_written: frames * f64::from(size[0]) * f64::from(size[1]) * 1.5,
             memory_bytes: 4.0 * f64::from(size[0]) * f64::from(size[1]) * 4.0,
         },
@@ -105,8 +151,8 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &RenderArgs, allow_large: bool) -> Re
         preset_label,
         size,
         time_s: a.time,
-        frames: sequence.as_ref().map_or(1, |(n, _)| *n),
-        fps: a.fps,
+        frames: n_frames,
+        fps: sim_fps,
         view: a.view.into(),
         panels: !a.no_panels,
         coloring,
@@ -116,6 +162,9 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &RenderArgs, allow_large: bool) -> Re
         msaa: a.msaa.into(),
         scene_scale: a.scene_scale,
     };
+    if let Some((n, out, format)) = animation {
+        return write_animation(&job, n, &out, format, a.fps);
+    }
     match sequence {
         None => {
             let out = a.out.clone().unwrap_or_else(|| PathBuf::from("frame.png"));
@@ -182,6 +231,40 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &RenderArgs, allow_large: bool) -> Re
             );
         }
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `render --frames N --out FILE.gif|.png|.mp4`: the frames encoded while they render, with a
+/// progress bar on a terminal; the file appears whole when the last frame is in.
+fn write_animation(
+    job: &RenderJob,
+    n: usize,
+    out: &std::path::Path,
+    format: AnimFormat,
+    fps: f64,
+) -> Result<ExitCode> {
+    let t0 = std::time::Instant::now();
+    let mut w = AnimWriter::create(out, format, job.size, n, fps)?;
+    let progress = super::Progress::new("render");
+    let stats = job::render(job, &mut |i, px| {
+        progress.update(i + 1, n);
+        w.push(px).map_err(|e| e.to_string().into())
+    })?;
+    let bytes = w.finish()?;
+    let total = t0.elapsed().as_secs_f64();
+    println!(
+        "{}: wrote {n} frames ({}x{}, {fps} frames/s, {:.2} s of playback, {} simulated s a \
+         second) to {} ({:.1} MB) in {:.2} s on {}",
+        job.scenario.name,
+        job.size[0],
+        job.size[1],
+        n as f64 / fps,
+        fps / job.fps,
+        out.display(),
+        bytes as f64 / 1e6,
+        total,
+        stats.adapter
+    );
     Ok(ExitCode::SUCCESS)
 }
 

@@ -104,6 +104,19 @@ fn temp_sibling(target: &Path) -> io::Result<PathBuf> {
     )))
 }
 
+/// The temporary sibling of `target` for a file another program writes (ffmpeg), registered so
+/// that SIGINT or SIGTERM removes it; [`release_temp`] unregisters it once renamed or removed.
+pub fn temp_path_for(target: &Path) -> PathBuf {
+    let p = temp_sibling(target).unwrap_or_else(|_| target.with_extension("tmp"));
+    interrupt::register(&p);
+    p
+}
+
+/// Forgets a temporary of [`temp_path_for`] (renamed into place or removed).
+pub fn release_temp(temp: &Path) {
+    interrupt::unregister(temp);
+}
+
 /// A file being written; it appears at its path only on [`AtomicFile::commit`].
 #[derive(Debug)]
 pub struct AtomicFile {

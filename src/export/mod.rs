@@ -3,6 +3,7 @@
 //! PNG frames ([`png`]). The writers take any `Write`, so the app and the command line share
 //! them.
 
+pub mod anim;
 pub mod atomic;
 pub mod csv;
 pub mod interrupt;
