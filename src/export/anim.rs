@@ -296,8 +296,7 @@ fn apng_encode(rx: Receiver<Vec<u8>>, size: [u32; 2], frames: usize, fps: f64) -
         enc.set_animated(n, 0).context("encoding the PNG")?;
         // The delay as a fraction: 1/fps seconds, fps to a thousandth.
         let den = (fps * 1000.0).round().clamp(1.0, 65535.0) as u16;
-        enc.set_frame_delay(1000.min(u16::MAX), den)
-            .context("encoding the PNG")?;
+        enc.set_frame_delay(1000, den).context("encoding the PNG")?;
         let mut w = enc.write_header().context("encoding the PNG")?;
         for px in rx {
             w.write_image_data(&px).context("encoding the PNG")?;
