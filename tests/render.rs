@@ -596,7 +596,7 @@ fn gif_has_its_frames_and_they_move() {
                     let (dx, dy) = (x as f32 - 160.0, y as f32 - 90.0);
                     if (dx * dx + dy * dy).sqrt() < 90.0 {
                         inside += 1;
-                    } else if (x < 40 || x > 280) && (y < 30 || y > 150) {
+                    } else if !(40..=280).contains(&x) && !(30..=150).contains(&y) {
                         corners += 1;
                     }
                 }
