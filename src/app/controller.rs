@@ -21,6 +21,7 @@ use crate::analysis::compare::Comparison;
 use crate::analysis::sweep::{SweepConfig, SweepResult, default_threads, run_sweep};
 use crate::export::{csv, write_atomic, write_atomic_with};
 use crate::physics::BearingModel;
+use crate::render::View;
 use crate::scenario::params::{self, Change};
 use crate::scenario::{Checked, DEFAULT_PRESET, Scenario, ScenarioFile};
 use crate::sim::{LiveSettings, LiveSim, ModalSummary, Published, Waterfall};
@@ -120,6 +121,59 @@ fn compare_record(
     .map_err(|e| format!("{path}: {e}"))
 }
 
+/// The diagnosis of the simulated sensor signal being computed in the background.
+struct DiagnosisJob {
+    cancel: Arc<AtomicBool>,
+    handle: Option<JoinHandle<Result<crate::ui::SimulatedDiagnosis, String>>>,
+}
+
+/// Length of the simulated record the app diagnoses, s.
+pub const SIMULATED_DIAGNOSIS_S: f64 = 5.0;
+
+/// The running scenario's sensor signal at `rpm`, diagnosed (what the diagnosis job runs and
+/// the lessons' test checks).
+pub fn diagnose_simulation(
+    model: &Arc<BearingModel>,
+    scenario: &Scenario,
+    rpm: f64,
+    cancel: Option<&AtomicBool>,
+) -> Result<crate::ui::SimulatedDiagnosis, String> {
+    let sensor = &scenario.sensor;
+    if sensor.sample_rate_hz * 2.0 * model.time_step_s > 1.0 + 1e-9 {
+        return Err(format!(
+            "signal.sensor_rate_hz = {}: must be at most 1/(2 dt) = {} Hz",
+            sensor.sample_rate_hz,
+            0.5 / model.time_step_s
+        ));
+    }
+    let sig = crate::analysis::sensor::sensor_signal(
+        model,
+        sensor,
+        rpm,
+        0.5,
+        SIMULATED_DIAGNOSIS_S,
+        cancel,
+    )
+    .map_err(|e| e.to_string())?;
+    let freqs = model.kinematics.frequencies(rpm, model.outer_rpm());
+    let diagnosis = crate::analysis::diagnose::diagnose(
+        &sig.samples_m_s2,
+        sig.fs_hz,
+        rpm,
+        &freqs,
+        &crate::analysis::diagnose::DiagnoseConfig::default(),
+    )
+    .map_err(|e| e.to_string())?;
+    Ok(crate::ui::SimulatedDiagnosis {
+        diagnosis,
+        label: format!(
+            "simulated {} at {rpm} rpm ({}), {SIMULATED_DIAGNOSIS_S} s",
+            scenario.name,
+            sig.describe()
+        ),
+    })
+}
+
 /// The scenario that runs: its file (what Save writes), validated form, model and summary.
 struct Running {
     file: ScenarioFile,
@@ -140,6 +194,9 @@ pub struct Controller {
     sweep: Option<SweepJob>,
     measured_job: Option<MeasuredJob>,
     measured: Option<Arc<Comparison>>,
+    diagnosis_job: Option<DiagnosisJob>,
+    simulated_diagnosis: Option<Arc<crate::ui::SimulatedDiagnosis>>,
+    lesson: Option<(crate::scenario::lesson::Lesson, usize)>,
     error: Option<String>,
     status: Option<String>,
     screenshot_requested: bool,
@@ -219,6 +276,9 @@ impl Controller {
             sweep: None,
             measured_job: None,
             measured: None,
+            diagnosis_job: None,
+            simulated_diagnosis: None,
+            lesson: None,
             error,
             status: None,
             screenshot_requested: false,
@@ -428,6 +488,31 @@ impl Controller {
             UiAction::Screenshot => self.screenshot_requested = true,
             UiAction::OpenScenario(path) => self.open(&path),
             UiAction::SaveScenario(path) => self.save(&path),
+            UiAction::StartLesson(name) => match crate::scenario::lesson::Lesson::load(&name) {
+                Ok(l) => {
+                    self.lesson = Some((l, 0));
+                    self.apply_lesson_step();
+                }
+                Err(e) => self.error = Some(e.to_string()),
+            },
+            UiAction::LessonStep(d) => {
+                if let Some((l, i)) = &mut self.lesson {
+                    let n = l.steps.len() as i64;
+                    *i = (*i as i64 + i64::from(d)).clamp(0, n - 1) as usize;
+                    self.apply_lesson_step();
+                }
+            }
+            UiAction::EndLesson => {
+                self.lesson = None;
+                self.state.highlights.clear();
+            }
+            UiAction::DiagnoseSimulation => self.start_diagnosis(),
+            UiAction::CloseDiagnosis => {
+                if let Some(j) = self.diagnosis_job.take() {
+                    j.cancel.store(true, Ordering::Relaxed);
+                }
+                self.simulated_diagnosis = None;
+            }
             UiAction::OpenMeasured => self.open_measured(),
             UiAction::CloseMeasured => {
                 if let Some(j) = self.measured_job.take() {
@@ -508,6 +593,103 @@ impl Controller {
             total,
             handle,
         });
+    }
+
+    /// Sets up the running lesson's current step: its scenario, speed, view, slow motion,
+    /// highlighted lines and open sections, and its diagnosis when it asks for one.
+    fn apply_lesson_step(&mut self) {
+        let Some((lesson, i)) = &self.lesson else {
+            return;
+        };
+        let step = lesson.steps[*i].clone();
+        let preset = lesson.preset.clone();
+        let file = match lesson.step_file(*i) {
+            Ok(f) => f,
+            Err(e) => {
+                self.error = Some(e.to_string());
+                return;
+            }
+        };
+        self.state.scenario = file;
+        self.state.preset = preset;
+        self.state.defects_enabled = true;
+        self.apply_edit("the lesson step");
+        let view = View::ALL
+            .into_iter()
+            .find(|v| v.label().eq_ignore_ascii_case(&step.view))
+            .unwrap_or_default();
+        self.state.set_view(view);
+        if let Some(m) = step.slow_motion {
+            self.state.slow_motion = m;
+        }
+        self.state.highlights = step.highlight.clone();
+        if !step.open.is_empty() {
+            self.state.sections_request = Some(step.open.clone());
+        }
+        if let Some(j) = self.diagnosis_job.take() {
+            j.cancel.store(true, Ordering::Relaxed);
+        }
+        self.simulated_diagnosis = None;
+        if step.diagnose {
+            self.state.diagnosis_open = true;
+            self.start_diagnosis();
+        }
+    }
+
+    /// The lesson running and its step (0-based).
+    pub fn lesson(&self) -> Option<(&crate::scenario::lesson::Lesson, usize)> {
+        self.lesson.as_ref().map(|(l, i)| (l, *i))
+    }
+
+    fn start_diagnosis(&mut self) {
+        if self.diagnosis_job.is_some() {
+            return;
+        }
+        let model = Arc::clone(&self.running.models.model);
+        let scenario = self.running.scenario.clone();
+        let rpm = self.state.target_rpm();
+        let cancel = Arc::new(AtomicBool::new(false));
+        let c2 = Arc::clone(&cancel);
+        let handle = std::thread::Builder::new()
+            .name("ballpass-diagnosis".into())
+            .spawn(move || diagnose_simulation(&model, &scenario, rpm, Some(&c2)))
+            .ok();
+        self.diagnosis_job = Some(DiagnosisJob { cancel, handle });
+    }
+
+    fn poll_diagnosis(&mut self) {
+        let finished = self
+            .diagnosis_job
+            .as_ref()
+            .is_some_and(|j| j.handle.as_ref().is_none_or(|h| h.is_finished()));
+        if !finished {
+            return;
+        }
+        let Some(mut job) = self.diagnosis_job.take() else {
+            return;
+        };
+        match job.handle.take().map(|h| h.join()) {
+            Some(Ok(Ok(d))) => {
+                self.status = Some(format!("simulated diagnosis: {}", d.diagnosis.verdict));
+                self.simulated_diagnosis = Some(Arc::new(d));
+            }
+            Some(Ok(Err(e))) => {
+                if !job.cancel.load(Ordering::Relaxed) {
+                    self.error = Some(format!("diagnosis: {e}"));
+                }
+            }
+            Some(Err(_)) | None => self.error = Some("the diagnosis thread stopped".into()),
+        }
+    }
+
+    /// Whether the simulated diagnosis is being computed.
+    pub fn diagnosis_running(&self) -> bool {
+        self.diagnosis_job.is_some()
+    }
+
+    /// The simulated diagnosis, when there is one.
+    pub fn simulated_diagnosis(&self) -> Option<&Arc<crate::ui::SimulatedDiagnosis>> {
+        self.simulated_diagnosis.as_ref()
     }
 
     fn open_measured(&mut self) {
@@ -638,6 +820,7 @@ impl Controller {
         }
         self.poll_sweep();
         self.poll_measured();
+        self.poll_diagnosis();
     }
 
     /// What the panels show now.
@@ -661,6 +844,15 @@ impl Controller {
             .map(|j| (j.done.load(Ordering::Relaxed), j.total));
         data.measured = self.measured.clone();
         data.measured_busy = self.measured_job.is_some();
+        data.simulated_diagnosis = self.simulated_diagnosis.clone();
+        data.diagnosis_busy = self.diagnosis_job.is_some();
+        data.lesson = self.lesson.as_ref().map(|(l, i)| crate::ui::LessonView {
+            title: l.title.clone(),
+            step: i + 1,
+            steps: l.steps.len(),
+            step_title: l.steps[*i].title.clone(),
+            text: l.steps[*i].text.trim().to_string(),
+        });
         data
     }
 
@@ -680,6 +872,9 @@ impl Drop for Controller {
             j.cancel.store(true, Ordering::Relaxed);
         }
         if let Some(j) = &self.measured_job {
+            j.cancel.store(true, Ordering::Relaxed);
+        }
+        if let Some(j) = &self.diagnosis_job {
             j.cancel.store(true, Ordering::Relaxed);
         }
     }

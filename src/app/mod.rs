@@ -36,6 +36,8 @@ pub struct AppConfig {
     /// Linear scale of the 3D view's internal resolution; `None`: 1 on a hardware GPU,
     /// [`crate::render::renderer::CPU_SCENE_SCALE`] on a software rasteriser.
     pub scene_scale: Option<f32>,
+    /// A lesson to start with (checked by the command line).
+    pub lesson: Option<String>,
 }
 
 /// The app's starting state for `config`: the saved settings (if persisting), the command
@@ -75,6 +77,9 @@ pub fn run(config: AppConfig) -> anyhow::Result<()> {
     let mut controller = Controller::new(state, true);
     if let Some(e) = error {
         controller.set_error(e);
+    }
+    if let Some(l) = &config.lesson {
+        controller.handle(crate::ui::UiAction::StartLesson(l.clone()));
     }
     let persist = config.persist;
     let saver: Box<dyn FnMut(&UiState)> = Box::new(move |s| {

@@ -58,6 +58,8 @@ pub enum Command {
     App(AppArgs),
     /// List the shipped presets.
     Presets,
+    /// List the shipped lessons (`ballpass app --lesson NAME`).
+    Lessons,
     /// List the material table with sources.
     Materials,
     /// List every scenario key with its unit, default and allowed range.
@@ -152,6 +154,9 @@ pub enum Command {
 /// `ballpass app`.
 #[derive(Debug, Clone, Args, Default)]
 pub struct AppArgs {
+    /// Start with a lesson: a shipped one (`ballpass lessons`) or a lesson file.
+    #[arg(long, value_name = "NAME|FILE")]
+    pub lesson: Option<String>,
     /// Start at this shaft speed, rpm.
     #[arg(long, allow_negative_numbers = true)]
     pub rpm: Option<f64>,

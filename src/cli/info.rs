@@ -8,6 +8,21 @@ use crate::bearing::MaterialTable;
 use crate::scenario::params;
 use crate::scenario::{DEFAULT_PRESET, PRESETS, Scenario, ScenarioError};
 
+pub(super) fn lessons() -> Result<ExitCode> {
+    println!("{:<12} {:>5}  title — summary", "lesson", "steps");
+    for (name, _) in crate::scenario::lesson::LESSONS {
+        let l = crate::scenario::lesson::Lesson::load(name)?;
+        println!(
+            "{name:<12} {:>5}  {} — {}",
+            l.steps.len(),
+            l.title,
+            l.summary
+        );
+    }
+    println!("(open one with `ballpass app --lesson NAME`, or give a lesson file)");
+    Ok(ExitCode::SUCCESS)
+}
+
 pub(super) fn presets() -> Result<ExitCode> {
     println!("{:<24} description", "preset");
     for (name, _) in PRESETS {

@@ -143,6 +143,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         None => app(sargs, &args::AppArgs::default()),
         Some(Command::App(a)) => app(sargs, &a),
         Some(Command::Presets) => info::presets(),
+        Some(Command::Lessons) => info::lessons(),
         Some(Command::Materials) => info::materials(),
         Some(Command::Keys { markdown }) => info::keys(markdown),
         Some(Command::Contact { load_n, json }) => modal::contact(&sargs.load()?, load_n, json),
@@ -219,6 +220,9 @@ fn app(sargs: &ScenarioArgs, a: &args::AppArgs) -> Result<ExitCode> {
     if let Some(s) = a.ui_scale {
         check_range("--ui-scale", f64::from(s), 0.5, 3.0, "")?;
     }
+    if let Some(l) = &a.lesson {
+        crate::scenario::lesson::Lesson::load(l).or_else(|e| usage(format!("--lesson: {e}")))?;
+    }
     if let Some(s) = a.scene_scale {
         check_range("--scene-scale", f64::from(s), 0.25, 1.0, "")?;
     }
@@ -229,6 +233,7 @@ fn app(sargs: &ScenarioArgs, a: &args::AppArgs) -> Result<ExitCode> {
         persist: !a.no_persist,
         ui_scale: a.ui_scale,
         scene_scale: a.scene_scale,
+        lesson: a.lesson.clone(),
     })?;
     Ok(ExitCode::SUCCESS)
 }

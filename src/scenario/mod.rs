@@ -14,6 +14,7 @@
 //! [`crate::physics::feasibility`] and are mapped to the keys that set them here.
 
 pub mod file;
+pub mod lesson;
 pub mod overrides;
 pub mod params;
 pub mod presets;

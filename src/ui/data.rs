@@ -58,6 +58,38 @@ pub struct PanelData {
     pub measured: Option<Arc<crate::analysis::compare::Comparison>>,
     /// The measured record is being read and compared (in the background).
     pub measured_busy: bool,
+    /// The running lesson's step, when a lesson runs.
+    pub lesson: Option<LessonView>,
+    /// Spectrum lines to highlight (the lesson step's).
+    pub highlights: Vec<String>,
+    /// The diagnosis of the simulated sensor signal, when asked for.
+    pub simulated_diagnosis: Option<Arc<SimulatedDiagnosis>>,
+    /// That diagnosis is being computed.
+    pub diagnosis_busy: bool,
+}
+
+/// What the lesson panel shows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LessonView {
+    /// Lesson title.
+    pub title: String,
+    /// Step number, 1-based.
+    pub step: usize,
+    /// Steps in all.
+    pub steps: usize,
+    /// The step's title.
+    pub step_title: String,
+    /// The step's text.
+    pub text: String,
+}
+
+/// The diagnosis of the running scenario's simulated sensor signal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulatedDiagnosis {
+    /// The diagnosis.
+    pub diagnosis: crate::analysis::diagnose::Diagnosis,
+    /// What was diagnosed ("6205-2RS steel at 1797 rpm, housing …").
+    pub label: String,
 }
 
 impl PanelData {
@@ -118,6 +150,10 @@ impl PanelData {
             lagging: analysis.lagging || display.lagging(),
             measured: None,
             measured_busy: false,
+            lesson: None,
+            highlights: state.highlights.clone(),
+            simulated_diagnosis: None,
+            diagnosis_busy: false,
         }
     }
 }

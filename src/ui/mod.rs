@@ -11,7 +11,7 @@ mod panels;
 mod plots;
 mod state;
 
-pub use data::PanelData;
+pub use data::{LessonView, PanelData, SimulatedDiagnosis};
 pub use panels::layout_ids;
 pub use plots::{
     DIAGNOSIS_LABELS, MEASURED_COLOR, PlotCache, SIMULATED_COLOR, SPECTRUM_LABELS,
@@ -61,6 +61,16 @@ pub enum UiAction {
     OpenMeasured,
     /// Forget the measured record.
     CloseMeasured,
+    /// Start a lesson (a shipped name or a file).
+    StartLesson(String),
+    /// Go to the lesson's next (+1) or previous (−1) step.
+    LessonStep(i32),
+    /// End the lesson.
+    EndLesson,
+    /// Diagnose the running scenario's simulated sensor signal (in the background).
+    DiagnoseSimulation,
+    /// Forget the simulated diagnosis.
+    CloseDiagnosis,
 }
 
 /// Draws one frame of the whole UI into `ui` (the root). Returns the user's actions.
@@ -77,6 +87,7 @@ pub fn draw(
     panels::bottom_panel(ui, state, data);
     panels::central_view(ui, state, data);
     panels::measured_window(ui, state, data, &mut actions);
+    panels::diagnosis_window(ui, state, data);
     if ui.input(|i| i.key_pressed(egui::Key::F12)) {
         actions.push(UiAction::Screenshot);
     }

@@ -286,6 +286,33 @@ fn marker_lines(
             marks.push(bpf_mark(k));
         }
     }
+    // A lesson step's highlighted lines: a wide translucent band behind the line, and its
+    // label placed first (it gets the best place) and marked.
+    for key in &data.highlights {
+        let c = data.frequencies.as_ref();
+        let d = data.summary.as_ref();
+        let (name, f, color) = match key.as_str() {
+            "bpf" => ("BPF", Some(s.bpf_hz), BPF_COLOR),
+            "f_x" => ("f_x", d.map(|d| d.natural_frequencies_hz.x), NATURAL_COLOR),
+            "f_y" => ("f_y", d.map(|d| d.natural_frequencies_hz.y), NATURAL_COLOR),
+            "bpfo" => ("BPFO", c.map(|c| c.bpfo_hz), FAULT_COLOR),
+            "bpfi" => ("BPFI", c.map(|c| c.bpfi_hz), FAULT_COLOR),
+            "2bsf" => ("2·BSF", c.map(|c| 2.0 * c.bsf_hz), FAULT_COLOR),
+            "ftf" => ("FTF", c.map(|c| c.ftf_hz), FAULT_COLOR),
+            _ => continue,
+        };
+        let Some(f) = f.filter(|f| *f > 0.0 && *f < fmax) else {
+            continue;
+        };
+        p.vline(
+            VLine::new("", f)
+                .color(color.gamma_multiply(0.35))
+                .width(7.0),
+        );
+        p.vline(VLine::new("", f).color(color).width(2.0));
+        marks.retain(|m| m.0 != name);
+        marks.insert(0, (format!("» {name}"), color, f, 0));
+    }
     let t = current_transform(p);
     let frame = *t.frame();
     let ctx = p.ctx().clone();

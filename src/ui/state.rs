@@ -65,6 +65,17 @@ pub struct UiState {
     pub measured_envelope: bool,
     /// The measured window is open.
     pub measured_open: bool,
+    /// The lesson chosen in the Lesson section's selector.
+    pub lesson_choice: String,
+    /// The simulated diagnosis window is open.
+    pub diagnosis_open: bool,
+    /// Spectrum lines highlighted by the lesson step (bpf, f_x, f_y, bpfo, bpfi, 2bsf, ftf).
+    #[serde(skip)]
+    pub highlights: Vec<String>,
+    /// Left-panel sections a lesson step asks to be open (the others closed), applied by the
+    /// next frame's layout.
+    #[serde(skip)]
+    pub sections_request: Option<Vec<String>>,
 }
 
 impl UiState {
@@ -120,6 +131,10 @@ impl Default for UiState {
             measured_fs_hz: 12_000.0,
             measured_envelope: true,
             measured_open: true,
+            lesson_choice: "ball-pass".into(),
+            diagnosis_open: true,
+            highlights: Vec::new(),
+            sections_request: None,
         }
     }
 }

@@ -103,6 +103,19 @@ pub fn controls(
     if let Some(s) = &data.status {
         ui.add(egui::Label::new(RichText::new(s).small()).wrap());
     }
+    if let Some(open) = state.sections_request.take() {
+        for title in crate::scenario::lesson::SECTIONS {
+            let id = ui.make_persistent_id(("section", *title));
+            let mut st = egui::collapsing_header::CollapsingState::load_with_default_open(
+                ui.ctx(),
+                id,
+                true,
+            );
+            st.set_open(open.iter().any(|o| o == title));
+            st.store(ui.ctx());
+        }
+    }
+    super::lesson::lesson_section(ui, state, data, actions);
     section(ui, "Speed", |ui| speed(ui, state, actions));
     section(ui, "Bearing", |ui| bearing(ui, state, data, actions));
     section(ui, "Derived quantities", |ui| derived(ui, data));

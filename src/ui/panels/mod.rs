@@ -2,6 +2,7 @@
 //! contact table (bottom), and the 3D view in the centre.
 
 mod controls;
+mod lesson;
 mod measured;
 mod view3d;
 
@@ -12,6 +13,7 @@ use super::{Axis, PanelData, UiAction, UiState};
 use crate::view::regime_color;
 
 pub use controls::layout_ids;
+pub use lesson::diagnosis_window;
 pub use measured::measured_window;
 pub use view3d::central_view;
 

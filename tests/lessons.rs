@@ -1,0 +1,216 @@
+//! Every shipped lesson walked as a teacher clicks through it (issue #13): in the app's real
+//! panels (egui_kittest), the lesson starts, each step's scenario validates and runs, the panel
+//! says "step k of n", each highlighted line is placed in the step's spectrum panel (and an
+//! excitation line — the BPF — is a real line of its spectrum), a step's stated verdict is the
+//! diagnosis of its simulated sensor signal with the highlighted fault's line standing out,
+//! and every step renders headless. Where a step's text gives a number the simulation's is
+//! checked too.
+
+use std::sync::Arc;
+
+use ballpass::app::controller::{Controller, diagnose_simulation};
+use ballpass::frame::Headless;
+use ballpass::render::renderer::Msaa;
+use ballpass::scenario::lesson::{LESSONS, Lesson};
+use ballpass::ui::{PlotCache, SPECTRUM_LABELS, UiAction, UiState};
+use egui_kittest::Harness;
+
+type Ctx = (Controller, PlotCache);
+
+fn harness() -> Harness<'static, Ctx> {
+    let ctrl = Controller::new(UiState::default(), false);
+    Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(
+            |ui, c: &mut Ctx| c.0.ui(ui, &mut c.1, None),
+            (ctrl, PlotCache::default()),
+        )
+}
+
+/// Ticks the inline analysis through `seconds` of simulated time (the live spectrum's window
+/// refills after a speed change).
+fn run_for(h: &mut Harness<'static, Ctx>, seconds: f64) {
+    for _ in 0..(seconds / 0.05).round() as usize {
+        h.state_mut().0.tick(0.05);
+    }
+    h.run_steps(2);
+}
+
+/// The local maximum of `amp` nearest `f_hz` (within `tol_hz`) and how far it stands over the
+/// spectrum's median.
+fn line_prominence(freq: impl Fn(usize) -> f64, amp: &[f64], f_hz: f64, tol_hz: f64) -> f64 {
+    let mut sorted = amp.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let median = sorted[sorted.len() / 2].max(1e-30);
+    (1..amp.len() - 1)
+        .filter(|&k| {
+            (freq(k) - f_hz).abs() <= tol_hz && amp[k] >= amp[k - 1] && amp[k] >= amp[k + 1]
+        })
+        .map(|k| amp[k] / median)
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn every_lesson_step_holds() {
+    for (name, _) in LESSONS {
+        let lesson = Lesson::load(name).unwrap();
+        let mut h = harness();
+        h.step();
+        h.state_mut()
+            .0
+            .handle(UiAction::StartLesson(name.to_string()));
+        for (i, step) in lesson.steps.iter().enumerate() {
+            if i > 0 {
+                h.state_mut().0.handle(UiAction::LessonStep(1));
+            }
+            let at = format!("lesson {name}, step {} ({})", i + 1, step.title);
+            assert_eq!(h.state().0.error(), None, "{at}");
+            assert_eq!(h.state().0.lesson().map(|(_, k)| k), Some(i), "{at}");
+            if let Some(r) = step.rpm {
+                assert_eq!(h.state().0.state.target_rpm(), r, "{at}");
+            }
+            run_for(&mut h, 1.2);
+            let data = h.state_mut().0.panel_data(None);
+            let lv = data.lesson.clone().expect("the lesson panel");
+            assert_eq!((lv.step, lv.steps), (i + 1, lesson.steps.len()), "{at}");
+            // Highlighted lines: placed in the spectrum panel, labelled "» NAME".
+            let placed: Vec<(String, egui::Rect)> = h
+                .ctx
+                .data(|d| d.get_temp(egui::Id::unique(SPECTRUM_LABELS)))
+                .unwrap_or_default();
+            let spectrum = data.spectrum.clone().expect("a spectrum");
+            let freqs = data.frequencies.expect("frequencies");
+            for key in &step.highlight {
+                let label = match key.as_str() {
+                    "bpf" => "BPF",
+                    "f_x" => "f_x",
+                    "f_y" => "f_y",
+                    "bpfo" => "BPFO",
+                    "bpfi" => "BPFI",
+                    "2bsf" => "2·BSF",
+                    _ => "FTF",
+                };
+                assert!(
+                    placed.iter().any(|(t, _)| t == &format!("» {label}")),
+                    "{at}: {label} is not labelled in the spectrum: {placed:?}"
+                );
+                if key == "bpf" {
+                    // A line of the live spectrum (x or y) at the BPF, far over its median.
+                    let f = |k: usize| spectrum.freq_hz(k);
+                    let res = spectrum.freq_hz(1);
+                    let p = line_prominence(f, &spectrum.x_m, freqs.bpf_hz, res)
+                        .max(line_prominence(f, &spectrum.y_m, freqs.bpf_hz, res));
+                    assert!(p > 30.0, "{at}: the BPF line stands {p}× over the median");
+                }
+            }
+            // A stated verdict is the simulated diagnosis', and the highlighted fault's line
+            // stands out by the verdict threshold.
+            if step.diagnose {
+                let c = &h.state().0;
+                let model = Arc::clone(c.model());
+                let d = diagnose_simulation(&model, c.scenario(), c.state.target_rpm(), None)
+                    .unwrap()
+                    .diagnosis;
+                if let Some(v) = &step.verdict {
+                    assert_eq!(d.verdict, v, "{at}: scores {:?}", d.scores);
+                }
+                for key in &step.highlight {
+                    let fault = match key.as_str() {
+                        "bpfo" => ballpass::analysis::diagnose::Fault::Outer,
+                        "bpfi" => ballpass::analysis::diagnose::Fault::Inner,
+                        "2bsf" => ballpass::analysis::diagnose::Fault::Ball,
+                        _ => continue,
+                    };
+                    let l = d.line(fault, 1).expect("the fault's line");
+                    assert!(l.prominence_db >= d.threshold_db, "{at}: {l:?}");
+                }
+                // The app's job gives the same (it runs the same function), in the background.
+                for _ in 0..1000 {
+                    h.state_mut().0.tick(0.01);
+                    if !h.state().0.diagnosis_running() {
+                        break;
+                    }
+                    std::thread::sleep(std::time::Duration::from_millis(5));
+                }
+                let app = h
+                    .state()
+                    .0
+                    .simulated_diagnosis()
+                    .cloned()
+                    .expect("the window's");
+                assert_eq!(app.diagnosis.verdict, d.verdict, "{at}");
+                h.run_steps(2);
+            }
+            // It renders headless (panels, the window when there is one): a frame of many
+            // colours.
+            let size = [1280, 800];
+            let mut hl = Headless::new(size, true, Msaa::Off).expect("adapter");
+            let data = h.state_mut().0.panel_data(None);
+            let mut st = h.state().0.state.clone();
+            let _ = hl.render(&mut st, &data).expect("render");
+            let px = hl.render(&mut st, &data).expect("render");
+            if let Some(dir) = std::env::var_os("BALLPASS_KEEP_RENDERS") {
+                let path =
+                    std::path::PathBuf::from(dir).join(format!("lesson-{name}-{}.png", i + 1));
+                ballpass::export::png::write_png(&path, size, &px).unwrap();
+            }
+            let colours: std::collections::HashSet<[u8; 3]> = px
+                .chunks(4)
+                .map(|p| [p[0] & 0xf0, p[1] & 0xf0, p[2] & 0xf0])
+                .collect();
+            assert!(colours.len() > 40, "{at}: {} colours", colours.len());
+        }
+        // Past the last step "next" stays there; "end lesson" ends it.
+        h.state_mut().0.handle(UiAction::LessonStep(1));
+        assert_eq!(
+            h.state().0.lesson().map(|(_, k)| k),
+            Some(lesson.steps.len() - 1)
+        );
+        h.state_mut().0.handle(UiAction::EndLesson);
+        assert!(h.state().0.lesson().is_none());
+    }
+}
+
+/// The numbers the resonance lesson's text states, from the simulation: the y amplitude at the
+/// BPF at 2500 rpm about 14 times its 1000 rpm value, the x amplitude at 3050 rpm about 25
+/// times, and at 1500 rpm the strongest x line at 2×BPF (the superharmonic resonance). Within
+/// 15 % of the stated ratios (1 s records: the amplitudes read at the exact BPF).
+#[test]
+fn the_resonance_lesson_says_what_the_model_does() {
+    use ballpass::analysis::spectrum::{Window, amplitude_at};
+    use ballpass::analysis::{RecordSpec, steady_record};
+    let s = ballpass::scenario::Scenario::from_preset("6203-polymer-hybrid", &[]).unwrap();
+    let model = Arc::new(ballpass::physics::BearingModel::new(&s.assembly).unwrap());
+    let at = |rpm: f64, k: f64| {
+        let r = steady_record(
+            &model,
+            rpm,
+            0.5,
+            1.0,
+            RecordSpec::displacement(1000.0),
+            None,
+        )
+        .unwrap();
+        let bpf = model.kinematics.frequencies(rpm, 0.0).bpf_hz;
+        (
+            amplitude_at(&r.x_m, r.dt_s, k * bpf, Window::Hann),
+            amplitude_at(&r.y_m, r.dt_s, k * bpf, Window::Hann),
+        )
+    };
+    let (x1000, y1000) = at(1000.0, 1.0);
+    let (_, y2500) = at(2500.0, 1.0);
+    let (x3050, _) = at(3050.0, 1.0);
+    assert!(
+        (y2500 / y1000 / 14.0 - 1.0).abs() < 0.15,
+        "{}",
+        y2500 / y1000
+    );
+    assert!(
+        (x3050 / x1000 / 25.0 - 1.0).abs() < 0.15,
+        "{}",
+        x3050 / x1000
+    );
+    let (x1, _) = at(1500.0, 1.0);
+    let (x2, _) = at(1500.0, 2.0);
+    assert!(x2 > x1, "2×BPF {x2} over BPF {x1} at 1500 rpm");
+}
