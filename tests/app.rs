@@ -294,3 +294,39 @@ fn a_measured_record_opens_beside_the_simulation() {
     h.step();
     assert!(h.state().0.measured().is_none());
 }
+
+/// The "listen" toggle (issue #13): on a machine with a sound card the sound starts and stops
+/// with it; without one (CI) it says so, switches itself off and the app goes on — never a
+/// panic, never a frozen frame.
+#[test]
+fn listen_toggle_plays_or_says_why_not() {
+    let mut c = Controller::new(UiState::default(), false);
+    c.state.listen = true;
+    let t0 = std::time::Instant::now();
+    c.tick(0.01);
+    assert!(
+        t0.elapsed() < std::time::Duration::from_secs(2),
+        "the toggle blocks"
+    );
+    if c.listening() {
+        // Half a second of playback through a speed change. (The underruns are printed, not
+        // bounded: ALSA's null device, the only output on a machine without a sound card, asks
+        // for samples as fast as the callback returns; the sound's continuity through a speed
+        // change is tested on `LiveAudio` itself, in `analysis::audio`.)
+        std::thread::sleep(std::time::Duration::from_millis(250));
+        c.state.scenario.operation.shaft_speed_rpm = 2000.0;
+        c.handle(ballpass::ui::UiAction::ScenarioEdited);
+        c.tick(0.01);
+        std::thread::sleep(std::time::Duration::from_millis(250));
+        let under = c.listen_underruns().unwrap();
+        eprintln!("listening: {under} underrun callbacks in 0.5 s");
+        c.state.listen = false;
+        c.tick(0.01);
+        assert!(!c.listening());
+    } else {
+        let e = c.error().unwrap_or_default().to_string();
+        assert!(e.contains("audio"), "{e}");
+        assert!(!c.state.listen, "the toggle switched itself off");
+    }
+    c.tick(0.01);
+}

@@ -117,6 +117,11 @@ impl SensorChain {
         }
     }
 
+    /// Whether it has a housing (whose force must be given to [`SensorChain::step`]).
+    pub fn has_housing(&self) -> bool {
+        self.housing
+    }
+
     /// One step: the dynamic bearing force on the housing goes from `f0_n` to `f1_n` (linearly)
     /// and the shaft's mean acceleration over the step is `a_shaft_m_s2`; returns what the
     /// sensor reads at the step's end, m/s².

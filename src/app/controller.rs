@@ -197,6 +197,9 @@ pub struct Controller {
     diagnosis_job: Option<DiagnosisJob>,
     simulated_diagnosis: Option<Arc<crate::ui::SimulatedDiagnosis>>,
     lesson: Option<(crate::scenario::lesson::Lesson, usize)>,
+    listener: Option<super::listen::Listener>,
+    /// The model the listener plays.
+    listen_model: Option<Arc<BearingModel>>,
     error: Option<String>,
     status: Option<String>,
     screenshot_requested: bool,
@@ -279,6 +282,8 @@ impl Controller {
             diagnosis_job: None,
             simulated_diagnosis: None,
             lesson: None,
+            listener: None,
+            listen_model: None,
             error,
             status: None,
             screenshot_requested: false,
@@ -821,6 +826,66 @@ impl Controller {
         self.poll_sweep();
         self.poll_measured();
         self.poll_diagnosis();
+        self.sync_listener();
+    }
+
+    /// Starts, follows or stops the sound as the "listen" toggle says.
+    fn sync_listener(&mut self) {
+        match (self.state.listen, self.listener.is_some()) {
+            (true, false) => {
+                let model = Arc::clone(&self.running.models.model);
+                match super::listen::Listener::start(
+                    Arc::clone(&model),
+                    self.running.scenario.sensor,
+                    self.state.target_rpm(),
+                    self.state.ramp_rpm_per_s,
+                    f64::from(self.state.volume),
+                ) {
+                    Ok(l) => {
+                        self.status = Some(format!("listening: {} at {} Hz", l.device, l.rate_hz));
+                        self.listener = Some(l);
+                        self.listen_model = Some(model);
+                    }
+                    Err(e) => {
+                        self.error = Some(e);
+                        self.state.listen = false;
+                    }
+                }
+            }
+            (false, true) => {
+                self.listener = None;
+                self.listen_model = None;
+            }
+            _ => {}
+        }
+        if let Some(l) = &self.listener {
+            l.update(
+                self.state.target_rpm(),
+                self.state.ramp_rpm_per_s,
+                f64::from(self.state.volume),
+            );
+            let model = &self.running.models.model;
+            if !self
+                .listen_model
+                .as_ref()
+                .is_some_and(|m| Arc::ptr_eq(m, model))
+            {
+                l.set_model(Arc::clone(model), self.running.scenario.sensor);
+                self.listen_model = Some(Arc::clone(model));
+            }
+        }
+    }
+
+    /// Whether the sound plays.
+    pub fn listening(&self) -> bool {
+        self.listener.is_some()
+    }
+
+    /// Sound-card callbacks that found no sample ready (each a short silence), while listening.
+    pub fn listen_underruns(&self) -> Option<u64> {
+        self.listener
+            .as_ref()
+            .map(|l| l.underruns.load(std::sync::atomic::Ordering::Relaxed))
     }
 
     /// What the panels show now.

@@ -7,6 +7,7 @@
 
 pub mod changes;
 pub mod controller;
+pub mod listen;
 pub mod persist;
 pub mod surface;
 pub mod window;

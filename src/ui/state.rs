@@ -69,6 +69,11 @@ pub struct UiState {
     pub lesson_choice: String,
     /// The simulated diagnosis window is open.
     pub diagnosis_open: bool,
+    /// Play the live vibration (not kept between sessions: a sound never starts by itself).
+    #[serde(skip)]
+    pub listen: bool,
+    /// Its volume, 0–1.
+    pub volume: f32,
     /// Spectrum lines highlighted by the lesson step (bpf, f_x, f_y, bpfo, bpfi, 2bsf, ftf).
     #[serde(skip)]
     pub highlights: Vec<String>,
@@ -133,6 +138,8 @@ impl Default for UiState {
             measured_open: true,
             lesson_choice: "ball-pass".into(),
             diagnosis_open: true,
+            listen: false,
+            volume: 0.5,
             highlights: Vec::new(),
             sections_request: None,
         }
