@@ -202,16 +202,15 @@ fn speed(ui: &mut egui::Ui, state: &mut UiState, actions: &mut Vec<UiAction>) {
             actions.push(UiAction::Reset);
         }
     });
-    ui.horizontal(|ui| {
-        ui.checkbox(&mut state.listen, "listen")
-            .on_hover_text("Play the live vibration (the acceleration the scenario's sensor chain gives, at real time) through the sound card: the ball-pass hum, a spall's knock. Its level follows an automatic gain, so a resonance does not blast; a speed change sweeps it smoothly.");
-        ui.add(
-            egui::Slider::new(&mut state.volume, 0.0..=1.0)
-                .show_value(false)
-                .text("volume"),
-        )
-        .on_hover_text("Volume of the listened vibration.");
-    });
+    ui.checkbox(&mut state.listen, "listen")
+        .on_hover_text("Play the live vibration (the acceleration the scenario's sensor chain gives, at real time) through the sound card: the ball-pass hum, a spall's knock. Its level follows an automatic gain, so a resonance does not blast; a speed change sweeps it smoothly.");
+    fitted_slider(
+        ui,
+        egui::Slider::new(&mut state.volume, 0.0..=1.0).fixed_decimals(2),
+        "volume",
+        "0.00",
+    )
+    .on_hover_text("Volume of the listened vibration.");
 }
 
 fn material_combo(
