@@ -81,6 +81,17 @@ fn every_lesson_step_holds() {
             let spectrum = data.spectrum.clone().expect("a spectrum");
             let freqs = data.frequencies.expect("frequencies");
             for key in &step.highlight {
+                if key == "contacts" {
+                    // The contact table is there, with its balls, some loaded and some not
+                    // (the text: only the lower half carries the shaft).
+                    let loaded = data.contacts.iter().filter(|b| b.load_n > 0.0).count();
+                    assert!(
+                        loaded > 0 && loaded < data.contacts.len(),
+                        "{at}: {loaded} of {} balls loaded",
+                        data.contacts.len()
+                    );
+                    continue;
+                }
                 let label = match key.as_str() {
                     "bpf" => "BPF",
                     "f_x" => "f_x",

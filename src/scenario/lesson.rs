@@ -14,7 +14,8 @@
 //! slow_motion = 0.02                    # animation speed (optional)
 //! open = ["Speed", "Derived quantities"] # the left panel's sections left open (optional)
 //! highlight = ["bpf"]                   # spectrum lines to highlight: bpf, f_x, f_y, bpfo,
-//!                                       # bpfi, 2bsf, ftf
+//!                                       # bpfi, 2bsf, ftf; or "contacts", the contact table
+//!                                       # (each ball's δ, Q, δ/δc and regime)
 //! diagnose = false                      # show the simulated sensor signal's diagnosis
 //! verdict = "outer"                     # with diagnose: the verdict the text claims (tested)
 //! ```
@@ -42,7 +43,9 @@ pub const LESSONS: &[(&str, &str)] = &[
 ];
 
 /// The spectrum lines a step may highlight.
-pub const HIGHLIGHTS: &[&str] = &["bpf", "f_x", "f_y", "bpfo", "bpfi", "2bsf", "ftf"];
+pub const HIGHLIGHTS: &[&str] = &[
+    "bpf", "f_x", "f_y", "bpfo", "bpfi", "2bsf", "ftf", "contacts",
+];
 
 /// The left panel's sections a step may open.
 pub const SECTIONS: &[&str] = &[
@@ -95,7 +98,7 @@ pub struct Step {
     /// Left-panel sections open (the others closed); empty: as they are.
     #[serde(default)]
     pub open: Vec<String>,
-    /// Spectrum lines highlighted.
+    /// Spectrum lines highlighted, or the contact table ("contacts").
     #[serde(default)]
     pub highlight: Vec<String>,
     /// Show the diagnosis of the simulated sensor signal.

@@ -201,11 +201,23 @@ pub fn bottom_panel(ui: &mut egui::Ui, _state: &UiState, data: &PanelData) {
                                 plots::orbit(ui, data, h);
                             }
                             _ => {
-                                ui.strong("Contacts").on_hover_text(
+                                let lit = data.highlights.iter().any(|h| h == "contacts");
+                                let title = if lit { "» Contacts" } else { "Contacts" };
+                                ui.strong(title).on_hover_text(
                                     "Each ball's radial deflection δ, load Q and δ/δc now (the \
                                      animated state); the dot is coloured by its regime.",
                                 );
                                 contact_table(ui, data);
+                                if lit {
+                                    // A lesson step points here: a frame round the table.
+                                    let r = ui.min_rect().expand(2.0);
+                                    ui.painter().rect_stroke(
+                                        r,
+                                        4.0,
+                                        egui::Stroke::new(2.0, Color32::from_rgb(140, 200, 255)),
+                                        egui::StrokeKind::Outside,
+                                    );
+                                }
                             }
                         });
                     });
