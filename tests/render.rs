@@ -606,3 +606,30 @@ fn gif_has_its_frames_and_they_move() {
         assert_eq!(corners, 0, "the background corners stay");
     }
 }
+
+/// Where ffmpeg is installed, `render --frames 12 --out a.mp4` writes an H.264 MP4 (an ISO
+/// media file: `ftyp` at byte 4) and leaves no temporary; without it, see `tests/faults_io.rs`
+/// (refused before any work).
+#[test]
+fn mp4_through_ffmpeg_where_installed() {
+    if !ballpass::export::anim::ffmpeg_available() {
+        eprintln!("ffmpeg is not installed: the MP4 path is not checked here");
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("ballpass-mp4-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("a.mp4");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_ballpass"))
+        .args(["render", "--frames", "12", "--size", "320x180", "--out"])
+        .arg(&out)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let bytes = std::fs::read(&out).unwrap();
+    assert_eq!(&bytes[4..8], b"ftyp");
+    assert!(bytes.len() > 1000);
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+    assert_eq!(left.len(), 1, "only the MP4");
+    let _ = std::fs::remove_dir_all(&dir);
+}
