@@ -18,6 +18,29 @@ fn restore_sigpipe() {
 #[cfg(not(unix))]
 fn restore_sigpipe() {}
 
+/// One malloc arena for every thread (glibc), for the long-running interactive processes (the
+/// app and its soak). glibc gives threads arenas of their own, and the app's short-lived
+/// workers (sweeps, a measured record's comparison, the simulated diagnosis) left memory in
+/// them that `malloc_trim` could not return: a 120 s soak grew 33–64 % in resident memory while
+/// its live heap stayed flat (2.40 → 2.43 MB); with one arena it grew 0.6–1.5 %. Batch commands
+/// keep glibc's arenas: with one, the two-thread paper sweep was slower in three of six runs
+/// (2.4–2.7 s against 1.2–1.5 s).
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+fn one_malloc_arena() {
+    // `BALLPASS_MALLOC_ARENAS=default` keeps glibc's own choice (for comparisons).
+    if std::env::var_os("BALLPASS_MALLOC_ARENAS").is_some_and(|v| v == "default") {
+        return;
+    }
+    // SAFETY: mallopt only sets a parameter of the allocator (under its own lock); arenas that
+    // exist already stay, threads made later share the main one.
+    unsafe {
+        libc::mallopt(libc::M_ARENA_MAX, 1);
+    }
+}
+
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+fn one_malloc_arena() {}
+
 fn main() -> ExitCode {
     restore_sigpipe();
     // SIGINT and SIGTERM remove unfinished output files before the process ends.
@@ -27,6 +50,12 @@ fn main() -> ExitCode {
         // clap prints help and usage errors itself; usage errors exit with 2.
         Err(e) => e.exit(),
     };
+    if matches!(
+        cli.command,
+        None | Some(ballpass::cli::Command::App(_)) | Some(ballpass::cli::Command::Soak { .. })
+    ) {
+        one_malloc_arena();
+    }
     match ballpass::cli::run(cli) {
         Ok(code) => code,
         Err(e) => {

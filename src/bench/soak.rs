@@ -131,6 +131,9 @@ fn settled(
     frame: &mut dyn FnMut(&mut Controller),
 ) -> (f64, Option<f64>) {
     c.handle(UiAction::CancelSweep);
+    c.handle(UiAction::EndLesson);
+    c.handle(UiAction::CloseDiagnosis);
+    c.handle(UiAction::CloseMeasured);
     for _ in 0..500 {
         c.tick(0.0);
         if !c.sweep_running() {
@@ -207,7 +210,7 @@ const MATERIALS: &[&str] = &[
 ];
 
 /// Kinds of action [`act`] knows.
-const ACTION_KINDS: usize = 20;
+const ACTION_KINDS: usize = 23;
 
 /// Carries out action `choice` (of [`ACTION_KINDS`]) with random values; returns its kind.
 fn act(
@@ -322,6 +325,54 @@ fn act(
         18 => {
             c.state.slow_motion = [0.005, 0.02, 0.1, 1.0][rng.below(4)];
             "slow motion"
+        }
+        19 => {
+            // Lessons: start one, step back and forth, end.
+            match rng.below(4) {
+                0 => {
+                    let (name, _) = crate::scenario::lesson::LESSONS
+                        [rng.below(crate::scenario::lesson::LESSONS.len())];
+                    c.handle(UiAction::StartLesson(name.to_string()));
+                }
+                1 => c.handle(UiAction::EndLesson),
+                _ => c.handle(UiAction::LessonStep(if rng.below(2) == 0 { 1 } else { -1 })),
+            }
+            "lesson"
+        }
+        20 => {
+            if rng.below(3) == 0 {
+                c.handle(UiAction::CloseDiagnosis);
+            } else {
+                c.handle(UiAction::DiagnoseSimulation);
+            }
+            "diagnose"
+        }
+        21 => {
+            // A measured record: a 3 s CSV written here (time and value), a missing file, or
+            // closing it.
+            let rec = scratch.join("record.csv");
+            if !rec.exists() {
+                let mut text = String::from("time_s,value\n");
+                for i in 0..36_000 {
+                    let t = i as f64 / 12_000.0;
+                    let v = (std::f64::consts::TAU * 3000.0 * t).sin()
+                        * (1.0 + (std::f64::consts::TAU * 105.0 * t).cos());
+                    text.push_str(&format!("{t},{v}\n"));
+                }
+                let _ = std::fs::write(&rec, text);
+            }
+            match rng.below(3) {
+                0 => c.handle(UiAction::CloseMeasured),
+                1 => {
+                    c.state.measured_path = scratch.join("missing.mat").display().to_string();
+                    c.handle(UiAction::OpenMeasured);
+                }
+                _ => {
+                    c.state.measured_path = rec.display().to_string();
+                    c.handle(UiAction::OpenMeasured);
+                }
+            }
+            "measured"
         }
         _ => {
             c.handle(UiAction::Screenshot);
