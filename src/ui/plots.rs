@@ -201,6 +201,40 @@ pub const SPECTRUM_LABELS: &str = "ballpass.layout.labels.spectrum";
 pub const WATERFALL_LABELS: &str = "ballpass.layout.labels.waterfall";
 
 /// The spectrum's marker lines and their labels; returns the labels left out for lack of room.
+/// Labels of vertical marker lines, (text, colour, frequency, preferred row) in order of
+/// importance: candidates beside each line in text rows from the plot's top (rows of
+/// `row_text`'s height, over the top half of the plot, at most six).
+fn line_labels(
+    p: &egui_plot::PlotUi,
+    marks: Vec<(String, Color32, f64, usize)>,
+    row_text: &str,
+) -> Vec<PlotLabel> {
+    let t = current_transform(p);
+    let frame = *t.frame();
+    let ctx = p.ctx().clone();
+    let row_h = label_size(&ctx, row_text).y + 1.0;
+    // Label rows in the top part of the plot, above the spectrum's peaks as far as possible.
+    let rows = ((0.5 * frame.height() / row_h).floor() as usize).clamp(1, 6);
+    marks
+        .into_iter()
+        .map(|(text, color, f, row)| {
+            let size = label_size(&ctx, &text);
+            PlotLabel {
+                candidates: super::labels::beside_vertical_line(
+                    t.position_from_point_x(f),
+                    frame.top() + 3.0,
+                    size,
+                    row_h,
+                    row.min(rows - 1),
+                    rows,
+                ),
+                text,
+                color,
+            }
+        })
+        .collect()
+}
+
 fn marker_lines(
     p: &mut egui_plot::PlotUi,
     s: &SpeedSpectrum,
@@ -316,27 +350,7 @@ fn marker_lines(
     let t = current_transform(p);
     let frame = *t.frame();
     let ctx = p.ctx().clone();
-    let row_h = label_size(&ctx, "BPF").y + 1.0;
-    // Label rows in the top part of the plot, above the spectrum's peaks as far as possible.
-    let rows = ((0.5 * frame.height() / row_h).floor() as usize).clamp(1, 6);
-    let labels = marks
-        .into_iter()
-        .map(|(text, color, f, row)| {
-            let size = label_size(&ctx, &text);
-            PlotLabel {
-                candidates: super::labels::beside_vertical_line(
-                    t.position_from_point_x(f),
-                    frame.top() + 3.0,
-                    size,
-                    row_h,
-                    row.min(rows - 1),
-                    rows,
-                ),
-                text,
-                color,
-            }
-        })
-        .collect();
+    let labels = line_labels(p, marks, "BPF");
     // The legend in the top right corner (egui_plot's: a row of body text per series, in a
     // framed box) is kept clear.
     let series: &[&str] = if data.healthy_spectrum.is_some() {
@@ -902,26 +916,7 @@ pub fn diagnosis(
             let t = current_transform(p);
             let frame = *t.frame();
             let ctx = p.ctx().clone();
-            let row_h = label_size(&ctx, "BPFO").y + 1.0;
-            let rows = ((0.5 * frame.height() / row_h).floor() as usize).clamp(1, 6);
-            let labels = marks
-                .into_iter()
-                .map(|(text, color, f, row)| {
-                    let size = label_size(&ctx, &text);
-                    PlotLabel {
-                        candidates: super::labels::beside_vertical_line(
-                            t.position_from_point_x(f),
-                            frame.top() + 3.0,
-                            size,
-                            row_h,
-                            row.min(rows - 1),
-                            rows,
-                        ),
-                        text,
-                        color,
-                    }
-                })
-                .collect();
+            let labels = line_labels(p, marks, "BPFO");
             let body = egui::TextStyle::Body.resolve(&ctx.global_style());
             let line_h = ctx.fonts_mut(|f| f.row_height(&body)) + 3.0;
             let legend = egui::Rect::from_min_max(
