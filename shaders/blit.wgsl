@@ -35,3 +35,13 @@ fn fs_linear(in: VsOut) -> @location(0) vec4<f32> {
     let hi = pow((c.rgb + vec3<f32>(0.055)) / 1.055, vec3<f32>(2.4));
     return vec4<f32>(select(hi, lo, c.rgb <= vec3<f32>(0.04045)), c.a);
 }
+
+// Gamma-space target, texture sampled through its sRGB view (decoded: the browser build, where
+// WebGL2 cannot reinterpret formats): encode again.
+@fragment
+fn fs_encode(in: VsOut) -> @location(0) vec4<f32> {
+    let c = textureSample(scene_texture, scene_sampler, in.uv);
+    let lo = c.rgb * 12.92;
+    let hi = 1.055 * pow(c.rgb, vec3<f32>(1.0 / 2.4)) - vec3<f32>(0.055);
+    return vec4<f32>(select(hi, lo, c.rgb <= vec3<f32>(0.0031308)), c.a);
+}

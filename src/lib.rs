@@ -20,14 +20,22 @@
 //! - [`view`]: the simulation as the renderer's snapshot, and the palette;
 //! - [`ui`]: the egui panels on plain state;
 //! - [`frame`]: one frame (3D view and panels) into a texture view, window or offscreen;
-//! - [`app`]: the controller, the analysis worker, the window;
+//! - `web` (wasm32 only): what the browser gives in place of a process: the page's test hook,
+//!   its address, file dialogs and downloads, Web Workers;
+//! - [`app`]: the controller, the analysis worker, the window (and the page's entry);
 //! - [`bench`]: benchmarks of the core, the frames and the UI thread;
 //! - [`cli`]: the command line.
+//!
+//! The browser build (`bash web/build.sh`) is this crate compiled for `wasm32-unknown-unknown`;
+//! what needs a native process (the command line, benchmarks, signals, sound through ALSA,
+//! threads) is behind `cfg(not(target_arch = "wasm32"))`.
 
 pub mod analysis;
 pub mod app;
 pub mod bearing;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod bench;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 pub mod export;
 pub mod frame;
@@ -38,3 +46,5 @@ pub mod scenario;
 pub mod sim;
 pub mod ui;
 pub mod view;
+#[cfg(target_arch = "wasm32")]
+pub mod web;

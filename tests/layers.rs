@@ -8,7 +8,7 @@ use std::path::Path;
 /// Bottom to top.
 const LAYERS: &[&str] = &[
     "bearing", "measured", "physics", "scenario", "analysis", "sim", "export", "render", "view",
-    "ui", "frame", "app", "bench", "cli",
+    "ui", "frame", "web", "app", "bench", "cli",
 ];
 
 /// The `crate::X` modules a file's non-test code names (comments, where doc links may point

@@ -160,7 +160,7 @@ pub struct BifurcationConfig {
 }
 
 /// One value of a bifurcation diagram.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct BifurcationPoint {
     /// The parameter's value.
     pub value: f64,
@@ -177,7 +177,7 @@ pub struct BifurcationPoint {
 }
 
 /// One direction of a bifurcation diagram, in ascending parameter order.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Branch {
     /// Which way it was computed.
     pub direction: Direction,
@@ -245,6 +245,10 @@ pub fn run_bifurcation(
             points,
         })
     };
+    if cfg!(target_arch = "wasm32") {
+        // No threads there: one direction after the other.
+        return cfg.directions.iter().map(|&d| one(d)).collect();
+    }
     std::thread::scope(|scope| {
         let handles: Vec<_> = cfg
             .directions
@@ -378,42 +382,38 @@ pub fn run_map(
     let grid: Mutex<Vec<Option<MapPoint>>> = Mutex::new(vec![None; nx * ny]);
     let first_error: Mutex<Option<AnalysisError>> = Mutex::new(None);
     let threads = cfg.threads.clamp(1, groups.len());
-    std::thread::scope(|scope| {
-        for _ in 0..threads {
-            scope.spawn(|| {
-                loop {
-                    let g = next.fetch_add(1, Ordering::Relaxed);
-                    if g >= groups.len()
-                        || cancel.load(Ordering::Relaxed)
-                        || first_error.lock().map(|e| e.is_some()).unwrap_or(true)
-                    {
-                        break;
-                    }
-                    let rows = &groups[g];
-                    let r = map_rows(cfg, &models, rows, cancel, &|i, pts: Vec<MapPoint>| {
-                        if let Ok(mut grid) = grid.lock() {
-                            for (k, p) in pts.into_iter().enumerate() {
-                                grid[rows[k] * nx + i] = Some(p);
-                            }
-                        }
-                        let d = done.fetch_add(rows.len(), Ordering::Relaxed) + rows.len();
-                        progress(d, nx * ny);
-                    });
-                    match r {
-                        Ok(n) => {
-                            steps.fetch_add(n, Ordering::Relaxed);
-                        }
-                        Err(e) => {
-                            if let Ok(mut fe) = first_error.lock()
-                                && fe.is_none()
-                            {
-                                *fe = Some(e);
-                            }
-                            break;
-                        }
+    super::on_workers(threads, || {
+        loop {
+            let g = next.fetch_add(1, Ordering::Relaxed);
+            if g >= groups.len()
+                || cancel.load(Ordering::Relaxed)
+                || first_error.lock().map(|e| e.is_some()).unwrap_or(true)
+            {
+                break;
+            }
+            let rows = &groups[g];
+            let r = map_rows(cfg, &models, rows, cancel, &|i, pts: Vec<MapPoint>| {
+                if let Ok(mut grid) = grid.lock() {
+                    for (k, p) in pts.into_iter().enumerate() {
+                        grid[rows[k] * nx + i] = Some(p);
                     }
                 }
+                let d = done.fetch_add(rows.len(), Ordering::Relaxed) + rows.len();
+                progress(d, nx * ny);
             });
+            match r {
+                Ok(n) => {
+                    steps.fetch_add(n, Ordering::Relaxed);
+                }
+                Err(e) => {
+                    if let Ok(mut fe) = first_error.lock()
+                        && fe.is_none()
+                    {
+                        *fe = Some(e);
+                    }
+                    break;
+                }
+            }
         }
     });
     if let Some(e) = first_error.into_inner().ok().flatten() {

@@ -525,3 +525,17 @@ pub fn calibrate_mass_kg(
         "the mass iteration for f_x = {target_hz} Hz did not converge"
     )))
 }
+
+/// Runs `work` once on each of `threads` workers: scoped threads, or inline when there is one
+/// (always inline on wasm32, which has no threads: the browser runs long jobs in a Web Worker).
+pub(crate) fn on_workers(threads: usize, work: impl Fn() + Sync) {
+    if threads <= 1 || cfg!(target_arch = "wasm32") {
+        work();
+        return;
+    }
+    std::thread::scope(|scope| {
+        for _ in 0..threads {
+            scope.spawn(&work);
+        }
+    });
+}

@@ -60,7 +60,7 @@ pub enum Strobe {
 }
 
 /// A periodicity class.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(tag = "class", content = "n", rename_all = "kebab-case")]
 pub enum Periodicity {
     /// Period-n: n distinct section points.

@@ -108,7 +108,7 @@ impl Spectrum {
 /// The x and y amplitude spectra of one record at one shaft speed, on a uniform grid from 0 Hz,
 /// with the amplitude at exactly the BPF. The one spectrum type of the live spectrum, the
 /// waterfall's rows, a sweep's points and a run-up's frames.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct SpeedSpectrum {
     /// Shaft speed, rpm (at the end of the record, or at a run-up frame's centre).
     pub rpm: f64,

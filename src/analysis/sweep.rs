@@ -59,7 +59,7 @@ pub fn speed_count(from_rpm: f64, to_rpm: f64, step_rpm: f64) -> usize {
 }
 
 /// A finished sweep.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SweepResult {
     /// The speeds in order, each with its spectra on one frequency grid.
     pub points: Vec<SpeedSpectrum>,
@@ -185,51 +185,44 @@ pub fn run_sweep(
     let slots: Mutex<Vec<Option<SpeedSpectrum>>> = Mutex::new(vec![None; total]);
     let first_error: Mutex<Option<AnalysisError>> = Mutex::new(None);
     let failed = AtomicBool::new(false);
-    std::thread::scope(|scope| {
-        for _ in 0..threads {
-            scope.spawn(|| {
-                let mut analyzer = SpectrumAnalyzer::new();
-                loop {
-                    let i = next.fetch_add(chunk, Ordering::Relaxed);
-                    if i >= total
-                        || cancel.load(Ordering::Relaxed)
-                        || failed.load(Ordering::Relaxed)
-                    {
-                        break;
-                    }
-                    let end = (i + chunk).min(total);
-                    let r = sweep_lanes(
-                        model,
-                        &cfg.speeds_rpm[i..end],
-                        cfg.settle_s,
-                        cfg.record_s,
-                        cfg.max_freq_hz,
-                        &mut analyzer,
-                        Some(cancel),
-                    );
-                    match r {
-                        Ok(v) => {
-                            let k = v.len();
-                            if let Ok(mut s) = slots.lock() {
-                                for (j, p) in v.into_iter().enumerate() {
-                                    s[i + j] = Some(p);
-                                }
-                            }
-                            let d = done.fetch_add(k, Ordering::Relaxed) + k;
-                            progress(d, total);
-                        }
-                        Err(e) => {
-                            if let Ok(mut fe) = first_error.lock()
-                                && fe.is_none()
-                            {
-                                *fe = Some(e);
-                            }
-                            failed.store(true, Ordering::Relaxed);
-                            break;
+    super::on_workers(threads, || {
+        let mut analyzer = SpectrumAnalyzer::new();
+        loop {
+            let i = next.fetch_add(chunk, Ordering::Relaxed);
+            if i >= total || cancel.load(Ordering::Relaxed) || failed.load(Ordering::Relaxed) {
+                break;
+            }
+            let end = (i + chunk).min(total);
+            let r = sweep_lanes(
+                model,
+                &cfg.speeds_rpm[i..end],
+                cfg.settle_s,
+                cfg.record_s,
+                cfg.max_freq_hz,
+                &mut analyzer,
+                Some(cancel),
+            );
+            match r {
+                Ok(v) => {
+                    let k = v.len();
+                    if let Ok(mut s) = slots.lock() {
+                        for (j, p) in v.into_iter().enumerate() {
+                            s[i + j] = Some(p);
                         }
                     }
+                    let d = done.fetch_add(k, Ordering::Relaxed) + k;
+                    progress(d, total);
                 }
-            });
+                Err(e) => {
+                    if let Ok(mut fe) = first_error.lock()
+                        && fe.is_none()
+                    {
+                        *fe = Some(e);
+                    }
+                    failed.store(true, Ordering::Relaxed);
+                    break;
+                }
+            }
         }
     });
     if let Some(e) = first_error.into_inner().ok().flatten() {
@@ -249,7 +242,7 @@ pub fn run_sweep(
 }
 
 /// Which way a continuation sweep goes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Direction {
     /// From the lowest speed to the highest.
@@ -339,7 +332,7 @@ pub fn run_both_directions(
             total,
         );
     };
-    if cfg.threads < 2 {
+    if cfg.threads < 2 || cfg!(target_arch = "wasm32") {
         let up = run_continuation(model, cfg, Direction::Up, &|d, _| report(0, d), cancel)?;
         let down = run_continuation(model, cfg, Direction::Down, &|d, _| report(1, d), cancel)?;
         return Ok((up, down));

@@ -11,15 +11,18 @@
 
 use std::path::Path;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::thread::JoinHandle;
 
+use super::background::{Background, Job, JobOutput, SweepRuns};
 use super::changes;
 use super::worker::{Analysis, Command, Models, Worker};
 use crate::analysis::AnalysisError;
 use crate::analysis::compare::Comparison;
-use crate::analysis::sweep::{SweepConfig, SweepResult, default_threads, run_sweep};
-use crate::export::{csv, write_atomic, write_atomic_with};
+use crate::analysis::sweep::SweepConfig;
+use crate::export::csv;
+#[cfg(not(target_arch = "wasm32"))]
+use crate::export::write_atomic;
 use crate::physics::BearingModel;
 use crate::render::View;
 use crate::scenario::params::{self, Change};
@@ -49,26 +52,6 @@ impl AnalysisRunner {
             AnalysisRunner::Inline(a, wf) => a.publish(wf),
         }
     }
-}
-
-/// A full sweep running in the background.
-struct SweepJob {
-    cancel: Arc<AtomicBool>,
-    done: Arc<AtomicUsize>,
-    total: usize,
-    /// The results with their labels ("each from rest", "continued up", …).
-    handle: Option<JoinHandle<Result<SweepRuns, AnalysisError>>>,
-}
-
-/// A full sweep's runs with their labels.
-type SweepRuns = Vec<(String, SweepResult)>;
-
-/// A bifurcation diagram against the speed being computed in the background.
-struct BifurcationJob {
-    cancel: Arc<AtomicBool>,
-    done: Arc<AtomicUsize>,
-    total: Arc<AtomicUsize>,
-    handle: Option<JoinHandle<Result<Vec<crate::analysis::lab::Branch>, AnalysisError>>>,
 }
 
 /// A measured record being read and compared with the simulation in the background.
@@ -203,8 +186,8 @@ pub struct Controller {
     running: Running,
     display: LiveSim,
     analysis: AnalysisRunner,
-    sweep: Option<SweepJob>,
-    bifurcation_job: Option<BifurcationJob>,
+    sweep: Option<Background>,
+    bifurcation_job: Option<Background>,
     /// The last full sweep's results (one, or up and down), for the resonance curves.
     sweep_curves: Option<Arc<SweepRuns>>,
     bifurcation: Option<Arc<Vec<crate::analysis::lab::Branch>>>,
@@ -514,13 +497,13 @@ impl Controller {
                 steps,
             } => self.start_bifurcation(from_rpm, to_rpm, steps),
             UiAction::CancelBifurcation => {
-                if let Some(j) = &self.bifurcation_job {
-                    j.cancel.store(true, Ordering::Relaxed);
+                if let Some(j) = &mut self.bifurcation_job {
+                    j.cancel();
                 }
             }
             UiAction::CancelSweep => {
-                if let Some(j) = &self.sweep {
-                    j.cancel.store(true, Ordering::Relaxed);
+                if let Some(j) = &mut self.sweep {
+                    j.cancel();
                 }
             }
             UiAction::ClearWaterfall => {
@@ -530,6 +513,12 @@ impl Controller {
             UiAction::ExportWaterfall(path) => self.export_waterfall(Path::new(&path)),
             UiAction::Screenshot => self.screenshot_requested = true,
             UiAction::OpenScenario(path) => self.open(&path),
+            UiAction::CopyLink => {
+                let q = self.state_query();
+                #[cfg(target_arch = "wasm32")]
+                let q = crate::web::link::copy_link(&q);
+                self.status = Some(format!("link: {q}"));
+            }
             UiAction::SaveScenario(path) => self.save(&path),
             UiAction::StartLesson(name) => match crate::scenario::lesson::Lesson::load(&name) {
                 Ok(l) => {
@@ -566,30 +555,79 @@ impl Controller {
         }
     }
 
-    /// Opens a scenario file; it runs at its own speed (a saved scenario round-trips).
+    /// Opens a scenario file; it runs at its own speed (a saved scenario round-trips). In the
+    /// browser the path is ignored: the file dialog opens and the file arrives later
+    /// ([`Controller::open_text`]).
     fn open(&mut self, path: &str) {
-        match ScenarioFile::from_path(Path::new(path), &[]) {
-            Ok(file) => {
-                // A refused file stays in the editor with its message, as a typed value does,
-                // while the last valid scenario runs.
-                self.state.scenario = file;
-                if self.apply_edit(path) {
-                    self.status = Some(format!("opened {path}"));
-                }
+        #[cfg(target_arch = "wasm32")]
+        {
+            let _ = path;
+            if let Err(e) = crate::web::files::open_dialog(".toml,text/plain") {
+                self.error = Some(e);
             }
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        match ScenarioFile::from_path(Path::new(path), &[]) {
+            Ok(file) => self.open_file(file, path),
             Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+
+    /// Opens scenario TOML `text` read from `name` (the browser's file dialog).
+    pub fn open_text(&mut self, name: &str, text: &str) {
+        match ScenarioFile::from_toml_str(text, name, &[]) {
+            Ok(file) => self.open_file(file, name),
+            Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+
+    fn open_file(&mut self, file: ScenarioFile, origin: &str) {
+        // A refused file stays in the editor with its message, as a typed value does, while
+        // the last valid scenario runs.
+        self.state.scenario = file;
+        if self.apply_edit(origin) {
+            self.status = Some(format!("opened {origin}"));
+        }
+    }
+
+    /// Writes `bytes` to `path` completely or not at all; in the browser, offers them as a
+    /// download named after `path`'s file name. Returns what happened, for the status line.
+    fn deliver(path: &Path, mime: &str, bytes: &[u8]) -> Result<String, String> {
+        #[cfg(target_arch = "wasm32")]
+        {
+            let name = path
+                .file_name()
+                .map_or("ballpass.txt".into(), |n| n.to_string_lossy().to_string());
+            crate::web::files::download(&name, mime, bytes)?;
+            Ok(format!("{name} (download)"))
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let _ = mime;
+            write_atomic(path, bytes).map_err(|e| e.to_string())?;
+            Ok(path.display().to_string())
         }
     }
 
     /// Writes the running scenario, its target speed included.
     fn save(&mut self, path: &str) {
         match self.running.file.to_toml_string() {
-            Ok(text) => match write_atomic(Path::new(path), text.as_bytes()) {
-                Ok(()) => self.status = Some(format!("saved {path}")),
-                Err(e) => self.error = Some(e.to_string()),
+            Ok(text) => match Self::deliver(Path::new(path), "application/toml", text.as_bytes()) {
+                Ok(m) => self.status = Some(format!("saved {m}")),
+                Err(e) => self.error = Some(e),
             },
             Err(e) => self.error = Some(format!("cannot write the scenario as TOML: {e}")),
         }
+    }
+
+    /// The link that sets up the running state (`?preset=…&rpm=…&view=…&set=…`).
+    pub fn state_query(&self) -> String {
+        crate::ui::link::state_query(
+            &self.state.preset,
+            &self.running.file,
+            self.state.target_rpm(),
+            self.state.view,
+        )
     }
 
     /// Starts a bifurcation diagram of the running model against the speed, both directions,
@@ -600,69 +638,51 @@ impl Controller {
         }
         let (lo, hi) = (from.min(to), from.max(to).max(from.min(to) + 1.0));
         let steps = steps.clamp(2, 400);
-        let model = Arc::clone(&self.running.models.model);
-        let cfg = crate::analysis::lab::BifurcationConfig {
-            param: crate::analysis::lab::SPEED_KEY.into(),
-            values: (0..steps)
-                .map(|i| lo + (hi - lo) * i as f64 / (steps - 1) as f64)
-                .collect(),
-            section: crate::analysis::poincare::SectionConfig {
-                periods: 48,
-                transient_s: crate::analysis::poincare::default_transient_s(&model),
-                strobe: crate::analysis::poincare::Strobe::BallPass,
-                lyapunov: false,
-            },
-            directions: vec![
-                crate::analysis::sweep::Direction::Up,
-                crate::analysis::sweep::Direction::Down,
-            ],
+        let job = Job::Bifurcation {
+            from_rpm: lo,
+            to_rpm: hi,
+            steps,
         };
-        let cancel = Arc::new(AtomicBool::new(false));
-        let done = Arc::new(AtomicUsize::new(0));
-        let total = Arc::new(AtomicUsize::new(2 * steps));
-        let (c2, d2) = (Arc::clone(&cancel), Arc::clone(&done));
-        let handle = std::thread::Builder::new()
-            .name("ballpass-bifurcation".into())
-            .spawn(move || {
-                let space = crate::analysis::lab::ParamSpace::speed_only(model)?;
-                crate::analysis::lab::run_bifurcation(
-                    &space,
-                    &cfg,
-                    &|d, _| d2.store(d, Ordering::Relaxed),
-                    &c2,
-                )
-            })
-            .ok();
-        self.status = Some(format!("bifurcation diagram of {steps} speeds started"));
-        self.bifurcation_job = Some(BifurcationJob {
-            cancel,
-            done,
-            total,
-            handle,
-        });
+        match self.start_job(job) {
+            Ok(j) => {
+                self.status = Some(format!("bifurcation diagram of {steps} speeds started"));
+                self.bifurcation_job = Some(j);
+            }
+            Err(e) => self.error = Some(format!("bifurcation diagram: {e}")),
+        }
+    }
+
+    /// Starts `job` on the running model in the background.
+    fn start_job(&self, job: Job) -> Result<Background, String> {
+        let toml = self
+            .running
+            .file
+            .to_toml_string()
+            .map_err(|e| format!("cannot write the scenario as TOML: {e}"))?;
+        Background::start(&self.running.models.model, &toml, job)
     }
 
     fn poll_bifurcation(&mut self) {
-        let finished = self
+        if !self
             .bifurcation_job
             .as_ref()
-            .is_some_and(|j| j.handle.as_ref().is_none_or(|h| h.is_finished()));
-        if !finished {
+            .is_some_and(Background::is_finished)
+        {
             return;
         }
-        let Some(mut job) = self.bifurcation_job.take() else {
+        let Some(job) = self.bifurcation_job.take() else {
             return;
         };
-        match job.handle.take().map(|h| h.join()) {
-            Some(Ok(Ok(b))) => {
+        match job.join() {
+            Ok(JobOutput::Bifurcation(b)) => {
                 self.status = Some("bifurcation diagram done".into());
                 self.bifurcation = Some(Arc::new(b));
             }
-            Some(Ok(Err(AnalysisError::Cancelled))) => {
+            Err(AnalysisError::Cancelled) => {
                 self.status = Some("bifurcation diagram cancelled".into());
             }
-            Some(Ok(Err(e))) => self.error = Some(format!("bifurcation diagram failed: {e}")),
-            Some(Err(_)) | None => self.error = Some("the bifurcation thread stopped".into()),
+            Err(e) => self.error = Some(format!("bifurcation diagram failed: {e}")),
+            Ok(_) => self.error = Some("bifurcation diagram: a job of another kind ended".into()),
         }
     }
 
@@ -683,52 +703,21 @@ impl Controller {
             }
         };
         // Each sweep speed sets its own shaft speed: the running model serves.
-        let model = Arc::clone(&self.running.models.model);
-        let cfg = SweepConfig {
+        let job = Job::Sweep {
             speeds_rpm: speeds,
             settle_s: 0.5,
             record_s: 1.0,
             max_freq_hz: LiveSettings::default().max_freq_hz,
-            threads: default_threads(),
+            mode,
         };
-        use crate::analysis::sweep::{Direction, run_both_directions, run_continuation};
-        use crate::ui::SweepMode;
-        let total = cfg.speeds_rpm.len() * if mode == SweepMode::Both { 2 } else { 1 };
-        let cancel = Arc::new(AtomicBool::new(false));
-        let done = Arc::new(AtomicUsize::new(0));
-        let (c2, d2) = (Arc::clone(&cancel), Arc::clone(&done));
-        let handle = std::thread::Builder::new()
-            .name("ballpass-sweep".into())
-            .spawn(move || {
-                let p = |d: usize, _: usize| d2.store(d, Ordering::Relaxed);
-                let label = mode.label().to_string();
-                Ok(match mode {
-                    SweepMode::Independent => vec![(label, run_sweep(&model, &cfg, &p, &c2)?)],
-                    SweepMode::Up => vec![(
-                        label,
-                        run_continuation(&model, &cfg, Direction::Up, &p, &c2)?,
-                    )],
-                    SweepMode::Down => vec![(
-                        label,
-                        run_continuation(&model, &cfg, Direction::Down, &p, &c2)?,
-                    )],
-                    SweepMode::Both => {
-                        let (up, down) = run_both_directions(&model, &cfg, &p, &c2)?;
-                        vec![
-                            (SweepMode::Up.label().to_string(), up),
-                            (SweepMode::Down.label().to_string(), down),
-                        ]
-                    }
-                })
-            })
-            .ok();
-        self.status = Some(format!("full sweep of {total} speeds started"));
-        self.sweep = Some(SweepJob {
-            cancel,
-            done,
-            total,
-            handle,
-        });
+        let total = job.total();
+        match self.start_job(job) {
+            Ok(j) => {
+                self.status = Some(format!("full sweep of {total} speeds started"));
+                self.sweep = Some(j);
+            }
+            Err(e) => self.error = Some(format!("full sweep: {e}")),
+        }
     }
 
     /// Sets up the running lesson's current step: its scenario, speed, view, slow motion,
@@ -781,6 +770,14 @@ impl Controller {
         if self.diagnosis_job.is_some() {
             return;
         }
+        if cfg!(target_arch = "wasm32") {
+            self.error = Some(
+                "the simulated diagnosis is not in the browser build yet: run `ballpass diagnose \
+                 --simulate` or the native app"
+                    .into(),
+            );
+            return;
+        }
         let model = Arc::clone(&self.running.models.model);
         let scenario = self.running.scenario.clone();
         let rpm = self.state.target_rpm();
@@ -830,6 +827,14 @@ impl Controller {
 
     fn open_measured(&mut self) {
         if self.measured_job.is_some() {
+            return;
+        }
+        if cfg!(target_arch = "wasm32") {
+            self.error = Some(
+                "measured records are not read in the browser build yet: run `ballpass diagnose \
+                 FILE` or the native app"
+                    .into(),
+            );
             return;
         }
         let path = self.state.measured_path.trim().to_string();
@@ -892,18 +897,14 @@ impl Controller {
     }
 
     fn poll_sweep(&mut self) {
-        let finished = self
-            .sweep
-            .as_ref()
-            .is_some_and(|j| j.handle.as_ref().is_none_or(|h| h.is_finished()));
-        if !finished {
+        if !self.sweep.as_ref().is_some_and(Background::is_finished) {
             return;
         }
-        let Some(mut job) = self.sweep.take() else {
+        let Some(job) = self.sweep.take() else {
             return;
         };
-        match job.handle.take().map(|h| h.join()) {
-            Some(Ok(Ok(runs))) => {
+        match job.join() {
+            Ok(JobOutput::Sweep(runs)) => {
                 if let Some((label, r)) = runs.first() {
                     self.status = Some(format!(
                         "full sweep done ({label}): resonance x {:.0} rpm, y {:.0} rpm",
@@ -914,11 +915,11 @@ impl Controller {
                 }
                 self.sweep_curves = Some(Arc::new(runs));
             }
-            Some(Ok(Err(AnalysisError::Cancelled))) => {
+            Err(AnalysisError::Cancelled) => {
                 self.status = Some("full sweep cancelled".into());
             }
-            Some(Ok(Err(e))) => self.error = Some(format!("full sweep failed: {e}")),
-            Some(Err(_)) | None => self.error = Some("the sweep thread stopped".into()),
+            Err(e) => self.error = Some(format!("full sweep failed: {e}")),
+            Ok(_) => self.error = Some("full sweep: a job of another kind ended".into()),
         }
     }
 
@@ -929,19 +930,16 @@ impl Controller {
                 Some("the waterfall is empty: visit some speeds or run a full sweep".into());
             return;
         }
-        let r = write_atomic_with(path, |out| -> std::io::Result<()> {
-            csv::waterfall_header(out, false)?;
-            csv::waterfall_rows(out, &w.rows, None)
-        });
-        match r {
-            Ok(()) => {
-                self.status = Some(format!(
-                    "wrote {} ({} speeds)",
-                    path.display(),
-                    w.rows.len()
-                ))
-            }
-            Err(e) => self.error = Some(format!("{e:#}")),
+        let mut bytes = Vec::new();
+        let r = csv::waterfall_header(&mut bytes, false)
+            .and_then(|()| csv::waterfall_rows(&mut bytes, &w.rows, None));
+        if let Err(e) = r {
+            self.error = Some(format!("cannot write the waterfall as CSV: {e}"));
+            return;
+        }
+        match Self::deliver(path, "text/csv", &bytes) {
+            Ok(m) => self.status = Some(format!("wrote {m} ({} speeds)", w.rows.len())),
+            Err(e) => self.error = Some(e),
         }
     }
 
@@ -1048,12 +1046,10 @@ impl Controller {
         data.simulated_diagnosis = self.simulated_diagnosis.clone();
         data.bifurcation = self.bifurcation.clone();
         data.sweep_curves = self.sweep_curves.clone();
-        data.bifurcation_progress = self.bifurcation_job.as_ref().map(|j| {
-            (
-                j.done.load(Ordering::Relaxed),
-                j.total.load(Ordering::Relaxed),
-            )
-        });
+        data.bifurcation_progress = self
+            .bifurcation_job
+            .as_ref()
+            .map(|j| (j.done.load(Ordering::Relaxed), j.total));
         data.diagnosis_busy = self.diagnosis_job.is_some();
         data.lesson = self.lesson.as_ref().map(|(l, i)| crate::ui::LessonView {
             title: l.title.clone(),
@@ -1077,11 +1073,11 @@ impl Controller {
 
 impl Drop for Controller {
     fn drop(&mut self) {
-        if let Some(j) = &self.sweep {
-            j.cancel.store(true, Ordering::Relaxed);
+        if let Some(j) = &mut self.sweep {
+            j.cancel();
         }
-        if let Some(j) = &self.bifurcation_job {
-            j.cancel.store(true, Ordering::Relaxed);
+        if let Some(j) = &mut self.bifurcation_job {
+            j.cancel();
         }
         if let Some(j) = &self.measured_job {
             j.cancel.store(true, Ordering::Relaxed);

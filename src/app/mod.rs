@@ -5,8 +5,13 @@
 //! spectrum, [`surface`] the window's wgpu surface and its lifecycle, [`window`] the winit
 //! shell, [`persist`] the saved settings. The command line hands it a plain [`AppConfig`].
 
+pub mod background;
 pub mod changes;
 pub mod controller;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod listen;
+#[cfg(target_arch = "wasm32")]
+#[path = "listen_web.rs"]
 pub mod listen;
 pub mod persist;
 pub mod surface;
@@ -15,6 +20,7 @@ pub mod worker;
 
 use crate::scenario::ScenarioFile;
 use crate::ui::UiState;
+#[cfg(not(target_arch = "wasm32"))]
 use controller::Controller;
 
 pub use window::Script;
@@ -71,6 +77,7 @@ pub fn initial_state(config: &AppConfig) -> (UiState, Option<String>) {
 }
 
 /// Runs the app until its window closes.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn run(config: AppConfig) -> anyhow::Result<()> {
     // SIGTERM and SIGINT end the app through its event loop, which saves the settings first.
     crate::export::interrupt::set_graceful(true);
@@ -91,4 +98,39 @@ pub fn run(config: AppConfig) -> anyhow::Result<()> {
     let mut app = window::App::new(controller, config.script, saver);
     app.scene_scale = config.scene_scale;
     window::run(app)
+}
+
+/// Starts the app in the page's canvas: reads the URL's parameters, restores the settings of
+/// localStorage under them, and runs the event loop (it returns at once; the browser drives
+/// the frames). Called by `web/index.html`.
+#[cfg(target_arch = "wasm32")]
+#[wasm_bindgen::prelude::wasm_bindgen]
+pub fn start() -> Result<(), wasm_bindgen::JsValue> {
+    std::panic::set_hook(Box::new(|info| {
+        web_sys::console::error_1(&format!("ballpass panicked: {info}").into());
+    }));
+    let params = crate::web::link::from_location();
+    let config = crate::app::AppConfig {
+        scenario: params.scenario.clone(),
+        rpm: params.rpm,
+        script: None,
+        persist: true,
+        ui_scale: None,
+        scene_scale: None,
+        lesson: None,
+    };
+    let (mut state, error) = crate::app::initial_state(&config);
+    if let Some(v) = params.view {
+        state.set_view(v);
+    }
+    let mut controller = crate::app::controller::Controller::new(state, false);
+    let mut errors: Vec<String> = params.errors.clone();
+    errors.extend(error);
+    if !errors.is_empty() {
+        controller.set_error(errors.join("\n"));
+    }
+    crate::web::hook::install(params.backend.clone());
+    let app =
+        crate::app::window::App::new(controller, None, Box::new(crate::app::persist::save_state));
+    crate::app::window::run(app).map_err(|e| wasm_bindgen::JsValue::from_str(&format!("{e:#}")))
 }

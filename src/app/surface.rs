@@ -5,6 +5,7 @@
 use std::sync::Arc;
 
 use egui_wgpu::wgpu;
+#[cfg(not(target_arch = "wasm32"))]
 use winit::event_loop::ActiveEventLoop;
 use winit::window::Window;
 
@@ -23,6 +24,7 @@ pub struct WindowSurface {
 impl WindowSurface {
     /// Opens a 1280×720 window titled `title` with a surface in a gamma-space (non-sRGB)
     /// format, as egui wants.
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn open(el: &ActiveEventLoop, title: &str) -> anyhow::Result<Self> {
         let attrs = Window::default_attributes()
             .with_title(title)
@@ -32,10 +34,19 @@ impl WindowSurface {
             wgpu::InstanceDescriptor::new_with_display_handle(Box::new(el.owned_display_handle()))
                 .with_env(),
         );
+        pollster::block_on(Self::with_window(window, instance))
+    }
+
+    /// The surface, device and configuration for `window` on `instance` (the browser's
+    /// path: WebGPU where the browser has it, else WebGL2).
+    pub async fn with_window(
+        window: Arc<Window>,
+        instance: wgpu::Instance,
+    ) -> anyhow::Result<Self> {
         let surface = instance
             .create_surface(Arc::clone(&window))
             .map_err(|e| RenderError::NoAdapter(format!("cannot create a surface: {e}")))?;
-        let gpu = Gpu::from_instance(instance, Some(&surface))?;
+        let gpu = Gpu::from_instance_async(instance, Some(&surface)).await?;
         let caps = surface.get_capabilities(&gpu.adapter);
         let format = caps
             .formats
@@ -45,6 +56,7 @@ impl WindowSurface {
             .or_else(|| caps.formats.first().copied())
             .ok_or_else(|| RenderError::NoAdapter("the surface supports no format".into()))?;
         let size = window.inner_size();
+        let max = gpu.device.limits().max_texture_dimension_2d;
         // COPY_DST where the surface allows it: the kept panels are copied into each frame
         // (`frame::cache`); without it every panel is drawn every frame.
         let usage =
@@ -52,8 +64,8 @@ impl WindowSurface {
         let config = wgpu::SurfaceConfiguration {
             usage,
             format,
-            width: size.width.max(1),
-            height: size.height.max(1),
+            width: size.width.clamp(1, max),
+            height: size.height.clamp(1, max),
             present_mode: present_mode(),
             desired_maximum_frame_latency: 2,
             alpha_mode: caps
@@ -90,8 +102,9 @@ impl WindowSurface {
 
     /// Follows a window resize (a zero size pauses drawing).
     pub fn resize(&mut self, width: u32, height: u32) {
-        self.config.width = width;
-        self.config.height = height;
+        let max = self.gpu.device.limits().max_texture_dimension_2d;
+        self.config.width = width.min(max);
+        self.config.height = height.min(max);
         if !self.is_minimised() {
             self.surface.configure(&self.gpu.device, &self.config);
         }
@@ -134,7 +147,10 @@ impl WindowSurface {
 /// AutoNoVsync unless `BALLPASS_VSYNC=1`: on a software rasteriser, vsync rounds a 25 ms
 /// frame up to 33 ms and a 35 ms one to 50 ms.
 fn present_mode() -> wgpu::PresentMode {
-    if std::env::var("BALLPASS_VSYNC").as_deref() == Ok("1") {
+    if cfg!(target_arch = "wasm32") {
+        // The browser paces the canvas itself.
+        wgpu::PresentMode::AutoVsync
+    } else if std::env::var("BALLPASS_VSYNC").as_deref() == Ok("1") {
         wgpu::PresentMode::AutoVsync
     } else {
         wgpu::PresentMode::AutoNoVsync

@@ -6,7 +6,7 @@
 //! message as `ballpass render`; the physics and sweeps run off this thread.
 
 use std::path::PathBuf;
-use std::time::Instant;
+use web_time::Instant;
 
 use egui_wgpu::wgpu;
 use winit::application::ApplicationHandler;
@@ -16,8 +16,10 @@ use winit::window::WindowId;
 
 use super::controller::Controller;
 use super::surface::WindowSurface;
+#[cfg(not(target_arch = "wasm32"))]
 use crate::export::png::write_png;
 use crate::frame::FrameRenderer;
+#[cfg(not(target_arch = "wasm32"))]
 use crate::render::readback::{Readback, target_texture};
 use crate::render::renderer::{default_msaa_4x, default_scene_scale};
 use crate::ui::UiAction;
@@ -64,6 +66,14 @@ pub struct App {
     /// The 3D view's internal resolution scale; `None`: the adapter's default
     /// ([`crate::render::renderer::default_scene_scale`]).
     pub scene_scale: Option<f32>,
+    /// The browser's device, being created (it cannot be waited for).
+    #[cfg(target_arch = "wasm32")]
+    pending: std::rc::Rc<std::cell::RefCell<Option<anyhow::Result<Gfx>>>>,
+    /// Frames presented.
+    frames: u64,
+    /// The settings as last saved (the browser saves them when they change).
+    #[cfg(target_arch = "wasm32")]
+    saved: (String, Instant),
 }
 
 impl App {
@@ -87,15 +97,92 @@ impl App {
             stage_sums: Vec::new(),
             save_state,
             scene_scale: None,
+            #[cfg(target_arch = "wasm32")]
+            pending: Default::default(),
+            frames: 0,
+            #[cfg(target_arch = "wasm32")]
+            saved: (String::new(), Instant::now()),
         }
     }
 
+    #[cfg(not(target_arch = "wasm32"))]
     fn init(&mut self, el: &ActiveEventLoop) -> anyhow::Result<Gfx> {
         let surface = WindowSurface::open(el, "ballpass — polymer hybrid ball bearing")?;
+        Ok(gfx_for(surface, self.scene_scale))
+    }
+
+    /// Starts creating the browser's device for the page's canvas; [`App::poll_pending`]
+    /// collects it.
+    #[cfg(target_arch = "wasm32")]
+    fn init(&mut self, el: &ActiveEventLoop) -> anyhow::Result<()> {
+        use winit::platform::web::WindowAttributesExtWebSys;
+        let canvas = crate::web::canvas()
+            .ok_or_else(|| anyhow::anyhow!("the page has no canvas #{}", crate::web::CANVAS_ID))?;
+        let attrs = winit::window::Window::default_attributes()
+            .with_canvas(Some(canvas))
+            .with_prevent_default(true)
+            .with_focusable(true);
+        let window = std::sync::Arc::new(el.create_window(attrs)?);
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+        desc.backends = wgpu::Backends::BROWSER_WEBGPU | wgpu::Backends::GL;
+        if crate::web::hook::backend_request().as_deref() == Some("webgl2") {
+            desc.backends = wgpu::Backends::GL;
+        }
+        let slot = std::rc::Rc::clone(&self.pending);
+        let scene_scale = self.scene_scale;
+        wasm_bindgen_futures::spawn_local(async move {
+            let instance = wgpu::util::new_instance_with_webgpu_detection(desc).await;
+            let r = WindowSurface::with_window(window, instance)
+                .await
+                .map(|s| gfx_for(s, scene_scale));
+            *slot.borrow_mut() = Some(r);
+        });
+        Ok(())
+    }
+
+    /// Takes the browser's device once it exists.
+    #[cfg(target_arch = "wasm32")]
+    fn poll_pending(&mut self) {
+        if self.gfx.is_some() {
+            return;
+        }
+        let Some(r) = self.pending.borrow_mut().take() else {
+            return;
+        };
+        match r {
+            Ok(mut g) => {
+                // Resizes reported while the device was being created were not applied.
+                let size = g.surface.window.inner_size();
+                g.surface.resize(size.width, size.height);
+                let info = g.surface.gpu.adapter.get_info();
+                crate::web::hook::update(|h| {
+                    h.backend = match info.backend {
+                        wgpu::Backend::BrowserWebGpu => "webgpu".into(),
+                        wgpu::Backend::Gl => "webgl2".into(),
+                        b => format!("{b:?}").to_lowercase(),
+                    };
+                    h.adapter = info.name.clone();
+                });
+                web_sys::console::log_1(
+                    &format!("ballpass: {}", g.surface.gpu.adapter_summary()).into(),
+                );
+                g.surface.window.request_redraw();
+                self.gfx = Some(g);
+            }
+            Err(e) => {
+                let msg = format!("ballpass cannot draw: {e:#}");
+                web_sys::console::error_1(&msg.clone().into());
+                crate::web::hook::update(|h| h.error = Some(msg));
+            }
+        }
+    }
+}
+
+/// The frame renderer and egui's input state for a window's surface.
+fn gfx_for(surface: WindowSurface, scene_scale: Option<f32>) -> Gfx {
+    {
         let msaa = default_msaa_4x(&surface.gpu.adapter);
-        let scene_scale = self
-            .scene_scale
-            .unwrap_or_else(|| default_scene_scale(&surface.gpu.adapter));
+        let scene_scale = scene_scale.unwrap_or_else(|| default_scene_scale(&surface.gpu.adapter));
         let frame = FrameRenderer::new(&surface.gpu.device, surface.format(), msaa, scene_scale);
         let egui_state = egui_winit::State::new(
             frame.ctx.clone(),
@@ -105,18 +192,22 @@ impl App {
             None,
             Some(surface.gpu.device.limits().max_texture_dimension_2d as usize),
         );
-        Ok(Gfx {
+        Gfx {
             surface,
             frame,
             egui_state,
-        })
+        }
     }
+}
 
+impl App {
     /// One frame: advance the simulation, lay out the panels, paint them into the surface's
     /// next texture (and, for a screenshot, into an offscreen one), present, act on the input.
     fn redraw(&mut self, el: &ActiveEventLoop) {
         let dt = self.frame_clock();
         let t_tick = Instant::now();
+        #[cfg(target_arch = "wasm32")]
+        self.web_inputs();
         self.controller.tick(dt);
         self.run_script();
         let script_shot = self.pending_script_shot();
@@ -143,6 +234,9 @@ impl App {
         let shot = self.controller.take_screenshot_request()
             || actions.contains(&UiAction::Screenshot)
             || script_shot;
+        #[cfg(target_arch = "wasm32")]
+        let _ = &shot_path;
+        #[cfg(not(target_arch = "wasm32"))]
         if shot {
             let path = shot_path;
             match screenshot(g, &out, &path) {
@@ -168,6 +262,17 @@ impl App {
         );
         let t_present = Instant::now();
         g.surface.present(texture);
+        self.frames += 1;
+        #[cfg(target_arch = "wasm32")]
+        if shot {
+            // The canvas still holds this frame until the task ends.
+            match crate::web::files::download_canvas("ballpass.png") {
+                Ok(()) => self
+                    .controller
+                    .set_status("screenshot: ballpass.png (download)".into()),
+                Err(e) => self.controller.set_error(format!("screenshot failed: {e}")),
+            }
+        }
         let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
         let end = Instant::now();
         let st = g.frame.stages;
@@ -181,6 +286,8 @@ impl App {
             ms(t_present, end),
         ]);
         g.surface.window.request_redraw();
+        #[cfg(target_arch = "wasm32")]
+        self.web_outputs(&data);
         if shot && self.script.is_some() {
             self.print_frame_stats();
             (self.save_state)(&self.controller.state);
@@ -189,6 +296,74 @@ impl App {
         for a in actions {
             if a != UiAction::Screenshot {
                 self.controller.handle(a);
+            }
+        }
+    }
+
+    /// The page's commands (`window.ballpass`) and the files its dialogs have read.
+    #[cfg(target_arch = "wasm32")]
+    fn web_inputs(&mut self) {
+        use crate::web::hook::HookCommand;
+        for c in crate::web::hook::take_commands() {
+            match c {
+                HookCommand::SetTargetRpm(r) => {
+                    let (lo, hi) = crate::scenario::params::speed_editor_range_rpm();
+                    if r.is_finite() && (lo..=hi).contains(&r) {
+                        self.controller.handle(UiAction::SetTargetRpm(r));
+                    } else {
+                        self.controller
+                            .set_error(format!("set_target_rpm({r}): must be in [{lo}, {hi}] rpm"));
+                    }
+                }
+                HookCommand::StartSweep(from_rpm, to_rpm, step_rpm) => {
+                    self.controller.handle(UiAction::StartSweep {
+                        from_rpm,
+                        to_rpm,
+                        step_rpm,
+                        mode: crate::ui::SweepMode::Independent,
+                    })
+                }
+            }
+        }
+        for (name, text) in crate::web::files::take_opened() {
+            match text {
+                Ok(t) => self.controller.open_text(&name, &t),
+                Err(e) => self.controller.set_error(e),
+            }
+        }
+    }
+
+    /// Publishes the frame's state to the page and saves the settings when they changed (at
+    /// most once a second: the browser gives no reliable moment to save at the end).
+    #[cfg(target_arch = "wasm32")]
+    fn web_outputs(&mut self, data: &crate::ui::PanelData) {
+        let frames = self.frames;
+        let fps = f64::from(self.fps);
+        let state = &self.controller.state;
+        crate::web::hook::update(|h| {
+            h.preset = state.preset.clone();
+            h.rpm = data.rpm_now;
+            h.target_rpm = state.target_rpm();
+            h.bpf_hz = data.frequencies.map_or(0.0, |f| f.bpf_hz);
+            h.frames_drawn = frames;
+            h.fps = fps;
+            h.error = data.error.clone();
+            h.status = data.status.clone();
+            h.job_progress = data.sweep_progress.or(data.bifurcation_progress);
+            h.waterfall_rows = data.waterfall.rows.len();
+            if h.first_frame_ms.is_none() {
+                h.first_frame_ms = web_sys::window()
+                    .and_then(|w| w.performance())
+                    .map(|p| p.now());
+            }
+        });
+        if self.saved.1.elapsed().as_secs_f32() >= 1.0 {
+            self.saved.1 = Instant::now();
+            if let Ok(text) = serde_json::to_string(&self.controller.state)
+                && text != self.saved.0
+            {
+                (self.save_state)(&self.controller.state);
+                self.saved.0 = text;
             }
         }
     }
@@ -210,8 +385,8 @@ impl App {
             Some(s) => s.screenshot.clone(),
             None => PathBuf::from(format!(
                 "ballpass-{}.png",
-                std::time::SystemTime::now()
-                    .duration_since(std::time::UNIX_EPOCH)
+                web_time::SystemTime::now()
+                    .duration_since(web_time::UNIX_EPOCH)
                     .map(|d| d.as_secs())
                     .unwrap_or(0)
             )),
@@ -274,6 +449,7 @@ impl App {
     }
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 /// A screenshot is the same frame painted a second time into an offscreen texture and read
 /// back, the headless path; the surface itself needs no COPY_SRC.
 fn screenshot(g: &mut Gfx, out: &egui::FullOutput, path: &std::path::Path) -> anyhow::Result<()> {
@@ -310,6 +486,13 @@ impl ApplicationHandler for App {
         if self.gfx.is_some() {
             return;
         }
+        #[cfg(target_arch = "wasm32")]
+        if let Err(e) = self.init(el) {
+            let msg = format!("ballpass cannot start: {e:#}");
+            web_sys::console::error_1(&msg.clone().into());
+            crate::web::hook::update(|h| h.error = Some(msg));
+        }
+        #[cfg(not(target_arch = "wasm32"))]
         match self.init(el) {
             Ok(g) => {
                 g.surface.window.request_redraw();
@@ -346,6 +529,9 @@ impl ApplicationHandler for App {
     }
 
     fn about_to_wait(&mut self, el: &ActiveEventLoop) {
+        #[cfg(target_arch = "wasm32")]
+        self.poll_pending();
+        #[cfg(not(target_arch = "wasm32"))]
         if let Some(sig) = crate::export::interrupt::quit_requested() {
             (self.save_state)(&self.controller.state);
             let name = if sig == 2 { "SIGINT" } else { "SIGTERM" };
@@ -362,7 +548,17 @@ impl ApplicationHandler for App {
     }
 }
 
+/// Runs the event loop in the page: returns at once, the browser drives the frames.
+#[cfg(target_arch = "wasm32")]
+pub fn run(app: App) -> anyhow::Result<()> {
+    use winit::platform::web::EventLoopExtWebSys;
+    let el = EventLoop::new().map_err(|e| anyhow::anyhow!("cannot start the event loop: {e}"))?;
+    el.spawn_app(app);
+    Ok(())
+}
+
 /// Runs the event loop until the window closes.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn run(mut app: App) -> anyhow::Result<()> {
     let el = EventLoop::new().map_err(|e| {
         anyhow::anyhow!(
@@ -378,6 +574,7 @@ pub fn run(mut app: App) -> anyhow::Result<()> {
     Ok(())
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 /// winit's "os error at /path/to/winit/src/…/mod.rs:765: message" without the source location
 /// (a path inside the build machine's cargo registry means nothing to a user).
 fn without_location(msg: &str) -> String {

@@ -44,6 +44,7 @@ pub fn quit_requested() -> Option<i32> {
 
 /// Removes the registered temporary paths; returns how many. Holds the registry's lock while
 /// `then` runs, so that no new temporary file appears before the process ends.
+#[cfg(unix)]
 fn clean_up_then(then: impl FnOnce(usize)) {
     let guard = PENDING.lock();
     let n = match &guard {

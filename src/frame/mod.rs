@@ -9,9 +9,12 @@ use crate::render::bridge;
 use crate::ui::{self, PanelData, PlotCache, UiAction, UiState};
 
 pub mod cache;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod headless;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod job;
 
+#[cfg(not(target_arch = "wasm32"))]
 pub use headless::Headless;
 
 /// Where the last frame's CPU time went, ms (for `ballpass bench --render` and the window's
@@ -128,7 +131,7 @@ impl FrameRenderer {
             self.upload_textures_later(&mut first);
         }
         self.frames += 1;
-        let t0 = std::time::Instant::now();
+        let t0 = web_time::Instant::now();
         let out = self.ctx.run_ui(input, |ui| f(ui, false));
         self.stages.layout_ms = t0.elapsed().as_secs_f64() * 1e3;
         out
@@ -210,10 +213,10 @@ impl FrameRenderer {
         {
             c.invalidate();
         }
-        let t0 = std::time::Instant::now();
+        let t0 = web_time::Instant::now();
         let ppp = out.pixels_per_point;
         let jobs = self.ctx.tessellate(std::mem::take(&mut out.shapes), ppp);
-        let t1 = std::time::Instant::now();
+        let t1 = web_time::Instant::now();
         self.stages.tessellate_ms = (t1 - t0).as_secs_f64() * 1e3;
         let screen = egui_wgpu::ScreenDescriptor {
             size_in_pixels: size_px,

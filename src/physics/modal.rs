@@ -19,7 +19,7 @@ use super::PhysicsError;
 use super::model::{BallContact, BearingModel};
 
 /// A pair of values along x and y.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize, Default)]
 pub struct Xy {
     /// Along x (down, gravity).
     pub x: f64,

@@ -42,33 +42,55 @@ pub struct Gpu {
 
 impl Gpu {
     /// A device with no surface. Honours `WGPU_BACKEND` and related variables.
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn headless() -> Result<Self, RenderError> {
         let instance =
             wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle().with_env());
         Self::from_instance(instance, None)
     }
 
-    /// A device for `instance`, compatible with `surface` when given.
+    /// A device for `instance`, compatible with `surface` when given (blocks until it exists).
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn from_instance(
         instance: wgpu::Instance,
         surface: Option<&wgpu::Surface<'_>>,
     ) -> Result<Self, RenderError> {
-        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-            power_preference: wgpu::PowerPreference::HighPerformance,
-            compatible_surface: surface,
-            force_fallback_adapter: false,
-            apply_limit_buckets: false,
-        }))
-        .map_err(|e| RenderError::NoAdapter(e.to_string()))?;
-        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-            label: Some("ballpass"),
-            required_features: wgpu::Features::empty(),
-            required_limits: wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits()),
-            experimental_features: wgpu::ExperimentalFeatures::default(),
-            memory_hints: wgpu::MemoryHints::Performance,
-            trace: wgpu::Trace::Off,
-        }))
-        .map_err(|e| RenderError::Device(e.to_string()))?;
+        pollster::block_on(Self::from_instance_async(instance, surface))
+    }
+
+    /// A device for `instance`, compatible with `surface` when given. The limits are the
+    /// downlevel defaults (WebGL2's where the adapter is a WebGL2 context) raised to the
+    /// adapter's resolution.
+    pub async fn from_instance_async(
+        instance: wgpu::Instance,
+        surface: Option<&wgpu::Surface<'_>>,
+    ) -> Result<Self, RenderError> {
+        let adapter = instance
+            .request_adapter(&wgpu::RequestAdapterOptions {
+                power_preference: wgpu::PowerPreference::HighPerformance,
+                compatible_surface: surface,
+                force_fallback_adapter: false,
+                apply_limit_buckets: false,
+            })
+            .await
+            .map_err(|e| RenderError::NoAdapter(e.to_string()))?;
+        let base =
+            if cfg!(target_arch = "wasm32") && adapter.get_info().backend == wgpu::Backend::Gl {
+                wgpu::Limits::downlevel_webgl2_defaults()
+            } else {
+                wgpu::Limits::downlevel_defaults()
+            };
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("ballpass"),
+                required_features: wgpu::Features::empty(),
+                required_limits: base.using_resolution(adapter.limits()),
+                experimental_features: wgpu::ExperimentalFeatures::default(),
+                memory_hints: wgpu::MemoryHints::Performance,
+                trace: wgpu::Trace::Off,
+            })
+            .await
+            .map_err(|e| RenderError::Device(e.to_string()))?;
         Ok(Self {
             instance,
             adapter,

@@ -27,6 +27,12 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// The WGSL sources, compiled into the binary.
 pub const SCENE_WGSL: &str = include_str!("../../shaders/scene.wgsl");
+/// Whether the 3D view is sampled through a non-sRGB view of its sRGB texture (reinterpreting
+/// formats: wgpu's downlevel flag VIEW_FORMATS). WebGL2 lacks it, so the browser build samples
+/// the sRGB view (decoded) and the blit encodes again (`fs_encode`): the same bytes up to
+/// rounding.
+const RAW_VIEWS: bool = !cfg!(target_arch = "wasm32");
+
 /// The blit shader.
 pub const BLIT_WGSL: &str = include_str!("../../shaders/blit.wgsl");
 
@@ -396,11 +402,15 @@ impl SceneRenderer {
                 format: COLOR_FORMAT,
                 usage: wgpu::TextureUsages::RENDER_ATTACHMENT
                     | wgpu::TextureUsages::TEXTURE_BINDING,
-                view_formats: &[COLOR_FORMAT_RAW],
+                view_formats: if RAW_VIEWS { &[COLOR_FORMAT_RAW] } else { &[] },
             });
             let v = t.create_view(&wgpu::TextureViewDescriptor::default());
             let raw = t.create_view(&wgpu::TextureViewDescriptor {
-                format: Some(COLOR_FORMAT_RAW),
+                format: Some(if RAW_VIEWS {
+                    COLOR_FORMAT_RAW
+                } else {
+                    COLOR_FORMAT
+                }),
                 ..Default::default()
             });
             let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -622,10 +632,12 @@ impl SceneRenderer {
             multisample: wgpu::MultisampleState::default(),
             fragment: Some(wgpu::FragmentState {
                 module: &self.blit_module,
-                entry_point: Some(if format.is_srgb() {
-                    "fs_linear"
-                } else {
-                    "fs_gamma"
+                entry_point: Some(match (format.is_srgb(), RAW_VIEWS) {
+                    (true, true) => "fs_linear",
+                    (false, true) => "fs_gamma",
+                    // Sampled through the sRGB view: the texels arrive decoded.
+                    (true, false) => "fs_gamma",
+                    (false, false) => "fs_encode",
                 }),
                 compilation_options: wgpu::PipelineCompilationOptions::default(),
                 targets: &[Some(wgpu::ColorTargetState {

@@ -8,6 +8,7 @@
 mod data;
 pub mod lab;
 pub mod labels;
+pub mod link;
 mod panels;
 mod plots;
 mod state;
@@ -66,6 +67,9 @@ pub enum UiAction {
     ExportWaterfall(String),
     /// Write the current frame to PNG.
     Screenshot,
+    /// Write the running state as a link (`?preset=…&rpm=…`): in the browser to the clipboard
+    /// and the address bar, natively to the status line.
+    CopyLink,
     /// Read a scenario from a TOML file.
     OpenScenario(String),
     /// Write the running scenario to a TOML file.

@@ -344,6 +344,27 @@ fn bearing(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &m
     if apply {
         actions.push(UiAction::ScenarioEdited);
     }
+    if cfg!(target_arch = "wasm32") {
+        // The browser has no paths: a file dialog and downloads.
+        ui.horizontal_wrapped(|ui| {
+            if ui
+                .button("open…")
+                .on_hover_text("Open a scenario file (TOML) from your disk.")
+                .clicked()
+            {
+                actions.push(UiAction::OpenScenario(String::new()));
+            }
+            if ui
+                .button("download")
+                .on_hover_text("Download the running scenario as TOML, its target speed included.")
+                .clicked()
+            {
+                actions.push(UiAction::SaveScenario(state.scenario_path.clone()));
+            }
+            copy_link_button(ui, actions);
+        });
+        return;
+    }
     let l = ui.label("scenario file");
     ui.add(egui::TextEdit::singleline(&mut state.scenario_path).desired_width(f32::INFINITY))
         .labelled_by(l.id)
@@ -359,7 +380,23 @@ fn bearing(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &m
         {
             actions.push(UiAction::SaveScenario(state.scenario_path.clone()));
         }
+        copy_link_button(ui, actions);
     });
+}
+
+/// The "copy link" button: the running state as a link for the browser build.
+fn copy_link_button(ui: &mut egui::Ui, actions: &mut Vec<UiAction>) {
+    if ui
+        .button("copy link")
+        .on_hover_text(
+            "The running state (preset, speed, view, every changed value) as a link: \
+             ?preset=…&rpm=…&view=…&set=KEY=VALUE. In the browser it goes to the clipboard \
+             and the address bar.",
+        )
+        .clicked()
+    {
+        actions.push(UiAction::CopyLink);
+    }
 }
 
 fn view(ui: &mut egui::Ui, state: &mut UiState, actions: &mut Vec<UiAction>) {
@@ -522,9 +559,11 @@ pub fn waterfall_controls(
             - 2.0 * ui.spacing().button_padding.x
             - 4.0)
             .max(60.0);
-        ui.add(egui::TextEdit::singleline(&mut state.export_path).desired_width(field_w))
-            .labelled_by(l.id)
-            .on_hover_text("CSV file for the waterfall export.");
+        if !cfg!(target_arch = "wasm32") {
+            ui.add(egui::TextEdit::singleline(&mut state.export_path).desired_width(field_w))
+                .labelled_by(l.id)
+                .on_hover_text("CSV file for the waterfall export.");
+        }
         if ui
             .button("export CSV")
             .on_hover_text("Write the waterfall as CSV (rpm, freq_hz, amplitude_x_m, amplitude_y_m), as `ballpass sweep --out` does.")

@@ -1,0 +1,301 @@
+//! Long jobs off the UI thread: the full sweep and the bifurcation diagram, the app's two
+//! jobs that run for seconds. Natively each runs on a thread of its own; in the browser, where
+//! wasm32 has no threads, in a Web Worker (a second instance of the same module, `web/worker.js`)
+//! that receives a [`JobSpec`] as JSON, builds the model from the scenario's TOML, runs the same
+//! function ([`run_job`]) and posts its progress and its [`JobOutput`] back. A job is cancelled
+//! by its flag natively and by terminating its worker in the browser.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use serde::{Deserialize, Serialize};
+
+use crate::analysis::AnalysisError;
+use crate::analysis::lab::Branch;
+use crate::analysis::sweep::{SweepConfig, SweepResult};
+use crate::physics::BearingModel;
+use crate::ui::SweepMode;
+
+/// A full sweep's runs with their labels ("each from rest", "continued up", …).
+pub type SweepRuns = Vec<(String, SweepResult)>;
+
+/// What a background job computes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Job {
+    /// A full sweep over `speeds_rpm` (settle `settle_s`, record `record_s`, spectra up to
+    /// `max_freq_hz`), started as `mode` says.
+    Sweep {
+        /// The speeds, rpm.
+        speeds_rpm: Vec<f64>,
+        /// Settling time per speed, s.
+        settle_s: f64,
+        /// Recorded time per speed, s.
+        record_s: f64,
+        /// The spectra's upper frequency, Hz.
+        max_freq_hz: f64,
+        /// Each from rest, continued up, down, or both.
+        mode: SweepMode,
+    },
+    /// A bifurcation diagram against the speed from `from_rpm` to `to_rpm` in `steps` values,
+    /// both directions.
+    Bifurcation {
+        /// Lowest speed, rpm.
+        from_rpm: f64,
+        /// Highest speed, rpm.
+        to_rpm: f64,
+        /// Number of speeds.
+        steps: usize,
+    },
+}
+
+/// A job and the bearing it runs on, as sent to a Web Worker.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct JobSpec {
+    /// The running scenario as TOML (the worker builds the same model from it).
+    pub scenario_toml: String,
+    /// The job.
+    pub job: Job,
+}
+
+/// A job's result.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum JobOutput {
+    /// A full sweep's runs.
+    Sweep(SweepRuns),
+    /// A bifurcation diagram's branches.
+    Bifurcation(Vec<Branch>),
+}
+
+impl Job {
+    /// How many units of progress the job reports in all (speeds over all runs).
+    pub fn total(&self) -> usize {
+        match self {
+            Job::Sweep {
+                speeds_rpm, mode, ..
+            } => speeds_rpm.len() * if *mode == SweepMode::Both { 2 } else { 1 },
+            Job::Bifurcation { steps, .. } => 2 * steps,
+        }
+    }
+}
+
+/// Runs `job` on `model`: the one function behind the app's thread and the browser's worker.
+/// `threads` bounds the sweep's worker threads (1 in the browser).
+pub fn run_job(
+    model: &Arc<BearingModel>,
+    job: &Job,
+    threads: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    cancel: &AtomicBool,
+) -> Result<JobOutput, AnalysisError> {
+    use crate::analysis::sweep::{Direction, run_both_directions, run_continuation, run_sweep};
+    match job {
+        Job::Sweep {
+            speeds_rpm,
+            settle_s,
+            record_s,
+            max_freq_hz,
+            mode,
+        } => {
+            let cfg = SweepConfig {
+                speeds_rpm: speeds_rpm.clone(),
+                settle_s: *settle_s,
+                record_s: *record_s,
+                max_freq_hz: *max_freq_hz,
+                threads,
+            };
+            let label = mode.label().to_string();
+            let p = |d: usize, _: usize| progress(d, job.total());
+            Ok(JobOutput::Sweep(match mode {
+                SweepMode::Independent => vec![(label, run_sweep(model, &cfg, &p, cancel)?)],
+                SweepMode::Up => vec![(
+                    label,
+                    run_continuation(model, &cfg, Direction::Up, &p, cancel)?,
+                )],
+                SweepMode::Down => vec![(
+                    label,
+                    run_continuation(model, &cfg, Direction::Down, &p, cancel)?,
+                )],
+                SweepMode::Both => {
+                    let (up, down) = run_both_directions(model, &cfg, &p, cancel)?;
+                    vec![
+                        (SweepMode::Up.label().to_string(), up),
+                        (SweepMode::Down.label().to_string(), down),
+                    ]
+                }
+            }))
+        }
+        Job::Bifurcation {
+            from_rpm,
+            to_rpm,
+            steps,
+        } => {
+            use crate::analysis::{lab, poincare, sweep};
+            let (lo, hi) = (*from_rpm, *to_rpm);
+            let n = (*steps).max(2);
+            let cfg = lab::BifurcationConfig {
+                param: lab::SPEED_KEY.into(),
+                values: (0..n)
+                    .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+                    .collect(),
+                section: poincare::SectionConfig {
+                    periods: 48,
+                    transient_s: poincare::default_transient_s(model),
+                    strobe: poincare::Strobe::BallPass,
+                    lyapunov: false,
+                },
+                directions: vec![sweep::Direction::Up, sweep::Direction::Down],
+            };
+            let space = lab::ParamSpace::speed_only(Arc::clone(model))?;
+            Ok(JobOutput::Bifurcation(lab::run_bifurcation(
+                &space, &cfg, progress, cancel,
+            )?))
+        }
+    }
+}
+
+/// A job running in the background, its progress and its cancel flag.
+pub struct Background {
+    /// Units done so far.
+    pub done: Arc<AtomicUsize>,
+    /// Units in all.
+    pub total: usize,
+    cancel: Arc<AtomicBool>,
+    #[cfg(not(target_arch = "wasm32"))]
+    handle: Option<std::thread::JoinHandle<Result<JobOutput, AnalysisError>>>,
+    #[cfg(target_arch = "wasm32")]
+    web: Option<crate::web::jobs::WorkerJob>,
+}
+
+impl Background {
+    /// Starts `job` on `model` (whose scenario is `scenario_toml`, for the browser's worker).
+    pub fn start(model: &Arc<BearingModel>, scenario_toml: &str, job: Job) -> Result<Self, String> {
+        let done = Arc::new(AtomicUsize::new(0));
+        let cancel = Arc::new(AtomicBool::new(false));
+        let total = job.total();
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let _ = scenario_toml;
+            let (d2, c2, m2) = (Arc::clone(&done), Arc::clone(&cancel), Arc::clone(model));
+            let threads = crate::analysis::sweep::default_threads();
+            let handle = std::thread::Builder::new()
+                .name("ballpass-job".into())
+                .spawn(move || {
+                    run_job(
+                        &m2,
+                        &job,
+                        threads,
+                        &|d, _| d2.store(d, Ordering::Relaxed),
+                        &c2,
+                    )
+                })
+                .map_err(|e| format!("cannot start a thread: {e}"))?;
+            Ok(Self {
+                done,
+                total,
+                cancel,
+                handle: Some(handle),
+            })
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            let _ = model;
+            let spec = JobSpec {
+                scenario_toml: scenario_toml.to_string(),
+                job,
+            };
+            let text =
+                serde_json::to_string(&spec).map_err(|e| format!("cannot send the job: {e}"))?;
+            let web = crate::web::jobs::WorkerJob::start(&text, Arc::clone(&done))?;
+            Ok(Self {
+                done,
+                total,
+                cancel,
+                web: Some(web),
+            })
+        }
+    }
+
+    /// Asks the job to stop (it then finishes with [`AnalysisError::Cancelled`]).
+    pub fn cancel(&mut self) {
+        self.cancel.store(true, Ordering::Relaxed);
+        #[cfg(target_arch = "wasm32")]
+        if let Some(w) = &mut self.web {
+            w.terminate();
+        }
+    }
+
+    /// Whether the job has ended (its result can be taken without waiting).
+    pub fn is_finished(&self) -> bool {
+        #[cfg(not(target_arch = "wasm32"))]
+        return self.handle.as_ref().is_none_or(|h| h.is_finished());
+        #[cfg(target_arch = "wasm32")]
+        return self.web.as_ref().is_none_or(|w| w.is_finished());
+    }
+
+    /// The job's result (waits natively if it has not ended).
+    pub fn join(mut self) -> Result<JobOutput, AnalysisError> {
+        #[cfg(not(target_arch = "wasm32"))]
+        return match self.handle.take().map(|h| h.join()) {
+            Some(Ok(r)) => r,
+            Some(Err(_)) | None => Err(AnalysisError::Invalid("the job's thread stopped".into())),
+        };
+        #[cfg(target_arch = "wasm32")]
+        return match self.web.take() {
+            Some(w) if self.cancel.load(Ordering::Relaxed) => {
+                drop(w);
+                Err(AnalysisError::Cancelled)
+            }
+            Some(w) => w.take().map_err(AnalysisError::Invalid).and_then(|t| {
+                serde_json::from_str(&t).map_err(|e| {
+                    AnalysisError::Invalid(format!("the job's result cannot be read: {e}"))
+                })
+            }),
+            None => Err(AnalysisError::Invalid("the job's worker stopped".into())),
+        };
+    }
+}
+
+impl Drop for Background {
+    fn drop(&mut self) {
+        self.cancel();
+    }
+}
+
+#[cfg(target_arch = "wasm32")]
+thread_local! {
+    static PROGRESS: std::cell::RefCell<Option<js_sys::Function>> =
+        const { std::cell::RefCell::new(None) };
+}
+
+/// The Web Worker's side (`web/worker.js`): runs the [`JobSpec`] of `spec_json` and returns
+/// its [`JobOutput`] as JSON; `progress(done, total)` is called as it goes.
+#[cfg(target_arch = "wasm32")]
+#[wasm_bindgen::prelude::wasm_bindgen]
+pub fn worker_run(
+    spec_json: &str,
+    progress: js_sys::Function,
+) -> Result<String, wasm_bindgen::JsValue> {
+    let err = |e: String| wasm_bindgen::JsValue::from_str(&e);
+    let spec: JobSpec =
+        serde_json::from_str(spec_json).map_err(|e| err(format!("the job cannot be read: {e}")))?;
+    let file = crate::scenario::ScenarioFile::from_toml_str(&spec.scenario_toml, "the job", &[])
+        .map_err(|e| err(e.to_string()))?;
+    let checked =
+        crate::scenario::Scenario::check(&file, "the job").map_err(|e| err(e.to_string()))?;
+    let model = Arc::new(checked.model);
+    PROGRESS.with(|p| *p.borrow_mut() = Some(progress));
+    let report = |d: usize, t: usize| {
+        PROGRESS.with(|p| {
+            if let Some(f) = &*p.borrow() {
+                let _ = f.call2(
+                    &wasm_bindgen::JsValue::NULL,
+                    &(d as f64).into(),
+                    &(t as f64).into(),
+                );
+            }
+        })
+    };
+    let out = run_job(&model, &spec.job, 1, &report, &AtomicBool::new(false))
+        .map_err(|e| err(e.to_string()))?;
+    serde_json::to_string(&out).map_err(|e| err(format!("the result cannot be sent: {e}")))
+}

@@ -1,0 +1,96 @@
+//! The page's test hook: `window.ballpass.state()` and `window.ballpass.set_target_rpm(r)`
+//! (wired in `web/index.html` to the exports below), for browser tests and teachers' scripts.
+//! The frame loop writes a [`HookState`] each frame and takes the commands queued since.
+
+use std::cell::RefCell;
+
+use serde::Serialize;
+use wasm_bindgen::prelude::*;
+
+/// What `window.ballpass.state()` returns.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct HookState {
+    /// The preset the scenario came from.
+    pub preset: String,
+    /// The shaft's speed now, rpm.
+    pub rpm: f64,
+    /// The target speed, rpm.
+    pub target_rpm: f64,
+    /// The ball pass frequency at the current speed, Hz.
+    pub bpf_hz: f64,
+    /// Frames drawn since the page loaded.
+    pub frames_drawn: u64,
+    /// Frames per second (smoothed).
+    pub fps: f64,
+    /// "webgpu" or "webgl2"; empty until the device exists.
+    pub backend: String,
+    /// The adapter's name.
+    pub adapter: String,
+    /// Milliseconds from navigation to the first frame presented.
+    pub first_frame_ms: Option<f64>,
+    /// The error line shown, if any.
+    pub error: Option<String>,
+    /// The status line shown, if any.
+    pub status: Option<String>,
+    /// A background job's progress (done, total).
+    pub job_progress: Option<(usize, usize)>,
+    /// Speeds in the waterfall.
+    pub waterfall_rows: usize,
+    /// What `backend=` asked for.
+    pub backend_request: Option<String>,
+}
+
+/// A command from the page.
+#[derive(Debug, Clone, PartialEq)]
+pub enum HookCommand {
+    /// Set the target speed, rpm.
+    SetTargetRpm(f64),
+    /// Start a full sweep from, to, step (rpm).
+    StartSweep(f64, f64, f64),
+}
+
+thread_local! {
+    static STATE: RefCell<HookState> = RefCell::new(HookState::default());
+    static QUEUE: RefCell<Vec<HookCommand>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Sets what the page asked for of the backend.
+pub fn install(backend_request: Option<String>) {
+    STATE.with(|s| s.borrow_mut().backend_request = backend_request);
+}
+
+/// What `backend=` asked for.
+pub fn backend_request() -> Option<String> {
+    STATE.with(|s| s.borrow().backend_request.clone())
+}
+
+/// Updates the published state.
+pub fn update(f: impl FnOnce(&mut HookState)) {
+    STATE.with(|s| f(&mut s.borrow_mut()));
+}
+
+/// The commands queued since the last call.
+pub fn take_commands() -> Vec<HookCommand> {
+    QUEUE.with(|q| std::mem::take(&mut *q.borrow_mut()))
+}
+
+/// `window.ballpass.state()`: the state as JSON text.
+#[wasm_bindgen]
+pub fn hook_state() -> String {
+    STATE.with(|s| serde_json::to_string(&*s.borrow()).unwrap_or_default())
+}
+
+/// `window.ballpass.set_target_rpm(r)`: sets the target speed (the slider's range applies).
+#[wasm_bindgen]
+pub fn hook_set_target_rpm(rpm: f64) {
+    QUEUE.with(|q| q.borrow_mut().push(HookCommand::SetTargetRpm(rpm)));
+}
+
+/// `window.ballpass.start_sweep(from, to, step)`: starts a full sweep (each speed from rest).
+#[wasm_bindgen]
+pub fn hook_start_sweep(from_rpm: f64, to_rpm: f64, step_rpm: f64) {
+    QUEUE.with(|q| {
+        q.borrow_mut()
+            .push(HookCommand::StartSweep(from_rpm, to_rpm, step_rpm))
+    });
+}

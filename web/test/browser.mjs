@@ -1,0 +1,173 @@
+// The browser test of web/dist (run by .ci/run through `bash web/test.sh`): serves the bundle
+// on 127.0.0.1, drives Debian's Chromium with playwright-core, and checks what a student sees.
+// Gated: WebGL2 (SwiftShader). Tried and reported: WebGPU. Writes its figures to
+// $OUT_DIR/report.json and its screenshots next to it; exit code 1 on a failed check.
+import http from 'node:http';
+import fs from 'node:fs';
+import path from 'node:path';
+import { chromium } from 'playwright-core';
+
+const dist = path.resolve(process.argv[2] ?? 'web/dist');
+const outDir = path.resolve(process.env.OUT_DIR ?? 'target/web-test');
+fs.mkdirSync(outDir, { recursive: true });
+const report = { checks: [] };
+let failed = 0;
+const check = (name, ok, detail) => {
+  report.checks.push({ name, ok, detail });
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${name}${detail !== undefined ? ': ' + JSON.stringify(detail) : ''}`);
+  if (!ok) failed++;
+};
+
+// A static server on 127.0.0.1 (an ephemeral port), with the MIME types a module and a wasm need.
+const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.png': 'image/png' };
+const server = http.createServer((req, res) => {
+  const p = path.join(dist, decodeURIComponent(new URL(req.url, 'http://x').pathname));
+  const file = p.endsWith(path.sep) ? path.join(p, 'index.html') : p;
+  if (!file.startsWith(dist) || !fs.existsSync(file) || fs.statSync(file).isDirectory()) {
+    res.writeHead(404); res.end(); return;
+  }
+  res.writeHead(200, { 'Content-Type': types[path.extname(file)] ?? 'application/octet-stream', 'Cache-Control': 'max-age=3600' });
+  fs.createReadStream(file).pipe(res);
+});
+await new Promise((r) => server.listen(0, '127.0.0.1', r));
+const base = `http://127.0.0.1:${server.address().port}/`;
+
+const common = ['--no-sandbox', '--disable-quic', '--no-first-run', '--disable-background-networking',
+  '--disable-component-update', '--disable-sync', '--disable-dev-shm-usage'];
+const webgl = [...common, '--enable-unsafe-swiftshader', '--use-angle=swiftshader'];
+const webgpu = [...common, '--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader',
+  '--use-webgpu-adapter=swiftshader', '--enable-unsafe-swiftshader'];
+
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+async function waitFor(page, pred, timeoutMs, what) {
+  const t0 = Date.now();
+  for (;;) {
+    const s = await page.evaluate(() => window.ballpass ? window.ballpass.state() : null);
+    if (s && pred(s)) return s;
+    if (Date.now() - t0 > timeoutMs) throw new Error(`timed out after ${timeoutMs} ms waiting for ${what}: ${JSON.stringify(s)}`);
+    await sleep(100);
+  }
+}
+
+// Pixel statistics of a PNG screenshot, computed in the page (no decoder needed here).
+async function pixelStats(page, png, other) {
+  return page.evaluate(async ([a, b]) => {
+    const load = async (b64) => { const img = new Image(); img.src = 'data:image/png;base64,' + b64; await img.decode(); return img; };
+    const pixels = async (b64) => {
+      const img = await load(b64);
+      const c = new OffscreenCanvas(img.width, img.height);
+      const g = c.getContext('2d'); g.drawImage(img, 0, 0);
+      return { w: img.width, h: img.height, d: g.getImageData(0, 0, img.width, img.height).data };
+    };
+    const p = await pixels(a);
+    const colours = new Set();
+    let green = 0, grey = 0;
+    for (let i = 0; i < p.d.length; i += 4) {
+      const r = p.d[i], gg = p.d[i + 1], bb = p.d[i + 2];
+      colours.add((r >> 4) << 8 | (gg >> 4) << 4 | (bb >> 4));
+      // Loaded balls (elastic regime, sRGB 0.20, 0.78, 0.32) and their legend dots.
+      if (gg > 140 && gg > r + 60 && gg > bb + 50) green++;
+      // Unloaded balls (0.55, 0.57, 0.62).
+      if (Math.abs(r - 140) < 25 && Math.abs(gg - 145) < 25 && Math.abs(bb - 158) < 25) grey++;
+    }
+    const out = { width: p.w, height: p.h, colours: colours.size, green, grey };
+    if (b) {
+      const q = await pixels(b);
+      let changed = 0;
+      for (let i = 0; i < p.d.length; i += 4) {
+        if (Math.abs(p.d[i] - q.d[i]) + Math.abs(p.d[i + 1] - q.d[i + 1]) + Math.abs(p.d[i + 2] - q.d[i + 2]) > 48) changed++;
+      }
+      out.changed_fraction = changed / (p.w * p.h);
+    }
+    return out;
+  }, [png.toString('base64'), other ? other.toString('base64') : null]);
+}
+
+async function session(args, query, gated) {
+  const browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args, headless: true });
+  const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, deviceScaleFactor: 1 });
+  const page = await context.newPage();
+  const errors = [];
+  page.on('console', (m) => {
+    if (m.type() === 'error') errors.push(m.text());
+    if (process.env.VERBOSE || m.type() === 'error') console.log(`  [console.${m.type()}] ${m.text().slice(0, 400)}`);
+  });
+  page.on('pageerror', (e) => errors.push(String(e)));
+  try {
+    return await gated(page, errors);
+  } finally {
+    await browser.close();
+  }
+}
+
+try {
+  // 1. WebGL2 (gated).
+  await session(webgl, '', async (page, errors) => {
+    const t0 = Date.now();
+    await page.goto(base + '?rpm=2500&backend=webgl2');
+    const s = await waitFor(page, (s) => s.frames_drawn >= 20 || (s.error && !s.backend), 60000, '20 frames');
+    report.cold_load_s = (Date.now() - t0) / 1000;
+    check('the page draws frames on WebGL2', s.frames_drawn >= 20 && s.backend === 'webgl2', { backend: s.backend, adapter: s.adapter, error: s.error });
+    check('?rpm=2500 gives the BPF of 2500 rpm (174.2 Hz)', Math.abs(s.bpf_hz - 174.2) < 0.1 && Math.abs(s.target_rpm - 2500) < 1e-9, { bpf_hz: s.bpf_hz, target_rpm: s.target_rpm });
+    check('the default preset runs', s.preset === '6203-polymer-hybrid', s.preset);
+    await sleep(1500);
+    const shot1 = await page.screenshot();
+    fs.writeFileSync(path.join(outDir, 'page-2500rpm.png'), shot1);
+    const st1 = await pixelStats(page, shot1);
+    check('the canvas shows the bearing and the panels (many colours, loaded and unloaded balls)',
+      st1.width === 1280 && st1.height === 720 && st1.colours > 300 && st1.green > 300 && st1.grey > 300, st1);
+    // Frame rate at 1280x720 with all panels, over 5 s.
+    const a = await page.evaluate(() => window.ballpass.state());
+    await sleep(5000);
+    const b = await page.evaluate(() => window.ballpass.state());
+    report.fps_1280x720 = (b.frames_drawn - a.frames_drawn) / 5;
+    console.log(`frames per second at 1280x720, all panels: ${report.fps_1280x720.toFixed(1)} (reported by the page: ${b.fps.toFixed(1)})`);
+    // Speed change through the hook.
+    await page.evaluate(() => window.ballpass.set_target_rpm(3050));
+    const s2 = await waitFor(page, (s) => Math.abs(s.rpm - 3050) < 0.5, 60000, 'the speed to reach 3050 rpm');
+    check('set_target_rpm(3050) gives the BPF of 3050 rpm (212.5 Hz)', Math.abs(s2.bpf_hz - 212.5) < 0.1, { bpf_hz: s2.bpf_hz, rpm: s2.rpm });
+    await sleep(1500);
+    const shot2 = await page.screenshot();
+    fs.writeFileSync(path.join(outDir, 'page-3050rpm.png'), shot2);
+    const st2 = await pixelStats(page, shot2, shot1);
+    check('the screenshot changed with the speed', st2.changed_fraction > 0.01, st2);
+    // A full sweep in a Web Worker: the page keeps drawing.
+    const c = await page.evaluate(() => { window.ballpass.start_sweep(1000, 4000, 250); return window.ballpass.state(); });
+    const t1 = Date.now();
+    const s3 = await waitFor(page, (s) => s.job_progress === null && s.waterfall_rows >= 13 || (s.error && /sweep/.test(s.error)), 180000, 'the full sweep to end');
+    const sweepS = (Date.now() - t1) / 1000;
+    report.sweep = { speeds: 13, seconds: sweepS, fps_during: (s3.frames_drawn - c.frames_drawn) / sweepS, status: s3.status };
+    check('a full sweep runs in a Web Worker while the page draws', s3.waterfall_rows >= 13 && report.sweep.fps_during > 1 && /resonance/.test(s3.status ?? ''), report.sweep);
+    check('no console errors', errors.length === 0, errors.slice(0, 5));
+    // Time to first frame with a warm cache.
+    await page.reload();
+    const s4 = await waitFor(page, (s) => s.first_frame_ms !== null && s.frames_drawn > 0, 60000, 'the first frame after a reload');
+    report.first_frame_warm_ms = s4.first_frame_ms;
+    console.log(`time to first frame (warm cache): ${s4.first_frame_ms.toFixed(0)} ms`);
+    // Invalid link parameters are shown with the validator's message.
+    await page.goto(base + '?set=shaft.mass_kg=-1&backend=webgl2');
+    const s5 = await waitFor(page, (s) => s.frames_drawn > 2, 60000, 'frames');
+    check('an invalid link parameter is shown with its key and limit', /shaft\.mass_kg/.test(s5.error ?? ''), s5.error);
+  });
+  // 2. WebGPU (best effort, reported).
+  try {
+    await session(webgpu, '', async (page, errors) => {
+      await page.goto(base + '?rpm=2500');
+      const s = await waitFor(page, (s) => s.frames_drawn >= 10 || (s.error && !s.backend), 30000, '10 frames on WebGPU');
+      const shot = await page.screenshot();
+      fs.writeFileSync(path.join(outDir, 'page-webgpu.png'), shot);
+      const st = await pixelStats(page, shot);
+      report.webgpu = { backend: s.backend, adapter: s.adapter, frames: s.frames_drawn, error: s.error, colours: st.colours, console_errors: errors.slice(0, 3) };
+    });
+  } catch (e) {
+    report.webgpu = { failed: String(e).slice(0, 300) };
+  }
+  console.log(`WebGPU (not gated): ${JSON.stringify(report.webgpu)}`);
+} catch (e) {
+  check('the browser test ran', false, String(e));
+} finally {
+  server.close();
+  fs.writeFileSync(path.join(outDir, 'report.json'), JSON.stringify(report, null, 2));
+}
+console.log(`report: ${path.join(outDir, 'report.json')}`);
+process.exit(failed ? 1 : 0);
