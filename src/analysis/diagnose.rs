@@ -49,7 +49,7 @@
 
 use rustfft::FftPlanner;
 use rustfft::num_complex::Complex;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::AnalysisError;
 use super::spectrum::{Spectrum, Window};
@@ -96,7 +96,7 @@ impl Default for DiagnoseConfig {
 }
 
 /// A fault kind.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Fault {
     /// Outer race: lines at BPFO.
@@ -132,7 +132,7 @@ impl Fault {
 }
 
 /// One line found in the envelope spectrum.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Line {
     /// Whose line.
     pub fault: Fault,
@@ -151,7 +151,7 @@ pub struct Line {
 }
 
 /// One fault's score, dB.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Scores {
     /// Inner race.
     pub inner: f64,
@@ -162,7 +162,7 @@ pub struct Scores {
 }
 
 /// A band of the kurtogram.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Band {
     /// Kurtogram level (0, 1, 1.6, 2, 2.6, …).
     pub level: f64,
@@ -175,7 +175,7 @@ pub struct Band {
 }
 
 /// A kurtogram level: its bands' kurtosis, low to high frequency.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Level {
     /// Level (0, 1, 1.6, …).
     pub level: f64,
@@ -221,8 +221,64 @@ pub struct Diagnosis {
     pub measured_rates_hz: Rates,
 }
 
+/// [`Diagnosis`] as read back (a Web Worker's result): the verdict as text.
+#[derive(Deserialize)]
+struct DiagnosisRead {
+    verdict: String,
+    scores: Scores,
+    band: Band,
+    band_from_kurtogram: bool,
+    kurtogram: Vec<Level>,
+    fs_hz: f64,
+    rpm: f64,
+    frequencies_hz: CharacteristicFrequencies,
+    lines: Vec<Line>,
+    #[serde(skip)]
+    envelope_spectrum: Spectrum,
+    duration_s: f64,
+    threshold_db: f64,
+    min_kurtosis: f64,
+    measured_rates_hz: Rates,
+}
+
+// By hand: a derived impl would borrow the `&'static str` verdict from the input.
+impl<'de> Deserialize<'de> for Diagnosis {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        DiagnosisRead::deserialize(d)?
+            .try_into()
+            .map_err(serde::de::Error::custom)
+    }
+}
+
+impl TryFrom<DiagnosisRead> for Diagnosis {
+    type Error = String;
+
+    fn try_from(r: DiagnosisRead) -> Result<Self, String> {
+        let verdict = ["inner", "outer", "ball", "none"]
+            .into_iter()
+            .find(|v| *v == r.verdict)
+            .ok_or_else(|| format!("unknown verdict {:?}", r.verdict))?;
+        Ok(Self {
+            verdict,
+            scores: r.scores,
+            band: r.band,
+            band_from_kurtogram: r.band_from_kurtogram,
+            kurtogram: r.kurtogram,
+            fs_hz: r.fs_hz,
+            rpm: r.rpm,
+            frequencies_hz: r.frequencies_hz,
+            lines: r.lines,
+            envelope_spectrum: r.envelope_spectrum,
+            duration_s: r.duration_s,
+            threshold_db: r.threshold_db,
+            min_kurtosis: r.min_kurtosis,
+            measured_rates_hz: r.measured_rates_hz,
+        })
+    }
+}
+
 /// A rate per scored fault, Hz.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Rates {
     /// BPFI.
     pub inner: f64,

@@ -41,7 +41,7 @@ impl Window {
 }
 
 /// A one-sided amplitude spectrum.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Spectrum {
     /// Bin frequencies, Hz (k / (N dt)).
     pub freq_hz: Vec<f64>,

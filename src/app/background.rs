@@ -14,6 +14,7 @@ use crate::analysis::AnalysisError;
 use crate::analysis::lab::Branch;
 use crate::analysis::sweep::{SweepConfig, SweepResult};
 use crate::physics::BearingModel;
+use crate::scenario::Scenario;
 use crate::ui::SweepMode;
 
 /// A full sweep's runs with their labels ("each from rest", "continued up", …).
@@ -35,6 +36,11 @@ pub enum Job {
         max_freq_hz: f64,
         /// Each from rest, continued up, down, or both.
         mode: SweepMode,
+    },
+    /// The diagnosis of the running scenario's simulated sensor signal at `rpm`.
+    Diagnosis {
+        /// Shaft speed, rpm.
+        rpm: f64,
     },
     /// A bifurcation diagram against the speed from `from_rpm` to `to_rpm` in `steps` values,
     /// both directions.
@@ -64,6 +70,36 @@ pub enum JobOutput {
     Sweep(SweepRuns),
     /// A bifurcation diagram's branches.
     Bifurcation(Vec<Branch>),
+    /// A simulated diagnosis, its envelope spectrum apart (the diagnosis' own JSON leaves it
+    /// out).
+    Diagnosis {
+        /// The diagnosis.
+        diagnosis: Box<crate::analysis::diagnose::Diagnosis>,
+        /// Its squared envelope spectrum.
+        envelope: crate::analysis::spectrum::Spectrum,
+        /// What was diagnosed.
+        label: String,
+    },
+}
+
+impl JobOutput {
+    /// The simulated diagnosis, whole again.
+    pub fn into_diagnosis(self) -> Option<crate::ui::SimulatedDiagnosis> {
+        match self {
+            JobOutput::Diagnosis {
+                mut diagnosis,
+                envelope,
+                label,
+            } => {
+                diagnosis.envelope_spectrum = envelope;
+                Some(crate::ui::SimulatedDiagnosis {
+                    diagnosis: *diagnosis,
+                    label,
+                })
+            }
+            _ => None,
+        }
+    }
 }
 
 impl Job {
@@ -74,14 +110,16 @@ impl Job {
                 speeds_rpm, mode, ..
             } => speeds_rpm.len() * if *mode == SweepMode::Both { 2 } else { 1 },
             Job::Bifurcation { steps, .. } => 2 * steps,
+            Job::Diagnosis { .. } => 1,
         }
     }
 }
 
-/// Runs `job` on `model`: the one function behind the app's thread and the browser's worker.
-/// `threads` bounds the sweep's worker threads (1 in the browser).
+/// Runs `job` on `model` (of `scenario`): the one function behind the app's thread and the
+/// browser's worker. `threads` bounds the sweep's worker threads (1 in the browser).
 pub fn run_job(
     model: &Arc<BearingModel>,
+    scenario: &Scenario,
     job: &Job,
     threads: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
@@ -123,6 +161,23 @@ pub fn run_job(
                     ]
                 }
             }))
+        }
+        Job::Diagnosis { rpm } => {
+            let d = super::controller::diagnose_simulation(model, scenario, *rpm, Some(cancel))
+                .map_err(|e| {
+                    if cancel.load(Ordering::Relaxed) {
+                        AnalysisError::Cancelled
+                    } else {
+                        AnalysisError::Invalid(e)
+                    }
+                })?;
+            let mut diagnosis = d.diagnosis;
+            let envelope = std::mem::take(&mut diagnosis.envelope_spectrum);
+            Ok(JobOutput::Diagnosis {
+                diagnosis: Box::new(diagnosis),
+                envelope,
+                label: d.label,
+            })
         }
         Job::Bifurcation {
             from_rpm,
@@ -167,8 +222,14 @@ pub struct Background {
 }
 
 impl Background {
-    /// Starts `job` on `model` (whose scenario is `scenario_toml`, for the browser's worker).
-    pub fn start(model: &Arc<BearingModel>, scenario_toml: &str, job: Job) -> Result<Self, String> {
+    /// Starts `job` on `model` of `scenario` (whose file is `scenario_toml`, for the browser's
+    /// worker, which builds both again).
+    pub fn start(
+        model: &Arc<BearingModel>,
+        scenario: &Scenario,
+        scenario_toml: &str,
+        job: Job,
+    ) -> Result<Self, String> {
         let done = Arc::new(AtomicUsize::new(0));
         let cancel = Arc::new(AtomicBool::new(false));
         let total = job.total();
@@ -176,12 +237,14 @@ impl Background {
         {
             let _ = scenario_toml;
             let (d2, c2, m2) = (Arc::clone(&done), Arc::clone(&cancel), Arc::clone(model));
+            let s2 = scenario.clone();
             let threads = crate::analysis::sweep::default_threads();
             let handle = std::thread::Builder::new()
                 .name("ballpass-job".into())
                 .spawn(move || {
                     run_job(
                         &m2,
+                        &s2,
                         &job,
                         threads,
                         &|d, _| d2.store(d, Ordering::Relaxed),
@@ -198,7 +261,7 @@ impl Background {
         }
         #[cfg(target_arch = "wasm32")]
         {
-            let _ = model;
+            let _ = (model, scenario);
             let spec = JobSpec {
                 scenario_toml: scenario_toml.to_string(),
                 job,
@@ -283,6 +346,7 @@ pub fn worker_run(
     let checked =
         crate::scenario::Scenario::check(&file, "the job").map_err(|e| err(e.to_string()))?;
     let model = Arc::new(checked.model);
+    let scenario = checked.scenario;
     PROGRESS.with(|p| *p.borrow_mut() = Some(progress));
     let report = |d: usize, t: usize| {
         PROGRESS.with(|p| {
@@ -295,7 +359,63 @@ pub fn worker_run(
             }
         })
     };
-    let out = run_job(&model, &spec.job, 1, &report, &AtomicBool::new(false))
-        .map_err(|e| err(e.to_string()))?;
+    let out = run_job(
+        &model,
+        &scenario,
+        &spec.job,
+        1,
+        &report,
+        &AtomicBool::new(false),
+    )
+    .map_err(|e| err(e.to_string()))?;
     serde_json::to_string(&out).map_err(|e| err(format!("the result cannot be sent: {e}")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn preset(name: &str) -> (Arc<BearingModel>, Scenario) {
+        let file = crate::scenario::ScenarioFile::from_preset(name, &[]).unwrap();
+        let c = Scenario::check(&file, name).unwrap();
+        (Arc::new(c.model), c.scenario)
+    }
+
+    /// What a Web Worker sends back is what the thread returns: every job's output survives
+    /// its JSON bit for bit (serde_json's `float_roundtrip`; without it the last digit of
+    /// some floats moved), the diagnosis with its envelope spectrum, which its own JSON leaves
+    /// out.
+    #[test]
+    fn job_outputs_cross_the_worker_boundary_unchanged() {
+        let (model, scenario) = preset("6203-outer-race-fault");
+        let cancel = AtomicBool::new(false);
+        let run = |job: &Job| run_job(&model, &scenario, job, 1, &|_, _| {}, &cancel).unwrap();
+        let back = |o: &JobOutput| -> JobOutput {
+            serde_json::from_str(&serde_json::to_string(o).unwrap()).unwrap()
+        };
+        let sweep = run(&Job::Sweep {
+            speeds_rpm: vec![2000.0, 3000.0],
+            settle_s: 0.1,
+            record_s: 0.2,
+            max_freq_hz: 1000.0,
+            mode: SweepMode::Up,
+        });
+        assert!(back(&sweep) == sweep, "the sweep changed through JSON");
+        let d = run(&Job::Diagnosis { rpm: 3050.0 });
+        let direct =
+            super::super::controller::diagnose_simulation(&model, &scenario, 3050.0, None).unwrap();
+        let through = back(&d).into_diagnosis().unwrap();
+        assert!(through == direct, "the diagnosis changed through JSON");
+        assert_eq!(through.diagnosis.verdict, "outer");
+        assert!(!through.diagnosis.envelope_spectrum.amplitude.is_empty());
+        let b = run(&Job::Bifurcation {
+            from_rpm: 2000.0,
+            to_rpm: 2100.0,
+            steps: 2,
+        });
+        assert!(
+            back(&b) == b,
+            "the bifurcation diagram changed through JSON"
+        );
+    }
 }

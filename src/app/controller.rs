@@ -116,12 +116,6 @@ fn compare_record(
     .map_err(|e| format!("{path}: {e}"))
 }
 
-/// The diagnosis of the simulated sensor signal being computed in the background.
-struct DiagnosisJob {
-    cancel: Arc<AtomicBool>,
-    handle: Option<JoinHandle<Result<crate::ui::SimulatedDiagnosis, String>>>,
-}
-
 /// Length of the simulated record the app diagnoses, s.
 pub const SIMULATED_DIAGNOSIS_S: f64 = 5.0;
 
@@ -193,7 +187,7 @@ pub struct Controller {
     bifurcation: Option<Arc<Vec<crate::analysis::lab::Branch>>>,
     measured_job: Option<MeasuredJob>,
     measured: Option<Arc<Comparison>>,
-    diagnosis_job: Option<DiagnosisJob>,
+    diagnosis_job: Option<Background>,
     simulated_diagnosis: Option<Arc<crate::ui::SimulatedDiagnosis>>,
     lesson: Option<(crate::scenario::lesson::Lesson, usize)>,
     listener: Option<super::listen::Listener>,
@@ -540,9 +534,7 @@ impl Controller {
             }
             UiAction::DiagnoseSimulation => self.start_diagnosis(),
             UiAction::CloseDiagnosis => {
-                if let Some(j) = self.diagnosis_job.take() {
-                    j.cancel.store(true, Ordering::Relaxed);
-                }
+                self.diagnosis_job = None; // dropping a job cancels it
                 self.simulated_diagnosis = None;
             }
             UiAction::OpenMeasured => self.open_measured(),
@@ -659,7 +651,12 @@ impl Controller {
             .file
             .to_toml_string()
             .map_err(|e| format!("cannot write the scenario as TOML: {e}"))?;
-        Background::start(&self.running.models.model, &toml, job)
+        Background::start(
+            &self.running.models.model,
+            &self.running.scenario,
+            &toml,
+            job,
+        )
     }
 
     fn poll_bifurcation(&mut self) {
@@ -751,9 +748,7 @@ impl Controller {
         if !step.open.is_empty() {
             self.state.sections_request = Some(step.open.clone());
         }
-        if let Some(j) = self.diagnosis_job.take() {
-            j.cancel.store(true, Ordering::Relaxed);
-        }
+        self.diagnosis_job = None; // dropping a job cancels it
         self.simulated_diagnosis = None;
         if step.diagnose {
             self.state.diagnosis_open = true;
@@ -770,48 +765,32 @@ impl Controller {
         if self.diagnosis_job.is_some() {
             return;
         }
-        if cfg!(target_arch = "wasm32") {
-            self.error = Some(
-                "the simulated diagnosis is not in the browser build yet: run `ballpass diagnose \
-                 --simulate` or the native app"
-                    .into(),
-            );
-            return;
-        }
-        let model = Arc::clone(&self.running.models.model);
-        let scenario = self.running.scenario.clone();
         let rpm = self.state.target_rpm();
-        let cancel = Arc::new(AtomicBool::new(false));
-        let c2 = Arc::clone(&cancel);
-        let handle = std::thread::Builder::new()
-            .name("ballpass-diagnosis".into())
-            .spawn(move || diagnose_simulation(&model, &scenario, rpm, Some(&c2)))
-            .ok();
-        self.diagnosis_job = Some(DiagnosisJob { cancel, handle });
+        match self.start_job(Job::Diagnosis { rpm }) {
+            Ok(j) => self.diagnosis_job = Some(j),
+            Err(e) => self.error = Some(format!("diagnosis: {e}")),
+        }
     }
 
     fn poll_diagnosis(&mut self) {
-        let finished = self
+        if !self
             .diagnosis_job
             .as_ref()
-            .is_some_and(|j| j.handle.as_ref().is_none_or(|h| h.is_finished()));
-        if !finished {
+            .is_some_and(Background::is_finished)
+        {
             return;
         }
-        let Some(mut job) = self.diagnosis_job.take() else {
+        let Some(job) = self.diagnosis_job.take() else {
             return;
         };
-        match job.handle.take().map(|h| h.join()) {
-            Some(Ok(Ok(d))) => {
+        match job.join().map(JobOutput::into_diagnosis) {
+            Ok(Some(d)) => {
                 self.status = Some(format!("simulated diagnosis: {}", d.diagnosis.verdict));
                 self.simulated_diagnosis = Some(Arc::new(d));
             }
-            Some(Ok(Err(e))) => {
-                if !job.cancel.load(Ordering::Relaxed) {
-                    self.error = Some(format!("diagnosis: {e}"));
-                }
-            }
-            Some(Err(_)) | None => self.error = Some("the diagnosis thread stopped".into()),
+            Err(AnalysisError::Cancelled) => {}
+            Err(e) => self.error = Some(format!("diagnosis: {e}")),
+            Ok(None) => self.error = Some("diagnosis: a job of another kind ended".into()),
         }
     }
 
@@ -1082,8 +1061,8 @@ impl Drop for Controller {
         if let Some(j) = &self.measured_job {
             j.cancel.store(true, Ordering::Relaxed);
         }
-        if let Some(j) = &self.diagnosis_job {
-            j.cancel.store(true, Ordering::Relaxed);
+        if let Some(j) = &mut self.diagnosis_job {
+            j.cancel();
         }
     }
 }

@@ -116,7 +116,7 @@ pub fn start() -> Result<(), wasm_bindgen::JsValue> {
         script: None,
         persist: true,
         ui_scale: None,
-        scene_scale: None,
+        scene_scale: params.scene_scale,
         lesson: None,
     };
     let (mut state, error) = crate::app::initial_state(&config);

@@ -85,6 +85,11 @@ impl WindowSurface {
         })
     }
 
+    /// The surface's texture usages.
+    pub fn usage(&self) -> wgpu::TextureUsages {
+        self.config.usage
+    }
+
     /// The surface's texture format.
     pub fn format(&self) -> wgpu::TextureFormat {
         self.config.format

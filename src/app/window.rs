@@ -41,6 +41,9 @@ struct Gfx {
     surface: WindowSurface,
     frame: FrameRenderer,
     egui_state: egui_winit::State,
+    /// Where the frame is painted when the surface cannot be copied into (the browser's WebGL2
+    /// canvas), so that the kept panels still apply.
+    copy: Option<crate::render::canvas::CopyTarget>,
 }
 
 /// The winit application.
@@ -192,10 +195,13 @@ fn gfx_for(surface: WindowSurface, scene_scale: Option<f32>) -> Gfx {
             None,
             Some(surface.gpu.device.limits().max_texture_dimension_2d as usize),
         );
+        let copy = (!surface.usage().contains(wgpu::TextureUsages::COPY_DST))
+            .then(|| crate::render::canvas::CopyTarget::new(&surface.gpu.device, surface.format()));
         Gfx {
             surface,
             frame,
             egui_state,
+            copy,
         }
     }
 }
@@ -252,14 +258,34 @@ impl App {
             }
         }
         let size = g.surface.size();
-        g.frame.paint(
-            &g.surface.gpu.device,
-            &g.surface.gpu.queue,
-            &texture.texture,
-            size,
-            out,
-            None,
-        );
+        match &mut g.copy {
+            Some(c) => {
+                let stand_in = c.texture(&g.surface.gpu.device, size).clone();
+                g.frame.paint(
+                    &g.surface.gpu.device,
+                    &g.surface.gpu.queue,
+                    &stand_in,
+                    size,
+                    out,
+                    None,
+                );
+                c.present(
+                    &g.surface.gpu.device,
+                    &g.surface.gpu.queue,
+                    &texture.texture,
+                );
+            }
+            None => {
+                g.frame.paint(
+                    &g.surface.gpu.device,
+                    &g.surface.gpu.queue,
+                    &texture.texture,
+                    size,
+                    out,
+                    None,
+                );
+            }
+        }
         let t_present = Instant::now();
         g.surface.present(texture);
         self.frames += 1;
@@ -315,6 +341,7 @@ impl App {
                             .set_error(format!("set_target_rpm({r}): must be in [{lo}, {hi}] rpm"));
                     }
                 }
+                HookCommand::Diagnose => self.controller.handle(UiAction::DiagnoseSimulation),
                 HookCommand::StartSweep(from_rpm, to_rpm, step_rpm) => {
                     self.controller.handle(UiAction::StartSweep {
                         from_rpm,
@@ -339,6 +366,17 @@ impl App {
     fn web_outputs(&mut self, data: &crate::ui::PanelData) {
         let frames = self.frames;
         let fps = f64::from(self.fps);
+        let recent = &self.stage_sums[self.stage_sums.len().saturating_sub(60)..];
+        let stages: Vec<f64> = (0..7)
+            .map(|i| recent.iter().map(|s| s[i]).sum::<f64>() / recent.len().max(1) as f64)
+            .collect();
+        let cache = self.gfx.as_ref().map_or((false, 0.0), |g| {
+            let (redraws, cached) = g.frame.panel_redraws();
+            (
+                g.surface.usage().contains(wgpu::TextureUsages::COPY_DST) || g.copy.is_some(),
+                redraws as f64 / cached.max(1) as f64,
+            )
+        });
         let state = &self.controller.state;
         crate::web::hook::update(|h| {
             h.preset = state.preset.clone();
@@ -351,6 +389,8 @@ impl App {
             h.status = data.status.clone();
             h.job_progress = data.sweep_progress.or(data.bifurcation_progress);
             h.waterfall_rows = data.waterfall.rows.len();
+            h.stages_ms = stages;
+            h.panel_cache = cache;
             if h.first_frame_ms.is_none() {
                 h.first_frame_ms = web_sys::window()
                     .and_then(|w| w.performance())

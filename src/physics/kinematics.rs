@@ -1,7 +1,7 @@
 //! Rolling kinematics: cage speed (Eq. 7), ball pass frequency (Eq. 6) and the defect
 //! frequencies BPFO, BPFI, BSF and FTF (physics.md §5). Pure rolling, no slip.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::bearing::Geometry;
 
@@ -27,7 +27,7 @@ pub struct Kinematics {
 }
 
 /// Characteristic frequencies at one operating point, Hz.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CharacteristicFrequencies {
     /// Shaft rotation frequency f_s.
     pub shaft_hz: f64,

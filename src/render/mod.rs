@@ -4,6 +4,7 @@
 
 pub mod bridge;
 pub mod camera;
+pub mod canvas;
 pub mod gpu;
 pub mod mesh;
 pub mod readback;

@@ -20,6 +20,9 @@ pub struct LinkParams {
     pub view: Option<View>,
     /// `backend`: "webgl2" or "webgpu" (default: WebGPU where the browser has it).
     pub backend: Option<String>,
+    /// `scene_scale`: the 3D view's internal resolution scale, 0.25–1 (default: 1 on a GPU,
+    /// 0.75 on a software rasteriser), as the native `--scene-scale`.
+    pub scene_scale: Option<f32>,
     /// Messages about parameters that were not applied.
     pub errors: Vec<String>,
 }
@@ -92,7 +95,7 @@ pub fn parse_query(query: &str) -> LinkParams {
         .filter(|(n, _)| n == "set")
         .map(|(_, v)| v.clone())
         .collect();
-    let known = ["preset", "rpm", "view", "set", "backend"];
+    let known = ["preset", "rpm", "view", "set", "backend", "scene_scale"];
     for (n, _) in &pairs {
         if !known.contains(&n.as_str()) {
             out.errors.push(format!(
@@ -132,6 +135,14 @@ pub fn parse_query(query: &str) -> LinkParams {
             None => out.errors.push(format!(
                 "link: view = {v:?}: must be one of {}",
                 View::ALL.map(View::label).join(", ")
+            )),
+        }
+    }
+    if let Some(v) = get("scene_scale") {
+        match v.trim().parse::<f32>() {
+            Ok(x) if (0.25..=1.0).contains(&x) => out.scene_scale = Some(x),
+            _ => out.errors.push(format!(
+                "link: scene_scale = {v:?}: must be a number in [0.25, 1]"
             )),
         }
     }

@@ -38,6 +38,12 @@ pub struct HookState {
     pub waterfall_rows: usize,
     /// What `backend=` asked for.
     pub backend_request: Option<String>,
+    /// Mean milliseconds per frame over the last 60 frames: tick (the physics), acquire, panel
+    /// data and input, layout, tessellate, encode and submit, present.
+    pub stages_ms: Vec<f64>,
+    /// Whether the kept panels are copied into the canvas (its texture allows COPY_DST), and
+    /// panel regions drawn per paint through them.
+    pub panel_cache: (bool, f64),
 }
 
 /// A command from the page.
@@ -47,6 +53,8 @@ pub enum HookCommand {
     SetTargetRpm(f64),
     /// Start a full sweep from, to, step (rpm).
     StartSweep(f64, f64, f64),
+    /// Diagnose the simulated sensor signal (as the "diagnose the simulation" button).
+    Diagnose,
 }
 
 thread_local! {
@@ -93,4 +101,11 @@ pub fn hook_start_sweep(from_rpm: f64, to_rpm: f64, step_rpm: f64) {
         q.borrow_mut()
             .push(HookCommand::StartSweep(from_rpm, to_rpm, step_rpm))
     });
+}
+
+/// `window.ballpass.diagnose()`: diagnoses the simulated sensor signal (in a Web Worker); the
+/// verdict arrives in `state().status` ("simulated diagnosis: outer").
+#[wasm_bindgen]
+pub fn hook_diagnose() {
+    QUEUE.with(|q| q.borrow_mut().push(HookCommand::Diagnose));
 }

@@ -144,6 +144,14 @@ try {
     const s4 = await waitFor(page, (s) => s.first_frame_ms !== null && s.frames_drawn > 0, 60000, 'the first frame after a reload');
     report.first_frame_warm_ms = s4.first_frame_ms;
     console.log(`time to first frame (warm cache): ${s4.first_frame_ms.toFixed(0)} ms`);
+    // The simulated diagnosis of a faulty bearing, in a Web Worker.
+    await page.goto(base + '?preset=6203-outer-race-fault&rpm=3050&backend=webgl2');
+    await waitFor(page, (s) => s.frames_drawn > 2, 60000, 'frames');
+    await page.evaluate(() => window.ballpass.diagnose());
+    const t2 = Date.now();
+    const sd = await waitFor(page, (s) => /simulated diagnosis|diagnosis:/.test((s.status ?? '') + (s.error ?? '')), 120000, 'the diagnosis');
+    report.diagnosis = { seconds: (Date.now() - t2) / 1000, status: sd.status, error: sd.error };
+    check('the simulated diagnosis of the outer-race fault runs in a worker and says outer', /simulated diagnosis: outer/.test(sd.status ?? ''), report.diagnosis);
     // Invalid link parameters are shown with the validator's message.
     await page.goto(base + '?set=shaft.mass_kg=-1&backend=webgl2');
     const s5 = await waitFor(page, (s) => s.frames_drawn > 2, 60000, 'frames');
