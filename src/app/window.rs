@@ -41,9 +41,6 @@ struct Gfx {
     surface: WindowSurface,
     frame: FrameRenderer,
     egui_state: egui_winit::State,
-    /// Where the frame is painted when the surface cannot be copied into (the browser's WebGL2
-    /// canvas), so that the kept panels still apply.
-    copy: Option<crate::render::canvas::CopyTarget>,
 }
 
 /// The winit application.
@@ -195,13 +192,10 @@ fn gfx_for(surface: WindowSurface, scene_scale: Option<f32>) -> Gfx {
             None,
             Some(surface.gpu.device.limits().max_texture_dimension_2d as usize),
         );
-        let copy = (!surface.usage().contains(wgpu::TextureUsages::COPY_DST))
-            .then(|| crate::render::canvas::CopyTarget::new(&surface.gpu.device, surface.format()));
         Gfx {
             surface,
             frame,
             egui_state,
-            copy,
         }
     }
 }
@@ -258,34 +252,18 @@ impl App {
             }
         }
         let size = g.surface.size();
-        match &mut g.copy {
-            Some(c) => {
-                let stand_in = c.texture(&g.surface.gpu.device, size).clone();
-                g.frame.paint(
-                    &g.surface.gpu.device,
-                    &g.surface.gpu.queue,
-                    &stand_in,
-                    size,
-                    out,
-                    None,
-                );
-                c.present(
-                    &g.surface.gpu.device,
-                    &g.surface.gpu.queue,
-                    &texture.texture,
-                );
-            }
-            None => {
-                g.frame.paint(
-                    &g.surface.gpu.device,
-                    &g.surface.gpu.queue,
-                    &texture.texture,
-                    size,
-                    out,
-                    None,
-                );
-            }
-        }
+        // The browser's WebGL2 canvas allows no COPY_DST, so every panel is drawn every frame
+        // there. Painting through a copyable stand-in texture (so that the kept panels apply)
+        // was tried and measured slower: 7.4-8.0 against 9.8-10.0 frames/s, since at that rate
+        // every panel has new data each frame anyway and the copy is one more full-screen pass.
+        g.frame.paint(
+            &g.surface.gpu.device,
+            &g.surface.gpu.queue,
+            &texture.texture,
+            size,
+            out,
+            None,
+        );
         let t_present = Instant::now();
         g.surface.present(texture);
         self.frames += 1;
@@ -373,7 +351,7 @@ impl App {
         let cache = self.gfx.as_ref().map_or((false, 0.0), |g| {
             let (redraws, cached) = g.frame.panel_redraws();
             (
-                g.surface.usage().contains(wgpu::TextureUsages::COPY_DST) || g.copy.is_some(),
+                g.surface.usage().contains(wgpu::TextureUsages::COPY_DST),
                 redraws as f64 / cached.max(1) as f64,
             )
         });

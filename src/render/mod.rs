@@ -4,7 +4,6 @@
 
 pub mod bridge;
 pub mod camera;
-pub mod canvas;
 pub mod gpu;
 pub mod mesh;
 pub mod readback;
