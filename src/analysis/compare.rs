@@ -25,7 +25,7 @@ pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
 pub const SEGMENT_S: f64 = 2.0;
 
 /// One signal's analysis.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Side {
     /// What it is.
     pub label: String,
@@ -36,7 +36,7 @@ pub struct Side {
 }
 
 /// A record and the simulation side by side.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Comparison {
     /// The measured record.
     pub measured: Side,

@@ -37,6 +37,17 @@ pub enum Job {
         /// Each from rest, continued up, down, or both.
         mode: SweepMode,
     },
+    /// A measured record read and compared with the running scenario at its speed.
+    Measured {
+        /// The file, or its bytes.
+        source: super::controller::RecordSource,
+        /// The channel (empty: the file's default).
+        channel: String,
+        /// The sampling rate where the file has none, Hz.
+        fs_hz: f64,
+        /// The speed where the file has none, rpm.
+        fallback_rpm: f64,
+    },
     /// The diagnosis of the running scenario's simulated sensor signal at `rpm`.
     Diagnosis {
         /// Shaft speed, rpm.
@@ -70,6 +81,13 @@ pub enum JobOutput {
     Sweep(SweepRuns),
     /// A bifurcation diagram's branches.
     Bifurcation(Vec<Branch>),
+    /// A measured record's comparison, the two envelope spectra apart (measured, simulated).
+    Measured {
+        /// The comparison.
+        comparison: Box<crate::analysis::compare::Comparison>,
+        /// The envelope spectra its diagnoses' JSON leaves out.
+        envelopes: [crate::analysis::spectrum::Spectrum; 2],
+    },
     /// A simulated diagnosis, its envelope spectrum apart (the diagnosis' own JSON leaves it
     /// out).
     Diagnosis {
@@ -83,6 +101,21 @@ pub enum JobOutput {
 }
 
 impl JobOutput {
+    /// The measured record's comparison, whole again.
+    pub fn into_comparison(self) -> Option<crate::analysis::compare::Comparison> {
+        match self {
+            JobOutput::Measured {
+                mut comparison,
+                envelopes: [m, s],
+            } => {
+                comparison.measured.diagnosis.envelope_spectrum = m;
+                comparison.simulated.diagnosis.envelope_spectrum = s;
+                Some(*comparison)
+            }
+            _ => None,
+        }
+    }
+
     /// The simulated diagnosis, whole again.
     pub fn into_diagnosis(self) -> Option<crate::ui::SimulatedDiagnosis> {
         match self {
@@ -110,7 +143,7 @@ impl Job {
                 speeds_rpm, mode, ..
             } => speeds_rpm.len() * if *mode == SweepMode::Both { 2 } else { 1 },
             Job::Bifurcation { steps, .. } => 2 * steps,
-            Job::Diagnosis { .. } => 1,
+            Job::Diagnosis { .. } | Job::Measured { .. } => 1,
         }
     }
 }
@@ -161,6 +194,37 @@ pub fn run_job(
                     ]
                 }
             }))
+        }
+        Job::Measured {
+            source,
+            channel,
+            fs_hz,
+            fallback_rpm,
+        } => {
+            let mut c = super::controller::compare_record(
+                source,
+                channel,
+                *fs_hz,
+                *fallback_rpm,
+                model,
+                &scenario.sensor,
+                cancel,
+            )
+            .map_err(|e| {
+                if cancel.load(Ordering::Relaxed) {
+                    AnalysisError::Cancelled
+                } else {
+                    AnalysisError::Invalid(e)
+                }
+            })?;
+            let envelopes = [
+                std::mem::take(&mut c.measured.diagnosis.envelope_spectrum),
+                std::mem::take(&mut c.simulated.diagnosis.envelope_spectrum),
+            ];
+            Ok(JobOutput::Measured {
+                comparison: Box::new(c),
+                envelopes,
+            })
         }
         Job::Diagnosis { rpm } => {
             let d = super::controller::diagnose_simulation(model, scenario, *rpm, Some(cancel))
@@ -408,6 +472,37 @@ mod tests {
         assert!(through == direct, "the diagnosis changed through JSON");
         assert_eq!(through.diagnosis.verdict, "outer");
         assert!(!through.diagnosis.envelope_spectrum.amplitude.is_empty());
+        let record = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../shared/data/cwru/12k_Drive_End_IR007_0_105.mat");
+        if let Ok(bytes) = std::fs::read(&record) {
+            let (m6205, s6205) = preset("6205-2rs-steel");
+            let measured = |source| {
+                let job = Job::Measured {
+                    source,
+                    channel: "DE".into(),
+                    fs_hz: 12_000.0,
+                    fallback_rpm: 1797.0,
+                };
+                run_job(&m6205, &s6205, &job, 1, &|_, _| {}, &cancel).unwrap()
+            };
+            let by_path = measured(super::super::controller::RecordSource::Path(
+                record.display().to_string(),
+            ));
+            let by_bytes = measured(super::super::controller::RecordSource::Bytes(
+                "IR007.mat".into(),
+                bytes,
+            ));
+            let c = back(&by_bytes).into_comparison().unwrap();
+            let p = by_path.into_comparison().unwrap();
+            // The same record by path (native) and by its bytes (the browser), through JSON.
+            assert!(
+                c.measured.diagnosis == p.measured.diagnosis,
+                "measured diagnoses differ"
+            );
+            assert!(c.simulated == p.simulated, "simulated sides differ");
+            assert_eq!(c.measured.diagnosis.verdict, "inner");
+            assert!(!c.measured.diagnosis.envelope_spectrum.amplitude.is_empty());
+        }
         let b = run(&Job::Bifurcation {
             from_rpm: 2000.0,
             to_rpm: 2100.0,

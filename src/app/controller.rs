@@ -12,7 +12,6 @@
 use std::path::Path;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::thread::JoinHandle;
 
 use super::background::{Background, Job, JobOutput, SweepRuns};
 use super::changes;
@@ -54,16 +53,19 @@ impl AnalysisRunner {
     }
 }
 
-/// A measured record being read and compared with the simulation in the background.
-struct MeasuredJob {
-    cancel: Arc<AtomicBool>,
-    handle: Option<JoinHandle<Result<Comparison, String>>>,
+/// Where a measured record comes from.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum RecordSource {
+    /// A file on this machine.
+    Path(String),
+    /// A file's contents (the browser's file dialog): its name and bytes.
+    Bytes(String, Vec<u8>),
 }
 
-/// Reads the record at `path` and compares it with `model`/`sensor` at the record's speed
+/// Reads the record of `source` and compares it with `model`/`sensor` at the record's speed
 /// (`fallback_rpm` when the file has none): what the measured job runs.
-fn compare_record(
-    path: &str,
+pub fn compare_record(
+    source: &RecordSource,
     channel: &str,
     fs_hz: f64,
     fallback_rpm: f64,
@@ -73,8 +75,21 @@ fn compare_record(
 ) -> Result<Comparison, String> {
     use crate::analysis::compare::{MeasuredInput, STANDARD_GRAVITY_M_S2, compare};
     let channel = (!channel.trim().is_empty()).then_some(channel.trim());
-    let mut r =
-        crate::measured::read(Path::new(path), channel, None, None).map_err(|e| e.to_string())?;
+    let (path, mut r, mat) = match source {
+        RecordSource::Path(path) => (
+            path.as_str(),
+            crate::measured::read(Path::new(path), channel, None, None)
+                .map_err(|e| e.to_string())?,
+            Path::new(path)
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("mat")),
+        ),
+        RecordSource::Bytes(name, bytes) => (
+            name.as_str(),
+            crate::measured::parse(bytes, channel).map_err(|e| format!("{name}: {e}"))?,
+            bytes.starts_with(b"MATLAB"),
+        ),
+    };
     let fs = *r.fs_hz.get_or_insert(fs_hz);
     let rpm = r.rpm.unwrap_or(fallback_rpm);
     let (lo, hi) = crate::scenario::params::speed_range_rpm();
@@ -92,9 +107,6 @@ fn compare_record(
             0.5 / model.time_step_s
         ));
     }
-    let mat = Path::new(path)
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("mat"));
     let freqs = model.kinematics.frequencies(rpm, model.outer_rpm());
     let label = format!("{path}, {}", r.channel);
     compare(
@@ -185,7 +197,7 @@ pub struct Controller {
     /// The last full sweep's results (one, or up and down), for the resonance curves.
     sweep_curves: Option<Arc<SweepRuns>>,
     bifurcation: Option<Arc<Vec<crate::analysis::lab::Branch>>>,
-    measured_job: Option<MeasuredJob>,
+    measured_job: Option<Background>,
     measured: Option<Arc<Comparison>>,
     diagnosis_job: Option<Background>,
     simulated_diagnosis: Option<Arc<crate::ui::SimulatedDiagnosis>>,
@@ -539,9 +551,8 @@ impl Controller {
             }
             UiAction::OpenMeasured => self.open_measured(),
             UiAction::CloseMeasured => {
-                if let Some(j) = self.measured_job.take() {
-                    j.cancel.store(true, Ordering::Relaxed);
-                }
+                // Dropping a job cancels it.
+                self.measured_job = None;
                 self.measured = None;
             }
         }
@@ -804,51 +815,64 @@ impl Controller {
         self.simulated_diagnosis.as_ref()
     }
 
+    /// Reads and compares the record of the measured panel's path; in the browser, opens the
+    /// file dialog (the bytes arrive later: [`Controller::open_measured_bytes`]).
     fn open_measured(&mut self) {
         if self.measured_job.is_some() {
             return;
         }
-        if cfg!(target_arch = "wasm32") {
-            self.error = Some(
-                "measured records are not read in the browser build yet: run `ballpass diagnose \
-                 FILE` or the native app"
-                    .into(),
-            );
-            return;
+        #[cfg(target_arch = "wasm32")]
+        if let Err(e) = crate::web::files::open_bytes_dialog(".mat,.wav,.csv,.txt") {
+            self.error = Some(e);
         }
-        let path = self.state.measured_path.trim().to_string();
-        if path.is_empty() {
-            self.error = Some("measured record: type the path of a .mat, .wav or .csv file".into());
-            return;
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let path = self.state.measured_path.trim().to_string();
+            if path.is_empty() {
+                self.error =
+                    Some("measured record: type the path of a .mat, .wav or .csv file".into());
+                return;
+            }
+            self.start_measured(RecordSource::Path(path));
         }
-        let channel = self.state.measured_channel.clone();
-        let fs = self.state.measured_fs_hz;
-        let rpm = self.state.target_rpm();
-        let model = Arc::clone(&self.running.models.model);
-        let sensor = self.running.scenario.sensor;
-        let cancel = Arc::new(AtomicBool::new(false));
-        let c2 = Arc::clone(&cancel);
-        let handle = std::thread::Builder::new()
-            .name("ballpass-measured".into())
-            .spawn(move || compare_record(&path, &channel, fs, rpm, &model, &sensor, &c2))
-            .ok();
-        self.status = Some("reading and comparing the measured record…".into());
-        self.measured_job = Some(MeasuredJob { cancel, handle });
+    }
+
+    /// Compares the record `bytes` read from `name` (the browser's file dialog).
+    pub fn open_measured_bytes(&mut self, name: &str, bytes: Vec<u8>) {
+        if self.measured_job.is_none() {
+            self.start_measured(RecordSource::Bytes(name.to_string(), bytes));
+        }
+    }
+
+    fn start_measured(&mut self, source: RecordSource) {
+        let job = Job::Measured {
+            source,
+            channel: self.state.measured_channel.clone(),
+            fs_hz: self.state.measured_fs_hz,
+            fallback_rpm: self.state.target_rpm(),
+        };
+        match self.start_job(job) {
+            Ok(j) => {
+                self.status = Some("reading and comparing the measured record…".into());
+                self.measured_job = Some(j);
+            }
+            Err(e) => self.error = Some(format!("measured record: {e}")),
+        }
     }
 
     fn poll_measured(&mut self) {
-        let finished = self
+        if !self
             .measured_job
             .as_ref()
-            .is_some_and(|j| j.handle.as_ref().is_none_or(|h| h.is_finished()));
-        if !finished {
+            .is_some_and(Background::is_finished)
+        {
             return;
         }
-        let Some(mut job) = self.measured_job.take() else {
+        let Some(job) = self.measured_job.take() else {
             return;
         };
-        match job.handle.take().map(|h| h.join()) {
-            Some(Ok(Ok(c))) => {
+        match job.join().map(JobOutput::into_comparison) {
+            Ok(Some(c)) => {
                 self.status = Some(format!(
                     "measured record: verdict {} (simulated: {})",
                     c.measured.diagnosis.verdict, c.simulated.diagnosis.verdict
@@ -856,12 +880,10 @@ impl Controller {
                 self.measured = Some(Arc::new(c));
                 self.error = None;
             }
-            Some(Ok(Err(e))) => {
-                if !job.cancel.load(Ordering::Relaxed) {
-                    self.error = Some(e);
-                }
-            }
-            Some(Err(_)) | None => self.error = Some("the measured record's thread stopped".into()),
+            Err(AnalysisError::Cancelled) => {}
+            Err(AnalysisError::Invalid(e)) => self.error = Some(e),
+            Err(e) => self.error = Some(e.to_string()),
+            Ok(None) => self.error = Some("measured record: a job of another kind ended".into()),
         }
     }
 
@@ -1058,8 +1080,8 @@ impl Drop for Controller {
         if let Some(j) = &mut self.bifurcation_job {
             j.cancel();
         }
-        if let Some(j) = &self.measured_job {
-            j.cancel.store(true, Ordering::Relaxed);
+        if let Some(j) = &mut self.measured_job {
+            j.cancel();
         }
         if let Some(j) = &mut self.diagnosis_job {
             j.cancel();

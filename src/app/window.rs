@@ -320,6 +320,7 @@ impl App {
                     }
                 }
                 HookCommand::Diagnose => self.controller.handle(UiAction::DiagnoseSimulation),
+                HookCommand::OpenMeasured => self.controller.handle(UiAction::OpenMeasured),
                 HookCommand::StartSweep(from_rpm, to_rpm, step_rpm) => {
                     self.controller.handle(UiAction::StartSweep {
                         from_rpm,
@@ -328,6 +329,12 @@ impl App {
                         mode: crate::ui::SweepMode::Independent,
                     })
                 }
+            }
+        }
+        for (name, bytes) in crate::web::files::take_opened_bytes() {
+            match bytes {
+                Ok(b) => self.controller.open_measured_bytes(&name, b),
+                Err(e) => self.controller.set_error(e),
             }
         }
         for (name, text) in crate::web::files::take_opened() {

@@ -7,6 +7,8 @@ use wasm_bindgen::prelude::*;
 
 thread_local! {
     static OPENED: RefCell<Vec<(String, Result<String, String>)>> = const { RefCell::new(Vec::new()) };
+    static OPENED_BYTES: RefCell<Vec<(String, Result<Vec<u8>, String>)>> =
+        const { RefCell::new(Vec::new()) };
 }
 
 /// Offers `bytes` as a download named `name` of type `mime`.
@@ -93,4 +95,44 @@ pub fn download_canvas(name: &str) -> Result<(), String> {
     canvas
         .to_blob(cb.unchecked_ref())
         .map_err(|e| format!("{e:?}"))
+}
+
+/// Opens the browser's file dialog for `accept`; the chosen file's bytes arrive through
+/// [`take_opened_bytes`].
+pub fn open_bytes_dialog(accept: &str) -> Result<(), String> {
+    let fail = |e: JsValue| format!("cannot open a file dialog: {e:?}");
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or("no document")?;
+    let input: web_sys::HtmlInputElement = document
+        .create_element("input")
+        .map_err(fail)?
+        .dyn_into()
+        .map_err(|_| "not an input".to_string())?;
+    input.set_type("file");
+    input.set_accept(accept);
+    let i2 = input.clone();
+    let onchange = Closure::<dyn FnMut()>::new(move || {
+        let Some(file) = i2.files().and_then(|f| f.get(0)) else {
+            return;
+        };
+        let name = file.name();
+        let promise = file.array_buffer();
+        wasm_bindgen_futures::spawn_local(async move {
+            let r = wasm_bindgen_futures::JsFuture::from(promise)
+                .await
+                .map(|b| js_sys::Uint8Array::new(&b).to_vec())
+                .map_err(|e| format!("{name}: cannot be read: {e:?}"));
+            OPENED_BYTES.with(|o| o.borrow_mut().push((name, r)));
+        });
+    });
+    input.set_onchange(Some(onchange.as_ref().unchecked_ref()));
+    onchange.forget();
+    input.click();
+    Ok(())
+}
+
+/// Files read as bytes since the last call.
+pub fn take_opened_bytes() -> Vec<(String, Result<Vec<u8>, String>)> {
+    OPENED_BYTES.with(|o| std::mem::take(&mut *o.borrow_mut()))
 }

@@ -55,6 +55,8 @@ pub enum HookCommand {
     StartSweep(f64, f64, f64),
     /// Diagnose the simulated sensor signal (as the "diagnose the simulation" button).
     Diagnose,
+    /// Open a measured record (the file dialog, as the "open record" button).
+    OpenMeasured,
 }
 
 thread_local! {
@@ -108,4 +110,11 @@ pub fn hook_start_sweep(from_rpm: f64, to_rpm: f64, step_rpm: f64) {
 #[wasm_bindgen]
 pub fn hook_diagnose() {
     QUEUE.with(|q| q.borrow_mut().push(HookCommand::Diagnose));
+}
+
+/// `window.ballpass.open_measured()`: opens the measured record's file dialog (the browser asks
+/// for a recent user gesture); the comparison's verdicts arrive in `state().status`.
+#[wasm_bindgen]
+pub fn hook_open_measured() {
+    QUEUE.with(|q| q.borrow_mut().push(HookCommand::OpenMeasured));
 }

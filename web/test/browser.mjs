@@ -152,6 +152,29 @@ try {
     const sd = await waitFor(page, (s) => /simulated diagnosis|diagnosis:/.test((s.status ?? '') + (s.error ?? '')), 120000, 'the diagnosis');
     report.diagnosis = { seconds: (Date.now() - t2) / 1000, status: sd.status, error: sd.error };
     check('the simulated diagnosis of the outer-race fault runs in a worker and says outer', /simulated diagnosis: outer/.test(sd.status ?? ''), report.diagnosis);
+    // A measured CWRU record opened through the file dialog, compared in a worker.
+    // As the native tests: the data set beside the repository, or BALLPASS_CWRU_DIR.
+    const record = path.join(path.resolve(process.env.BALLPASS_CWRU_DIR ?? '../shared/data/cwru'), '12k_Drive_End_IR007_0_105.mat');
+    if (fs.existsSync(record)) {
+      await page.goto(base + '?preset=6205-2rs-steel&backend=webgl2');
+      await waitFor(page, (s) => s.frames_drawn > 2, 60000, 'frames');
+      // A click on the title gives the page the user activation a file dialog needs.
+      await page.mouse.click(30, 12);
+      const [chooser] = await Promise.all([
+        page.waitForEvent('filechooser', { timeout: 30000 }),
+        page.evaluate(() => window.ballpass.open_measured()),
+      ]);
+      await chooser.setFiles(record);
+      const t3 = Date.now();
+      const sm = await waitFor(page, (s) => /measured record: verdict/.test(s.status ?? '') || (s.error && /record|mat/i.test(s.error)), 120000, 'the comparison');
+      report.measured = { record: path.basename(record), seconds: (Date.now() - t3) / 1000, status: sm.status, error: sm.error };
+      check('a CWRU record opened in the browser is diagnosed as inner race (simulated: none)', /verdict inner \(simulated: none\)/.test(sm.status ?? ''), report.measured);
+      await sleep(1000);
+      fs.writeFileSync(path.join(outDir, 'page-measured.png'), await page.screenshot());
+    } else {
+      console.log(`${record} is absent: the measured record is not checked`);
+      report.measured = { absent: record };
+    }
     // Invalid link parameters are shown with the validator's message.
     await page.goto(base + '?set=shaft.mass_kg=-1&backend=webgl2');
     const s5 = await waitFor(page, (s) => s.frames_drawn > 2, 60000, 'frames');

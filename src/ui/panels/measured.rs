@@ -13,15 +13,17 @@ pub fn measured_controls(
     data: &PanelData,
     actions: &mut Vec<UiAction>,
 ) {
-    let l = ui.label("record file");
-    ui.add(egui::TextEdit::singleline(&mut state.measured_path).desired_width(f32::INFINITY))
-        .labelled_by(l.id)
-        .on_hover_text(
-            "A measured vibration record: a CWRU MATLAB file (.mat), WAV or CSV. It is \
+    if !cfg!(target_arch = "wasm32") {
+        let l = ui.label("record file");
+        ui.add(egui::TextEdit::singleline(&mut state.measured_path).desired_width(f32::INFINITY))
+            .labelled_by(l.id)
+            .on_hover_text(
+                "A measured vibration record: a CWRU MATLAB file (.mat), WAV or CSV. It is \
              diagnosed (kurtogram band, squared envelope spectrum, fault lines, verdict) and \
              shown beside the running scenario's simulated sensor signal at the record's \
              speed. For the CWRU records choose the 6205-2rs-steel preset.",
-        );
+            );
+    }
     ui.horizontal(|ui| {
         ui.label("channel");
         ui.add(egui::TextEdit::singleline(&mut state.measured_channel).desired_width(40.0))
