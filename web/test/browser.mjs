@@ -138,6 +138,18 @@ try {
     const sweepS = (Date.now() - t1) / 1000;
     report.sweep = { speeds: 13, seconds: sweepS, fps_during: (s3.frames_drawn - c.frames_drawn) / sweepS, status: s3.status };
     check('a full sweep runs in a Web Worker while the page draws', s3.waterfall_rows >= 13 && report.sweep.fps_during > 1 && /resonance/.test(s3.status ?? ''), report.sweep);
+    // F12 downloads the canvas as a PNG (the browser's screenshot).
+    await page.mouse.click(30, 12);
+    const [download] = await Promise.all([
+      page.waitForEvent('download', { timeout: 30000 }),
+      page.keyboard.press('F12'),
+    ]);
+    const shotPath = path.join(outDir, 'download-' + download.suggestedFilename());
+    await download.saveAs(shotPath);
+    const png = fs.readFileSync(shotPath);
+    const stDl = await pixelStats(page, png);
+    check('F12 downloads the canvas as a PNG with the bearing in it', download.suggestedFilename() === 'ballpass.png'
+      && png.subarray(1, 4).toString() === 'PNG' && stDl.width === 1280 && stDl.colours > 300 && stDl.green > 300, { name: download.suggestedFilename(), bytes: png.length, ...stDl });
     check('no console errors', errors.length === 0, errors.slice(0, 5));
     // Time to first frame with a warm cache.
     await page.reload();
