@@ -89,6 +89,22 @@ pub struct Record {
     pub ay_m_s2: Vec<f64>,
 }
 
+impl Record {
+    /// An empty record of `rpm` sampled every `dt_s`, with room for `n` samples of what `spec`
+    /// keeps.
+    fn empty(rpm: f64, dt_s: f64, n: usize, spec: RecordSpec) -> Self {
+        let room = |keep: bool| Vec::with_capacity(if keep { n } else { 0 });
+        Self {
+            rpm,
+            dt_s,
+            x_m: room(spec.displacement),
+            y_m: room(spec.displacement),
+            ax_m_s2: room(spec.acceleration),
+            ay_m_s2: room(spec.acceleration),
+        }
+    }
+}
+
 /// What a record keeps.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RecordSpec {
@@ -201,14 +217,7 @@ pub fn steady_record(
     let settle_steps = steps_for(settle_s, dt).saturating_sub(warm);
     settle(&mut sim, settle_steps as f64 * dt, cancel)?;
     let n = steps_for(record_s, dt * r as f64);
-    let mut rec = Record {
-        rpm,
-        dt_s: dt * r as f64,
-        x_m: Vec::with_capacity(if spec.displacement { n } else { 0 }),
-        y_m: Vec::with_capacity(if spec.displacement { n } else { 0 }),
-        ax_m_s2: Vec::with_capacity(if spec.acceleration { n } else { 0 }),
-        ay_m_s2: Vec::with_capacity(if spec.acceleration { n } else { 0 }),
-    };
+    let mut rec = Record::empty(rpm, dt * r as f64, n, spec);
     let mut ch = [dec.fresh(), dec.fresh(), dec.fresh(), dec.fresh()];
     // Sample i is kept when step i + 1 is known (the central difference of the velocity).
     let mut prev = sim.state();
@@ -295,14 +304,7 @@ pub fn record_lanes(
     let n = steps_for(record_s, dt * r as f64);
     let mut recs: Vec<Record> = rpms
         .iter()
-        .map(|&rpm| Record {
-            rpm,
-            dt_s: dt * r as f64,
-            x_m: Vec::with_capacity(if spec.displacement { n } else { 0 }),
-            y_m: Vec::with_capacity(if spec.displacement { n } else { 0 }),
-            ax_m_s2: Vec::with_capacity(if spec.acceleration { n } else { 0 }),
-            ay_m_s2: Vec::with_capacity(if spec.acceleration { n } else { 0 }),
-        })
+        .map(|&rpm| Record::empty(rpm, dt * r as f64, n, spec))
         .collect();
     const W: usize = crate::physics::batch::MAX_LANES;
     let mut ch: [decimate::LaneDecimator<W>; 4] =

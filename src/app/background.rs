@@ -148,6 +148,18 @@ impl Job {
     }
 }
 
+/// A job's error message as an [`AnalysisError`]: `Cancelled` once `cancel` is set (the
+/// functions that report by message stop with one when cancelled).
+fn failed(cancel: &AtomicBool) -> impl Fn(String) -> AnalysisError + '_ {
+    move |e| {
+        if cancel.load(Ordering::Relaxed) {
+            AnalysisError::Cancelled
+        } else {
+            AnalysisError::Invalid(e)
+        }
+    }
+}
+
 /// Runs `job` on `model` (of `scenario`): the one function behind the app's thread and the
 /// browser's worker. `threads` bounds the sweep's worker threads (1 in the browser).
 pub fn run_job(
@@ -210,13 +222,7 @@ pub fn run_job(
                 &scenario.sensor,
                 cancel,
             )
-            .map_err(|e| {
-                if cancel.load(Ordering::Relaxed) {
-                    AnalysisError::Cancelled
-                } else {
-                    AnalysisError::Invalid(e)
-                }
-            })?;
+            .map_err(failed(cancel))?;
             let envelopes = [
                 std::mem::take(&mut c.measured.diagnosis.envelope_spectrum),
                 std::mem::take(&mut c.simulated.diagnosis.envelope_spectrum),
@@ -228,13 +234,7 @@ pub fn run_job(
         }
         Job::Diagnosis { rpm } => {
             let d = super::controller::diagnose_simulation(model, scenario, *rpm, Some(cancel))
-                .map_err(|e| {
-                    if cancel.load(Ordering::Relaxed) {
-                        AnalysisError::Cancelled
-                    } else {
-                        AnalysisError::Invalid(e)
-                    }
-                })?;
+                .map_err(failed(cancel))?;
             let mut diagnosis = d.diagnosis;
             let envelope = std::mem::take(&mut diagnosis.envelope_spectrum);
             Ok(JobOutput::Diagnosis {

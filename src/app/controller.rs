@@ -565,7 +565,10 @@ impl Controller {
         #[cfg(target_arch = "wasm32")]
         {
             let _ = path;
-            if let Err(e) = crate::web::files::open_dialog(".toml,text/plain") {
+            if let Err(e) = crate::web::files::open_dialog(
+                ".toml,text/plain",
+                crate::web::files::Purpose::Scenario,
+            ) {
                 self.error = Some(e);
             }
         }
@@ -822,7 +825,10 @@ impl Controller {
             return;
         }
         #[cfg(target_arch = "wasm32")]
-        if let Err(e) = crate::web::files::open_bytes_dialog(".mat,.wav,.csv,.txt") {
+        if let Err(e) = crate::web::files::open_dialog(
+            ".mat,.wav,.csv,.txt",
+            crate::web::files::Purpose::Record,
+        ) {
             self.error = Some(e);
         }
         #[cfg(not(target_arch = "wasm32"))]

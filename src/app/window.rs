@@ -331,16 +331,18 @@ impl App {
                 }
             }
         }
-        for (name, bytes) in crate::web::files::take_opened_bytes() {
-            match bytes {
-                Ok(b) => self.controller.open_measured_bytes(&name, b),
-                Err(e) => self.controller.set_error(e),
-            }
-        }
-        for (name, text) in crate::web::files::take_opened() {
-            match text {
-                Ok(t) => self.controller.open_text(&name, &t),
-                Err(e) => self.controller.set_error(e),
+        use crate::web::files::Purpose;
+        for (purpose, name, bytes) in crate::web::files::take_opened() {
+            match (purpose, bytes) {
+                (Purpose::Record, Ok(b)) => self.controller.open_measured_bytes(&name, b),
+                (Purpose::Scenario, Ok(b)) => match String::from_utf8(b) {
+                    Ok(t) => self.controller.open_text(&name, &t),
+                    Err(e) => self.controller.set_error(format!(
+                        "{name}: not text (not UTF-8 at byte {})",
+                        e.utf8_error().valid_up_to()
+                    )),
+                },
+                (_, Err(e)) => self.controller.set_error(e),
             }
         }
     }
