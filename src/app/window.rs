@@ -364,6 +364,10 @@ impl App {
                 redraws as f64 / cached.max(1) as f64,
             )
         });
+        let counts = self.gfx.as_ref().map_or((0, 0, 0), |g| {
+            let s = &g.frame.stages;
+            (s.primitives, s.vertices, s.indices)
+        });
         let state = &self.controller.state;
         crate::web::hook::update(|h| {
             h.preset = state.preset.clone();
@@ -378,6 +382,7 @@ impl App {
             h.waterfall_rows = data.waterfall.rows.len();
             h.stages_ms = stages;
             h.panel_cache = cache;
+            h.egui_counts = counts;
             if h.first_frame_ms.is_none() {
                 h.first_frame_ms = web_sys::window()
                     .and_then(|w| w.performance())
@@ -566,7 +571,21 @@ impl ApplicationHandler for App {
             el.exit();
             return;
         }
-        el.set_control_flow(ControlFlow::Poll);
+        // In the page, frames come from the browser's animation frames (`request_redraw` is a
+        // requestAnimationFrame there), so the loop waits between them: `Poll` made winit post
+        // a task after each one at once, and that loop of tasks, abort controllers and their
+        // garbage took most of the main thread (profiled: of 4.1 s, 0.8 s in `abort`, 0.55 s
+        // in the garbage collector, 0.4 s in `postTask`; 11.8 frames/s, 16.4 with `Wait`). It
+        // polls until the device, created asynchronously, is there.
+        #[cfg(target_arch = "wasm32")]
+        let flow = if self.gfx.is_some() {
+            ControlFlow::Wait
+        } else {
+            ControlFlow::Poll
+        };
+        #[cfg(not(target_arch = "wasm32"))]
+        let flow = ControlFlow::Poll;
+        el.set_control_flow(flow);
         if let Some(g) = &self.gfx
             && !g.surface.is_minimised()
         {

@@ -134,6 +134,7 @@ pub fn frame_timing(
             layout_ms: stages.layout_ms / n,
             tessellate_ms: stages.tessellate_ms / n,
             encode_ms: stages.encode_ms / n,
+            ..hl.stages
         },
         gpu_ms: gpu_ms / n,
         panel_redraws_per_frame: redraws as f64 / n,

@@ -27,6 +27,12 @@ pub struct FrameStages {
     pub tessellate_ms: f64,
     /// Uploading textures and buffers, recording the 3D view's and egui's passes, submitting.
     pub encode_ms: f64,
+    /// egui's clipped primitives drawn this frame (one draw call each).
+    pub primitives: usize,
+    /// Their vertices.
+    pub vertices: usize,
+    /// Their indices (three per triangle).
+    pub indices: usize,
 }
 
 /// egui and its wgpu renderer, with the scene renderer installed as a paint callback resource.
@@ -218,6 +224,12 @@ impl FrameRenderer {
         let jobs = self.ctx.tessellate(std::mem::take(&mut out.shapes), ppp);
         let t1 = web_time::Instant::now();
         self.stages.tessellate_ms = (t1 - t0).as_secs_f64() * 1e3;
+        self.stages.primitives = jobs.len();
+        (self.stages.vertices, self.stages.indices) =
+            jobs.iter().fold((0, 0), |(v, i), j| match &j.primitive {
+                egui::epaint::Primitive::Mesh(m) => (v + m.vertices.len(), i + m.indices.len()),
+                egui::epaint::Primitive::Callback(_) => (v, i),
+            });
         let screen = egui_wgpu::ScreenDescriptor {
             size_in_pixels: size_px,
             pixels_per_point: ppp,

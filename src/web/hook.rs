@@ -44,6 +44,8 @@ pub struct HookState {
     /// Whether the kept panels are copied into the canvas (its texture allows COPY_DST), and
     /// panel regions drawn per paint through them.
     pub panel_cache: (bool, f64),
+    /// egui's draw calls, vertices and indices in the last frame.
+    pub egui_counts: (usize, usize, usize),
 }
 
 /// A command from the page.
