@@ -330,6 +330,54 @@ fn bifurcation_command_draws_both_branches() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// `ballpass sweep --direction both --png`: the resonance curves of both continuation runs,
+/// the up run in the x colour and the down run in the y colour, each drawn (inside the
+/// hysteresis band at 2400 rpm they part: a lost line would leave only its legend dot, under
+/// 30 pixels); an output path in a missing folder is refused before any work.
+#[test]
+fn sweep_png_draws_the_up_and_the_down_run() {
+    let dir = std::env::temp_dir().join(format!("ballpass-sweep-png-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let png = dir.join("s.png");
+    let mut args = vec![
+        "sweep",
+        "--direction",
+        "both",
+        "--from",
+        "2300",
+        "--to",
+        "2500",
+        "--step",
+        "100",
+        "--png",
+        png.to_str().expect("utf-8"),
+    ];
+    for s in LOOSE {
+        args.extend(["--set", s]);
+    }
+    let out = ballpass(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("up and down differ"));
+    let img = image::open(&png).expect("png").to_rgba8();
+    assert_eq!(img.dimensions(), (1280, 720));
+    let near = |c: [u8; 3]| {
+        img.pixels()
+            .filter(|p| (0..3).all(|k| (p[k] as i32 - c[k] as i32).abs() < 12))
+            .count()
+    };
+    assert!(near([80, 170, 255]) > 150, "up: {}", near([80, 170, 255]));
+    assert!(near([255, 150, 60]) > 150, "down: {}", near([255, 150, 60]));
+    let missing = dir.join("missing").join("s.png");
+    let bad = ballpass(&["sweep", "--png", missing.to_str().expect("utf-8")]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--png"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// `ballpass map`: a small speed–clearance map finds the period-2 tongue of the loose
 /// bearing, and its PNG holds the heat map's colours and the classes' legend; the CSV has
 /// every grid point.

@@ -75,6 +75,12 @@ pub struct MemorySample {
     pub rss_mb: f64,
     /// Live heap, MB, where counted ([`SoakConfig::heap_bytes`]).
     pub heap_mb: Option<f64>,
+    /// The anonymous part of the resident memory (heap, stacks, mappings: not the program's
+    /// own code and libraries paged in from their files), MB (Linux: `RssAnon`).
+    pub rss_anon_mb: Option<f64>,
+    /// The allocator's account (glibc's `mallinfo2`), MB: bytes handed out and not freed
+    /// (`uordblks + hblkhd`) and bytes free but kept in its heap (`fordblks`).
+    pub malloc_in_use_free_mb: Option<(f64, f64)>,
 }
 
 /// What a soak run saw.
@@ -109,6 +115,9 @@ pub struct SoakReport {
     pub p99_frame_ms: f64,
     /// Memory over time as it is (one sample every 10 s, and at the baseline and the end).
     pub memory: Vec<MemorySample>,
+    /// Memory in the fixed state of [`settled`] at the baseline and at the end (what
+    /// `growth` compares).
+    pub settled: Vec<MemorySample>,
 }
 
 /// Resident set size of this process, MB (Linux: /proc/self/statm; elsewhere None).
@@ -120,6 +129,29 @@ pub fn rss_mb() -> Option<f64> {
     Some(pages * page.max(1) as f64 / 1e6)
 }
 
+/// The anonymous resident memory of this process, MB (Linux: `RssAnon` of /proc/self/status).
+pub fn rss_anon_mb() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = text.lines().find(|l| l.starts_with("RssAnon:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024.0 / 1e6)
+}
+
+/// glibc's own account of its heap, MB: (in use, free but kept). None elsewhere.
+pub fn malloc_in_use_free_mb() -> Option<(f64, f64)> {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        // SAFETY: mallinfo2 has no preconditions; it reads the allocator's statistics.
+        let m = unsafe { libc::mallinfo2() };
+        Some((
+            (m.uordblks + m.hblkhd) as f64 / 1e6,
+            m.fordblks as f64 / 1e6,
+        ))
+    }
+    #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+    None
+}
+
 /// Resident memory (and the live heap, where counted) in one fixed state, so that two samples
 /// differ by what was retained, not by where the random walk went: any sweep cancelled and
 /// finished, the default preset at its speed with defects on, restarted, the waterfall cleared
@@ -129,7 +161,7 @@ fn settled(
     c: &mut Controller,
     heap: Option<fn() -> usize>,
     frame: &mut dyn FnMut(&mut Controller),
-) -> (f64, Option<f64>) {
+) -> MemorySample {
     c.handle(UiAction::CancelSweep);
     c.handle(UiAction::EndLesson);
     c.handle(UiAction::CloseDiagnosis);
@@ -173,7 +205,13 @@ fn settled(
     unsafe {
         libc::malloc_trim(0);
     }
-    (rss_mb().unwrap_or(0.0), least.map(|b| b as f64 / 1e6))
+    MemorySample {
+        time_s: 0.0,
+        rss_mb: rss_mb().unwrap_or(0.0),
+        heap_mb: least.map(|b| b as f64 / 1e6),
+        rss_anon_mb: rss_anon_mb(),
+        malloc_in_use_free_mb: malloc_in_use_free_mb(),
+    }
 }
 
 /// SplitMix64: a small, good generator (no dependency for a test driver).
@@ -441,6 +479,7 @@ pub fn soak(cfg: &SoakConfig, mut progress: impl FnMut(&MemorySample)) -> Result
         max_frame_ms: 0.0,
         p99_frame_ms: 0.0,
         memory: Vec::new(),
+        settled: Vec::new(),
     };
     let mut times_ms: Vec<f32> = Vec::new();
     let mut next_action_s = 0.0;
@@ -487,13 +526,18 @@ pub fn soak(cfg: &SoakConfig, mut progress: impl FnMut(&MemorySample)) -> Result
                 time_s: t,
                 rss_mb: rss,
                 heap_mb: heap(),
+                rss_anon_mb: rss_anon_mb(),
+                malloc_in_use_free_mb: malloc_in_use_free_mb(),
             };
             if !baseline_taken && t >= cfg.baseline_s {
-                (report.baseline_rss_mb, heap_baseline) =
-                    settled(&mut c, cfg.heap_bytes, &mut |c| {
-                        c.tick(frame.as_secs_f64());
-                        let _ = ctx.run_ui(input(), |ui| c.ui(ui, &mut cache, None));
-                    });
+                let mut b = settled(&mut c, cfg.heap_bytes, &mut |c| {
+                    c.tick(frame.as_secs_f64());
+                    let _ = ctx.run_ui(input(), |ui| c.ui(ui, &mut cache, None));
+                });
+                b.time_s = t;
+                report.baseline_rss_mb = b.rss_mb;
+                heap_baseline = b.heap_mb;
+                report.settled.push(b);
                 baseline_taken = true;
             }
             report.peak_rss_mb = report.peak_rss_mb.max(rss);
@@ -509,17 +553,21 @@ pub fn soak(cfg: &SoakConfig, mut progress: impl FnMut(&MemorySample)) -> Result
     }
     let rss = rss_mb().unwrap_or(0.0);
     report.duration_s = start.elapsed().as_secs_f64();
-    let (final_rss, final_heap) = settled(&mut c, cfg.heap_bytes, &mut |c| {
+    let mut f = settled(&mut c, cfg.heap_bytes, &mut |c| {
         c.tick(frame.as_secs_f64());
         let _ = ctx.run_ui(input(), |ui| c.ui(ui, &mut cache, None));
     });
-    report.final_rss_mb = final_rss;
-    report.heap_baseline_final_mb = heap_baseline.zip(final_heap);
+    f.time_s = report.duration_s;
+    report.final_rss_mb = f.rss_mb;
+    report.heap_baseline_final_mb = heap_baseline.zip(f.heap_mb);
+    report.settled.push(f);
     report.peak_rss_mb = report.peak_rss_mb.max(rss);
     report.memory.push(MemorySample {
         time_s: report.duration_s,
         rss_mb: rss,
         heap_mb: heap(),
+        rss_anon_mb: rss_anon_mb(),
+        malloc_in_use_free_mb: malloc_in_use_free_mb(),
     });
     if !baseline_taken {
         report.baseline_rss_mb = rss;

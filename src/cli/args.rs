@@ -342,6 +342,10 @@ pub struct SweepArgs {
     /// Waterfall CSV (rpm, freq_hz, amplitude_x_m, amplitude_y_m).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// The resonance curves as a 1280×720 PNG: the amplitude at the BPF against the speed, x
+    /// and y, a line per run (up and down with --direction both; main and compare).
+    #[arg(long, value_name = "FILE")]
+    pub png: Option<PathBuf>,
     /// A second scenario file swept on the same speeds (healthy against faulty).
     #[arg(long, value_name = "FILE", conflicts_with = "compare_preset")]
     pub compare: Option<PathBuf>,

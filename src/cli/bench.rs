@@ -178,6 +178,19 @@ fn ui(json_out: bool, quick: bool) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// One memory sample as the soak prints it: resident memory, its anonymous part, and glibc's
+/// account of its heap where there is one.
+fn memory_line(s: &bench::soak::MemorySample) -> String {
+    let mut line = format!("RSS {:>6.1} MB", s.rss_mb);
+    if let Some(a) = s.rss_anon_mb {
+        line += &format!(" (anonymous {a:>5.1})");
+    }
+    if let Some((used, free)) = s.malloc_in_use_free_mb {
+        line += &format!("  heap: in use {used:>5.1} MB, free but kept {free:>5.1} MB");
+    }
+    line
+}
+
 /// `ballpass soak`: random use of the app's controller for `duration_s`, memory and frames
 /// reported; exit 1 on a panic or on memory growth past 10 % of the baseline.
 pub(super) fn soak(duration_s: f64, seed: u64, json_out: bool) -> Result<ExitCode> {
@@ -192,7 +205,7 @@ pub(super) fn soak(duration_s: f64, seed: u64, json_out: bool) -> Result<ExitCod
     }
     let r = bench::soak::soak(&cfg, |s| {
         if !json_out {
-            println!("  {:>7.1} s  RSS {:>7.1} MB", s.time_s, s.rss_mb);
+            println!("  {:>7.1} s  {}", s.time_s, memory_line(s));
         }
     })?;
     let ok = r.panics == 0 && r.growth <= 1.10;
@@ -220,6 +233,9 @@ pub(super) fn soak(duration_s: f64, seed: u64, json_out: bool) -> Result<ExitCod
             (r.growth - 1.0) * 100.0,
             r.peak_rss_mb
         );
+        for (what, m) in ["at the baseline", "at the end"].iter().zip(&r.settled) {
+            println!("settled {what} ({:.0} s): {}", m.time_s, memory_line(m));
+        }
         println!(
             "UI frames: slowest {:.1} ms, 99th percentile {:.1} ms",
             r.max_frame_ms, r.p99_frame_ms

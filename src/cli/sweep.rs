@@ -88,6 +88,13 @@ fn continuation(
             Ok(())
         })?;
     }
+    if let Some(png) = &a.png {
+        let curves: Vec<(String, SweepResult)> = runs
+            .iter()
+            .map(|(d, r)| (format!("{} (continued)", d.name()), r.clone()))
+            .collect();
+        curves_png(png, &format!("{}: continuation sweep", s.name), &curves)?;
+    }
     if a.json {
         let mut v = json!({ "scenario": s.name, "elapsed_s": elapsed });
         for (dir, r) in &runs {
@@ -123,10 +130,23 @@ fn continuation(
         }
     }
     println!("  computed in {elapsed:.2} s");
-    if let Some(out) = &a.out {
-        println!("  wrote {}", out.display());
+    for p in [&a.out, &a.png].into_iter().flatten() {
+        println!("  wrote {}", p.display());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `sweep --png`: the resonance curves (the amplitude at the BPF against the speed) in x and y
+/// side by side, a line per run, 1280×720, written whole or not at all.
+fn curves_png(path: &std::path::Path, title: &str, curves: &[(String, SweepResult)]) -> Result<()> {
+    super::render::figure_png(path, &mut |ui| {
+        ui.heading(title);
+        let h = (ui.available_height() - 30.0).max(120.0);
+        ui.columns(2, |c| {
+            crate::ui::lab::resonance_curves(&mut c[0], curves, crate::ui::Axis::X, h);
+            crate::ui::lab::resonance_curves(&mut c[1], curves, crate::ui::Axis::Y, h);
+        });
+    })
 }
 
 /// The two lines every sweep prints: what was swept, and where the amplitude at the BPF peaks.
@@ -226,8 +246,10 @@ pub(super) fn speeds(from: f64, to: f64, step: f64) -> Result<Vec<f64>> {
 }
 
 pub(super) fn run(sargs: &ScenarioArgs, a: &SweepArgs, allow_large: bool) -> Result<ExitCode> {
-    if let Some(out) = &a.out {
-        check_out("--out", out)?;
+    for (flag, p) in [("--out", &a.out), ("--png", &a.png)] {
+        if let Some(p) = p {
+            check_out(flag, p)?;
+        }
     }
     let s = sargs.load()?;
     let speeds = speeds(a.from, a.to, a.step)?;
@@ -301,6 +323,13 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &SweepArgs, allow_large: bool) -> Res
             }
         })?;
     }
+    if let Some(png) = &a.png {
+        let mut curves = vec![(format!("{} (each from rest)", s.name), r.clone())];
+        if let (Some(r2), Some(o)) = (&r2, &other) {
+            curves.push((format!("{} (compare)", o.name), r2.clone()));
+        }
+        curves_png(png, &format!("{}: full sweep", s.name), &curves)?;
+    }
     if a.json {
         let mut v = sweep_json(&r);
         if let (Some(r2), Some(o)) = (&r2, &other) {
@@ -326,8 +355,8 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &SweepArgs, allow_large: bool) -> Res
         print_result(&o.name, r2, a);
     }
     println!("  computed in {elapsed:.2} s on {threads} threads");
-    if let Some(out) = &a.out {
-        println!("  wrote {}", out.display());
+    for p in [&a.out, &a.png].into_iter().flatten() {
+        println!("  wrote {}", p.display());
     }
     Ok(ExitCode::SUCCESS)
 }

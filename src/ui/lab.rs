@@ -15,6 +15,8 @@ use crate::analysis::sweep::Direction;
 pub const UP_COLOR: Color32 = X_COLOR;
 /// Colour of the down branch.
 pub const DOWN_COLOR: Color32 = Y_COLOR;
+/// The second bearing of a compared sweep (`sweep --compare … --png`).
+pub const COMPARE_COLOR: Color32 = Color32::from_rgb(235, 170, 60);
 
 /// A bifurcation diagram: the section's x (µm) against the parameter, up and down branches in
 /// their colours; `mark` draws a vertical line (the app's current speed).
@@ -330,6 +332,8 @@ pub fn resonance_curves(
                     DOWN_COLOR
                 } else if label.contains("up") {
                     UP_COLOR
+                } else if label.contains("compare") {
+                    COMPARE_COLOR
                 } else {
                     Color32::from_gray(230)
                 };
