@@ -423,4 +423,39 @@ fn a_full_sweep_continued_both_ways_draws_both_resonance_curves() {
         data.status
     );
     assert_eq!(data.waterfall.rows.len(), 3);
+    // The waterfall shows one run at a time, the first at the end of the sweep; the run
+    // selector under it swaps in the other (the status says which).
+    let at = |rows: &[ballpass::analysis::spectrum::SpeedSpectrum], rpm: f64| {
+        rows.iter()
+            .find(|r| (r.rpm - rpm).abs() < 1e-6)
+            .map(|r| r.amplitude_at_bpf_m)
+            .expect("speed in the waterfall")
+    };
+    let (up, down) = (&curves[0].1.points, &curves[1].1.points);
+    assert!(
+        [2900.0, 3000.0, 3100.0]
+            .iter()
+            .any(|&rpm| at(up, rpm) != at(down, rpm)),
+        "the two runs must differ for this test to tell them apart"
+    );
+    for rpm in [2900.0, 3000.0, 3100.0] {
+        assert_eq!(at(&data.waterfall.rows, rpm), at(up, rpm));
+    }
+    h.get_by_role_and_label(egui::accesskit::Role::Button, "continued down")
+        .click();
+    h.step();
+    h.state_mut().0.tick(0.05);
+    h.step();
+    let data = h.state_mut().0.panel_data(None);
+    for rpm in [2900.0, 3000.0, 3100.0] {
+        assert_eq!(at(&data.waterfall.rows, rpm), at(down, rpm));
+    }
+    assert_eq!(data.sweep_run_shown, 1);
+    assert!(
+        data.status
+            .as_deref()
+            .is_some_and(|s| s.contains("continued down run")),
+        "{:?}",
+        data.status
+    );
 }

@@ -196,6 +196,8 @@ pub struct Controller {
     bifurcation_job: Option<Background>,
     /// The last full sweep's results (one, or up and down), for the resonance curves.
     sweep_curves: Option<Arc<SweepRuns>>,
+    /// Which run of `sweep_curves` the waterfall shows.
+    sweep_run_shown: usize,
     bifurcation: Option<Arc<Vec<crate::analysis::lab::Branch>>>,
     measured_job: Option<Background>,
     measured: Option<Arc<Comparison>>,
@@ -284,6 +286,7 @@ impl Controller {
             sweep: None,
             bifurcation_job: None,
             sweep_curves: None,
+            sweep_run_shown: 0,
             bifurcation: None,
             measured_job: None,
             measured: None,
@@ -510,6 +513,14 @@ impl Controller {
             UiAction::CancelSweep => {
                 if let Some(j) = &mut self.sweep {
                     j.cancel();
+                }
+            }
+            UiAction::ShowSweepRun(n) => {
+                if let Some((label, r)) = self.sweep_curves.as_ref().and_then(|c| c.get(n)) {
+                    self.analysis
+                        .send(Command::ReplaceWaterfall(r.points.clone()));
+                    self.status = Some(format!("waterfall: the full sweep's {label} run"));
+                    self.sweep_run_shown = n;
                 }
             }
             UiAction::ClearWaterfall => {
@@ -913,13 +924,24 @@ impl Controller {
         match job.join() {
             Ok(JobOutput::Sweep(runs)) => {
                 if let Some((label, r)) = runs.first() {
-                    self.status = Some(format!(
+                    let mut status = format!(
                         "full sweep done ({label}): resonance x {:.0} rpm, y {:.0} rpm",
                         r.resonance_rpm.x, r.resonance_rpm.y
-                    ));
+                    );
+                    for (label, r) in &runs[1..] {
+                        status += &format!(
+                            "; {label}: x {:.0} rpm, y {:.0} rpm",
+                            r.resonance_rpm.x, r.resonance_rpm.y
+                        );
+                    }
+                    if runs.len() > 1 {
+                        status += " (the waterfall shows the first: pick a run under it)";
+                    }
+                    self.status = Some(status);
                     self.analysis
                         .send(Command::ReplaceWaterfall(r.points.clone()));
                 }
+                self.sweep_run_shown = 0;
                 self.sweep_curves = Some(Arc::new(runs));
             }
             Err(AnalysisError::Cancelled) => {
@@ -1053,6 +1075,7 @@ impl Controller {
         data.simulated_diagnosis = self.simulated_diagnosis.clone();
         data.bifurcation = self.bifurcation.clone();
         data.sweep_curves = self.sweep_curves.clone();
+        data.sweep_run_shown = self.sweep_run_shown;
         data.bifurcation_progress = self
             .bifurcation_job
             .as_ref()

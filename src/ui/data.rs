@@ -77,6 +77,8 @@ pub struct PanelData {
     /// The last full sweep's results with their labels (one, or up and down): the resonance
     /// curves.
     pub sweep_curves: Option<Arc<SweepRuns>>,
+    /// Which of those runs the waterfall shows (an index into `sweep_curves`).
+    pub sweep_run_shown: usize,
 }
 
 /// A full sweep's runs with their labels ("each from rest", "continued up", …).
@@ -173,6 +175,7 @@ impl PanelData {
             bifurcation: None,
             bifurcation_progress: None,
             sweep_curves: None,
+            sweep_run_shown: 0,
         }
     }
 }

@@ -50,6 +50,9 @@ pub enum UiAction {
     },
     /// Cancel the running sweep.
     CancelSweep,
+    /// Show run `n` of the last full sweep (0: the first; up and down sweeps have two) in the
+    /// waterfall.
+    ShowSweepRun(usize),
     /// Compute a bifurcation diagram against the speed in the background (up and down).
     StartBifurcation {
         /// From, rpm.

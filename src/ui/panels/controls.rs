@@ -541,6 +541,26 @@ pub fn waterfall_controls(
             }
         }
     });
+    if let Some(runs) = data.sweep_curves.as_ref().filter(|r| r.len() > 1)
+        && data.sweep_progress.is_none()
+    {
+        ui.horizontal_wrapped(|ui| {
+            ui.label("waterfall of the run").on_hover_text(
+                "An up and down sweep has two runs; the waterfall shows one of them at a \
+                     time (the resonance curves show both). Where they differ, the bearing has \
+                     two steady motions at that speed.",
+            );
+            for (i, (label, _)) in runs.iter().enumerate() {
+                if ui
+                    .selectable_label(data.sweep_run_shown == i, label.as_str())
+                    .clicked()
+                    && data.sweep_run_shown != i
+                {
+                    actions.push(UiAction::ShowSweepRun(i));
+                }
+            }
+        });
+    }
     ui.horizontal(|ui| {
         let l = ui.label("csv");
         let export_w = ui
