@@ -18,8 +18,8 @@ fn restore_sigpipe() {
 #[cfg(not(unix))]
 fn restore_sigpipe() {}
 
-/// One malloc arena for every thread (glibc), for the long-running interactive processes (the
-/// app and its soak). glibc gives threads arenas of their own, and the app's short-lived
+/// One malloc arena for every thread and a fixed mmap threshold (glibc), for the long-running
+/// interactive processes (the app and its soak). glibc gives threads arenas of their own, and the app's short-lived
 /// workers (sweeps, a measured record's comparison, the simulated diagnosis) left memory in
 /// them that `malloc_trim` could not return: a 120 s soak grew 33–64 % in resident memory while
 /// its live heap stayed flat (2.40 → 2.43 MB); with one arena it grew 0.6–1.5 %. Batch commands
@@ -36,7 +36,21 @@ fn one_malloc_arena() {
     unsafe {
         libc::mallopt(libc::M_ARENA_MAX, 1);
     }
+    // A fixed mmap threshold: blocks of 256 KiB and more (records, spectra, a sweep's buffers)
+    // get mappings of their own, returned to the system when freed. glibc's default raises
+    // the threshold to the size of each mapped block freed (up to 32 MiB), after which such
+    // blocks come from the heap, and the heap kept them when they were freed: in a 900 s soak
+    // the heap in use stayed at 2.8-3.7 MB while the free memory it kept grew from 3.6 to
+    // 17.6 MB (glibc's `mallinfo2`), and the resident memory with it.
+    // SAFETY: as above.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES);
+    }
 }
+
+/// The fixed mmap threshold of the interactive processes, bytes (see [`one_malloc_arena`]).
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+const MMAP_THRESHOLD_BYTES: libc::c_int = 256 * 1024;
 
 #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
 fn one_malloc_arena() {}

@@ -356,8 +356,9 @@ fn dynamics_section_shows_the_live_section_and_a_bifurcation_diagram() {
     h.state_mut()
         .0
         .handle(ballpass::ui::UiAction::StartBifurcation {
-            from_rpm: 2900.0,
-            to_rpm: 3100.0,
+            param: "operation.shaft_speed_rpm".into(),
+            from: 2900.0,
+            to: 3100.0,
             steps: 3,
         });
     h.step();
@@ -381,6 +382,68 @@ fn dynamics_section_shows_the_live_section_and_a_bifurcation_diagram() {
         assert!(branch.points.iter().all(|p| p.x_m.len() == 48));
     }
     assert_eq!(data.status.as_deref(), Some("bifurcation diagram done"));
+}
+
+/// A bifurcation diagram against a key other than the speed (issue #11): the radial clearance
+/// from 0 to 10 µm at the running speed, each value's model built from the running scenario in
+/// the background; the diagram's values are the clearances (m), and the running scenario's
+/// clearance is the value marked on it.
+#[test]
+fn a_bifurcation_diagram_varies_any_editor_key() {
+    let mut h = harness();
+    h.step();
+    let key = "geometry.radial_clearance_m";
+    h.state_mut().0.state.bifurcation_param = key.into();
+    h.step();
+    let _ = h.get_by_label("against");
+    h.state_mut()
+        .0
+        .handle(ballpass::ui::UiAction::StartBifurcation {
+            param: key.into(),
+            from: 0.0,
+            to: 10e-6,
+            steps: 2,
+        });
+    h.step();
+    assert!(h.state().0.bifurcation_running(), "started");
+    for _ in 0..1000 {
+        h.state_mut().0.tick(0.01);
+        if !h.state().0.bifurcation_running() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    h.step();
+    let data = h.state_mut().0.panel_data(None);
+    assert_eq!(data.error, None);
+    let b = data.bifurcation.expect("diagram");
+    for branch in b.iter() {
+        let values: Vec<f64> = branch.points.iter().map(|p| p.value).collect();
+        assert_eq!(values, [0.0, 10e-6]);
+    }
+    assert_eq!(data.bifurcation_param, key);
+    let running = ballpass::scenario::ScenarioFile::from_preset("6203-polymer-hybrid", &[])
+        .expect("preset")
+        .geometry
+        .radial_clearance_m;
+    assert_eq!(data.bifurcation_mark, Some(running));
+    // A key that is not one is refused with its name.
+    h.state_mut()
+        .0
+        .handle(ballpass::ui::UiAction::StartBifurcation {
+            param: "shaft.nothing".into(),
+            from: 0.0,
+            to: 1.0,
+            steps: 2,
+        });
+    let data = h.state_mut().0.panel_data(None);
+    assert!(
+        data.error
+            .as_deref()
+            .is_some_and(|e| e.contains("shaft.nothing")),
+        "{:?}",
+        data.error
+    );
 }
 
 /// A full sweep continued up and down (issue #11): the panel's mode runs both continuations in

@@ -53,15 +53,22 @@ pub enum Job {
         /// Shaft speed, rpm.
         rpm: f64,
     },
-    /// A bifurcation diagram against the speed from `from_rpm` to `to_rpm` in `steps` values,
-    /// both directions.
+    /// A bifurcation diagram against `param` from `from` to `to` in `steps` values, both
+    /// directions.
     Bifurcation {
-        /// Lowest speed, rpm.
-        from_rpm: f64,
-        /// Highest speed, rpm.
-        to_rpm: f64,
-        /// Number of speeds.
+        /// The numeric scenario key varied ([`crate::analysis::lab::SPEED_KEY`]: the speed).
+        param: String,
+        /// Lowest value, in the key's unit.
+        from: f64,
+        /// Highest value.
+        to: f64,
+        /// Number of values.
         steps: usize,
+        /// For a key other than the speed: the running scenario as TOML, each value's model
+        /// built from it with the key set, run at `rpm`.
+        file_toml: Option<String>,
+        /// The speed of a diagram against another key, rpm.
+        rpm: f64,
     },
 }
 
@@ -244,15 +251,31 @@ pub fn run_job(
             })
         }
         Job::Bifurcation {
-            from_rpm,
-            to_rpm,
+            param,
+            from,
+            to,
             steps,
+            file_toml,
+            rpm,
         } => {
             use crate::analysis::{lab, poincare, sweep};
-            let (lo, hi) = (*from_rpm, *to_rpm);
+            let (lo, hi) = (*from, *to);
             let n = (*steps).max(2);
+            let space = match file_toml {
+                Some(toml) if param != lab::SPEED_KEY => {
+                    let mut file = crate::scenario::ScenarioFile::from_toml_str(
+                        toml,
+                        "the running scenario",
+                        &[],
+                    )
+                    .map_err(|e| AnalysisError::Invalid(e.to_string()))?;
+                    file.operation.shaft_speed_rpm = *rpm;
+                    lab::ParamSpace::new(file, "the running scenario")?
+                }
+                _ => lab::ParamSpace::speed_only(Arc::clone(model))?,
+            };
             let cfg = lab::BifurcationConfig {
-                param: lab::SPEED_KEY.into(),
+                param: param.clone(),
                 values: (0..n)
                     .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
                     .collect(),
@@ -264,7 +287,6 @@ pub fn run_job(
                 },
                 directions: vec![sweep::Direction::Up, sweep::Direction::Down],
             };
-            let space = lab::ParamSpace::speed_only(Arc::clone(model))?;
             Ok(JobOutput::Bifurcation(lab::run_bifurcation(
                 &space, &cfg, progress, cancel,
             )?))
@@ -504,13 +526,35 @@ mod tests {
             assert!(!c.measured.diagnosis.envelope_spectrum.amplitude.is_empty());
         }
         let b = run(&Job::Bifurcation {
-            from_rpm: 2000.0,
-            to_rpm: 2100.0,
+            param: crate::analysis::lab::SPEED_KEY.into(),
+            from: 2000.0,
+            to: 2100.0,
             steps: 2,
+            file_toml: None,
+            rpm: 0.0,
         });
         assert!(
             back(&b) == b,
             "the bifurcation diagram changed through JSON"
         );
+        // Against another key: each value's model built from the scenario's TOML.
+        let toml = crate::scenario::ScenarioFile::from_preset("6203-polymer-hybrid", &[])
+            .unwrap()
+            .to_toml_string()
+            .unwrap();
+        let b = run(&Job::Bifurcation {
+            param: "geometry.radial_clearance_m".into(),
+            from: 0.0,
+            to: 10e-6,
+            steps: 2,
+            file_toml: Some(toml),
+            rpm: 3050.0,
+        });
+        let JobOutput::Bifurcation(branches) = &b else {
+            panic!("not a bifurcation diagram")
+        };
+        let values: Vec<f64> = branches[0].points.iter().map(|p| p.value).collect();
+        assert_eq!(values, [0.0, 10e-6]);
+        assert!(back(&b) == b);
     }
 }

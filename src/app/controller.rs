@@ -199,6 +199,8 @@ pub struct Controller {
     /// Which run of `sweep_curves` the waterfall shows.
     sweep_run_shown: usize,
     bifurcation: Option<Arc<Vec<crate::analysis::lab::Branch>>>,
+    /// The key the bifurcation diagram (running or last) varies.
+    bifurcation_param: String,
     measured_job: Option<Background>,
     measured: Option<Arc<Comparison>>,
     diagnosis_job: Option<Background>,
@@ -288,6 +290,7 @@ impl Controller {
             sweep_curves: None,
             sweep_run_shown: 0,
             bifurcation: None,
+            bifurcation_param: crate::analysis::lab::SPEED_KEY.to_string(),
             measured_job: None,
             measured: None,
             diagnosis_job: None,
@@ -501,10 +504,11 @@ impl Controller {
                 mode,
             } => self.start_sweep(from_rpm, to_rpm, step_rpm, mode),
             UiAction::StartBifurcation {
-                from_rpm,
-                to_rpm,
+                param,
+                from,
+                to,
                 steps,
-            } => self.start_bifurcation(from_rpm, to_rpm, steps),
+            } => self.start_bifurcation(param, from, to, steps),
             UiAction::CancelBifurcation => {
                 if let Some(j) = &mut self.bifurcation_job {
                     j.cancel();
@@ -649,21 +653,58 @@ impl Controller {
 
     /// Starts a bifurcation diagram of the running model against the speed, both directions,
     /// 48 section points per speed after the default transient.
-    fn start_bifurcation(&mut self, from: f64, to: f64, steps: usize) {
+    fn start_bifurcation(&mut self, param: String, from: f64, to: f64, steps: usize) {
+        use crate::analysis::lab::SPEED_KEY;
         if self.bifurcation_job.is_some() {
             return;
         }
-        let (lo, hi) = (from.min(to), from.max(to).max(from.min(to) + 1.0));
+        let Some(spec) = crate::scenario::params::scenario_param(&param) else {
+            self.error = Some(format!(
+                "bifurcation diagram: {param} is not a numeric scenario key"
+            ));
+            return;
+        };
+        let (lo, hi) = (from.min(to), from.max(to));
+        if !(lo.is_finite() && hi.is_finite()) || hi <= lo {
+            self.error = Some(format!(
+                "bifurcation diagram: {param} from {from} to {to} {}: give two different values",
+                spec.unit
+            ));
+            return;
+        }
         let steps = steps.clamp(2, 400);
+        let speed = param == SPEED_KEY;
+        let file_toml = if speed {
+            None
+        } else {
+            match self.running.file.to_toml_string() {
+                Ok(t) => Some(t),
+                Err(e) => {
+                    self.error = Some(format!("bifurcation diagram: {e}"));
+                    return;
+                }
+            }
+        };
         let job = Job::Bifurcation {
-            from_rpm: lo,
-            to_rpm: hi,
+            param: param.clone(),
+            from: lo,
+            to: hi,
             steps,
+            file_toml,
+            rpm: self.state.target_rpm(),
         };
         match self.start_job(job) {
             Ok(j) => {
-                self.status = Some(format!("bifurcation diagram of {steps} speeds started"));
+                self.status = Some(if speed {
+                    format!("bifurcation diagram of {steps} speeds started")
+                } else {
+                    format!(
+                        "bifurcation diagram of {steps} values of {param} started (at {:.0} rpm)",
+                        self.state.target_rpm()
+                    )
+                });
                 self.bifurcation_job = Some(j);
+                self.bifurcation_param = param;
             }
             Err(e) => self.error = Some(format!("bifurcation diagram: {e}")),
         }
@@ -1074,6 +1115,13 @@ impl Controller {
         data.measured_busy = self.measured_job.is_some();
         data.simulated_diagnosis = self.simulated_diagnosis.clone();
         data.bifurcation = self.bifurcation.clone();
+        data.bifurcation_param = self.bifurcation_param.clone();
+        data.bifurcation_mark = if self.bifurcation_param == crate::analysis::lab::SPEED_KEY {
+            Some(data.rpm_now)
+        } else {
+            crate::scenario::params::scenario_param(&self.bifurcation_param)
+                .and_then(|p| (p.get)(&self.running.file))
+        };
         data.sweep_curves = self.sweep_curves.clone();
         data.sweep_run_shown = self.sweep_run_shown;
         data.bifurcation_progress = self

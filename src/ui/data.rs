@@ -72,6 +72,10 @@ pub struct PanelData {
     pub section_class: Option<String>,
     /// The last bifurcation diagram against the speed (up and down branches).
     pub bifurcation: Option<Arc<Vec<crate::analysis::lab::Branch>>>,
+    /// The key that diagram varies.
+    pub bifurcation_param: String,
+    /// The running value of that key (the speed now, or the scenario's value), marked on it.
+    pub bifurcation_mark: Option<f64>,
     /// A bifurcation diagram is being computed (done, total).
     pub bifurcation_progress: Option<(usize, usize)>,
     /// The last full sweep's results with their labels (one, or up and down): the resonance
@@ -175,6 +179,8 @@ impl PanelData {
             bifurcation: None,
             bifurcation_progress: None,
             sweep_curves: None,
+            bifurcation_param: crate::analysis::lab::SPEED_KEY.to_string(),
+            bifurcation_mark: None,
             sweep_run_shown: 0,
         }
     }

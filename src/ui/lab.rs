@@ -29,6 +29,22 @@ pub fn bifurcation(
     mark: Option<f64>,
     height: f32,
 ) {
+    bifurcation_scaled(ui, id, branches, key, axis, mark, 1.0, height);
+}
+
+/// The same with the parameter drawn in a display unit: value × `scale` (1e6 for µm; `mark`
+/// in the key's own unit, scaled the same).
+#[allow(clippy::too_many_arguments)]
+pub fn bifurcation_scaled(
+    ui: &mut egui::Ui,
+    id: &str,
+    branches: &[Branch],
+    key: &str,
+    axis: usize,
+    mark: Option<f64>,
+    scale: f64,
+    height: f32,
+) {
     let name = if axis == 0 { "x" } else { "y" };
     Plot::new(id)
         .height(height)
@@ -44,7 +60,7 @@ pub fn bifurcation(
                     .iter()
                     .flat_map(|q| {
                         let v = if axis == 0 { &q.x_m } else { &q.y_m };
-                        v.iter().map(move |m| [q.value, m * 1e6])
+                        v.iter().map(move |m| [q.value * scale, m * 1e6])
                     })
                     .collect();
                 let (label, color) = match b.direction {
@@ -54,7 +70,7 @@ pub fn bifurcation(
                 p.points(Points::new(label, pts).radius(1.2).color(color));
             }
             if let Some(m) = mark {
-                p.vline(VLine::new("now", m).color(Color32::WHITE));
+                p.vline(VLine::new("now", m * scale).color(Color32::WHITE));
             }
         });
 }

@@ -53,13 +53,16 @@ pub enum UiAction {
     /// Show run `n` of the last full sweep (0: the first; up and down sweeps have two) in the
     /// waterfall.
     ShowSweepRun(usize),
-    /// Compute a bifurcation diagram against the speed in the background (up and down).
+    /// Compute a bifurcation diagram in the background (up and down) against a numeric
+    /// scenario key (`operation.shaft_speed_rpm`: the speed).
     StartBifurcation {
-        /// From, rpm.
-        from_rpm: f64,
-        /// To, rpm.
-        to_rpm: f64,
-        /// Number of speeds.
+        /// The key.
+        param: String,
+        /// From, in the key's unit (rpm for the speed, m for a clearance, …).
+        from: f64,
+        /// To, in the key's unit.
+        to: f64,
+        /// Number of values.
         steps: usize,
     },
     /// Cancel it.

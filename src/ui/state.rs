@@ -81,6 +81,13 @@ pub struct UiState {
     pub bifurcation_to_rpm: f64,
     /// Number of speeds.
     pub bifurcation_steps: usize,
+    /// The key the bifurcation diagram varies (default the speed; any key with an editor).
+    pub bifurcation_param: String,
+    /// Its range when it is not the speed, in the editor's display unit (µm for a
+    /// clearance); set to the editor's range when the key is picked.
+    pub bifurcation_from_value: f64,
+    /// The top of that range.
+    pub bifurcation_to_value: f64,
     /// Path for Open/Save of scenarios.
     pub scenario_path: String,
     /// Path for the sweep CSV export.
@@ -162,6 +169,9 @@ impl Default for UiState {
             bifurcation_from_rpm: 1500.0,
             bifurcation_to_rpm: 3500.0,
             bifurcation_steps: 41,
+            bifurcation_param: crate::analysis::lab::SPEED_KEY.to_string(),
+            bifurcation_from_value: 0.0,
+            bifurcation_to_value: 0.0,
             sweep_to_rpm: 5000.0,
             sweep_step_rpm: 50.0,
             sweep_direction: SweepMode::Independent,

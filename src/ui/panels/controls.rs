@@ -733,23 +733,73 @@ fn dynamics(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &
         &class,
         (0.75 * w).clamp(90.0, 220.0),
     );
-    let (lo, hi) = params::speed_editor_range_rpm();
+    let speed_key = crate::analysis::lab::SPEED_KEY;
+    let d_m = state.scenario.geometry.ball_diameter_m;
+    let editor = |key: &str| params::scenario_param(key).and_then(|p| p.editor);
     ui.horizontal_wrapped(|ui| {
-        let l = ui.label("from");
-        ui.add(
-            egui::DragValue::new(&mut state.bifurcation_from_rpm)
-                .range(lo.max(100.0)..=hi)
-                .suffix(" rpm"),
-        )
-        .labelled_by(l.id);
-        let l = ui.label("to");
-        ui.add(
-            egui::DragValue::new(&mut state.bifurcation_to_rpm)
-                .range(lo.max(100.0)..=hi)
-                .suffix(" rpm"),
-        )
-        .labelled_by(l.id);
-        let l = ui.label("speeds");
+        let l = ui.label("against");
+        let current = editor(&state.bifurcation_param).map_or("shaft speed", |e| e.label);
+        egui::ComboBox::from_id_salt("bifurcation-param")
+            .selected_text(current)
+            .show_ui(ui, |ui| {
+                for p in params::SCENARIO {
+                    let Some(e) = p.editor else { continue };
+                    if ui
+                        .selectable_label(state.bifurcation_param == p.key, e.label)
+                        .on_hover_text(p.key)
+                        .clicked()
+                        && state.bifurcation_param != p.key
+                    {
+                        state.bifurcation_param = p.key.to_string();
+                        let (lo, hi) = e.range(d_m);
+                        state.bifurcation_from_value = lo;
+                        state.bifurcation_to_value = hi;
+                    }
+                }
+            })
+            .response
+            .labelled_by(l.id)
+            .on_hover_text(
+                "The scenario key the diagram varies: the speed, or any key of the bearing \
+                 editor (a clearance, a load, the damping…), the others as they are now and \
+                 the shaft at the current speed.",
+            );
+    });
+    let speed = state.bifurcation_param == speed_key;
+    ui.horizontal_wrapped(|ui| {
+        if speed {
+            let (lo, hi) = params::speed_editor_range_rpm();
+            let l = ui.label("from");
+            ui.add(
+                egui::DragValue::new(&mut state.bifurcation_from_rpm)
+                    .range(lo.max(100.0)..=hi)
+                    .suffix(" rpm"),
+            )
+            .labelled_by(l.id);
+            let l = ui.label("to");
+            ui.add(
+                egui::DragValue::new(&mut state.bifurcation_to_rpm)
+                    .range(lo.max(100.0)..=hi)
+                    .suffix(" rpm"),
+            )
+            .labelled_by(l.id);
+        } else if let Some(e) = editor(&state.bifurcation_param) {
+            let (lo, hi) = e.range(d_m);
+            for (name, v) in [
+                ("from", &mut state.bifurcation_from_value),
+                ("to", &mut state.bifurcation_to_value),
+            ] {
+                let l = ui.label(name);
+                ui.add(
+                    egui::DragValue::new(v)
+                        .range(lo..=hi)
+                        .speed(e.speed)
+                        .suffix(format!(" {}", e.unit)),
+                )
+                .labelled_by(l.id);
+            }
+        }
+        let l = ui.label(if speed { "speeds" } else { "values" });
         ui.add(egui::DragValue::new(&mut state.bifurcation_steps).range(2..=400))
             .labelled_by(l.id);
     });
@@ -778,22 +828,37 @@ fn dynamics(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &
                 )
                 .clicked()
             {
+                let (from, to) = match editor(&state.bifurcation_param) {
+                    Some(e) if !speed => (
+                        state.bifurcation_from_value / e.scale,
+                        state.bifurcation_to_value / e.scale,
+                    ),
+                    _ => (state.bifurcation_from_rpm, state.bifurcation_to_rpm),
+                };
                 actions.push(UiAction::StartBifurcation {
-                    from_rpm: state.bifurcation_from_rpm,
-                    to_rpm: state.bifurcation_to_rpm,
+                    param: state.bifurcation_param.clone(),
+                    from,
+                    to,
                     steps: state.bifurcation_steps,
                 });
             }
         }
     });
     if let Some(b) = &data.bifurcation {
-        crate::ui::lab::bifurcation(
+        let (label, scale) = match editor(&data.bifurcation_param) {
+            Some(e) if data.bifurcation_param != speed_key => {
+                (format!("{} ({})", e.label, e.unit), e.scale)
+            }
+            _ => ("shaft speed (rpm)".to_string(), 1.0),
+        };
+        crate::ui::lab::bifurcation_scaled(
             ui,
             "live-bifurcation",
             b,
-            "shaft speed (rpm)",
+            &label,
             1,
-            Some(data.rpm_now),
+            data.bifurcation_mark,
+            scale,
             (0.8 * w).clamp(100.0, 240.0),
         );
     }
