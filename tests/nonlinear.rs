@@ -378,6 +378,90 @@ fn sweep_png_draws_the_up_and_the_down_run() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// `ballpass map --lyapunov`: on the loose bearing near 3000 rpm (BPF at f_x) with 7–10 µm
+/// clearance, a 3 × 4 map without λ₁ leaves most points "aperiodic" (9 measured); with it none
+/// is left so: each carries λ₁ and its class follows λ₁T as the documented criterion says,
+/// and this window has chaotic points (λ₁T 0.015–0.037 measured).
+#[test]
+fn map_lyapunov_splits_the_aperiodic_points() {
+    let dir = std::env::temp_dir().join(format!("ballpass-map-l-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let run = |lyapunov: bool| {
+        let csv = dir.join(format!("m{lyapunov}.csv"));
+        let mut args = vec![
+            "map",
+            "--x",
+            "operation.shaft_speed_rpm",
+            "--from",
+            "2960",
+            "--to",
+            "3020",
+            "--nx",
+            "3",
+            "--y",
+            "geometry.radial_clearance_m",
+            "--from",
+            "7e-6",
+            "--to",
+            "1e-5",
+            "--ny",
+            "4",
+            "--settle",
+            "2.5",
+            "--record",
+            "0.5",
+            "--set",
+            "shaft.damping_n_s_per_m=4",
+            "--out",
+        ];
+        let path = csv.to_str().expect("utf-8").to_string();
+        args.push(&path);
+        if lyapunov {
+            args.push("--lyapunov");
+        }
+        let out = ballpass(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = std::fs::read_to_string(&csv).expect("csv");
+        text.lines()
+            .skip(1)
+            .map(|l| {
+                let f: Vec<&str> = l.split(',').collect();
+                (f[6].to_string(), f[7].parse::<f64>().ok())
+            })
+            .collect::<Vec<_>>()
+    };
+    let plain = run(false);
+    assert_eq!(plain.len(), 12);
+    let aperiodic = plain.iter().filter(|(c, _)| c == "aperiodic").count();
+    assert!(aperiodic >= 5, "{plain:?}");
+    assert!(plain.iter().all(|(_, l)| l.is_none()));
+    let split = run(true);
+    assert!(split.iter().all(|(c, _)| c != "aperiodic"), "{split:?}");
+    for ((c0, _), (c, l)) in plain.iter().zip(&split) {
+        if c0 == "aperiodic" {
+            let l = l.expect("λ₁ of an aperiodic point");
+            // The criterion (poincare::classify): chaotic needs λ₁T > 0.01 over the run (and
+            // its second half), converging λ₁T < −0.01, quasi-periodic neither; a point whose
+            // longer run found a period keeps λ₁ beside its period.
+            match c.as_str() {
+                "chaotic" => assert!(l > 0.01, "{c} {l}"),
+                "converging" => assert!(l < -0.01, "{c} {l}"),
+                "quasi-periodic" => assert!(l >= -0.01, "{c} {l}"),
+                _ => assert!(c.starts_with("period-"), "{c}"),
+            }
+        } else {
+            assert_eq!(c0, c, "a periodic point keeps its class");
+            assert!(l.is_none());
+        }
+    }
+    assert!(split.iter().any(|(c, _)| c == "chaotic"), "{split:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// `ballpass map`: a small speed–clearance map finds the period-2 tongue of the loose
 /// bearing, and its PNG holds the heat map's colours and the classes' legend; the CSV has
 /// every grid point.

@@ -288,6 +288,11 @@ pub struct MapConfig {
     pub record_s: f64,
     /// Worker threads.
     pub threads: usize,
+    /// λ₁ for every point its section leaves aperiodic (Benettin's two trajectories,
+    /// continued from the point's own state for as many periods as its section had, at
+    /// least 32): splits those into quasi-periodic, chaotic and converging. About twice a
+    /// point's sampled time for each such point.
+    pub lyapunov: bool,
 }
 
 /// One grid point.
@@ -301,8 +306,12 @@ pub struct MapPoint {
     pub amplitude_at_bpf_m: [f64; 2],
     /// Peak-to-peak displacement, x and y, m.
     pub peak_to_peak_m: [f64; 2],
-    /// Class of the section (no λ₁: aperiodic rather than quasi-periodic or chaotic).
+    /// Class of the section (without [`MapConfig::lyapunov`], aperiodic rather than
+    /// quasi-periodic, chaotic or converging).
     pub periodicity: Periodicity,
+    /// λ₁ T per excitation period, where computed (aperiodic points with
+    /// [`MapConfig::lyapunov`]).
+    pub lyapunov_per_period: Option<f64>,
 }
 
 /// A finished map: `points[j * nx + i]` is (x_i, y_j).
@@ -555,9 +564,31 @@ fn map_rows(
                     amplitude_at_bpf_m: [amp(0), amp(1)],
                     peak_to_peak_m: ptp,
                     periodicity: class,
+                    lyapunov_per_period: None,
                 }
             })
             .collect();
+        let mut pts = pts;
+        if cfg.lyapunov {
+            for (k, p) in pts.iter_mut().enumerate() {
+                if p.periodicity != Periodicity::Aperiodic {
+                    continue;
+                }
+                let Some(lane) = batch.lanes().get(k) else {
+                    continue;
+                };
+                let sec_cfg = super::poincare::SectionConfig {
+                    periods: acc[k].section.len().max(32),
+                    transient_s: 0.0,
+                    strobe: Strobe::BallPass,
+                    lyapunov: true,
+                };
+                let (sec, _) = super::poincare::section_from(lane.clone(), &sec_cfg, Some(cancel))?;
+                steps_total += 2 * (sec_cfg.periods as f64 * sec.period_s / dt).ceil() as usize;
+                p.periodicity = sec.periodicity;
+                p.lyapunov_per_period = sec.lyapunov.map(|l| l.per_period);
+            }
+        }
         emit(i, pts);
         sims = batch.lanes().to_vec();
     }

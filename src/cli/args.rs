@@ -491,6 +491,10 @@ pub struct MapArgs {
     /// Heat maps (amplitude at the BPF, periodicity) with axes and colour bars, 1280×720 PNG.
     #[arg(long)]
     pub png: Option<PathBuf>,
+    /// λ₁ for the points whose section is not periodic (Benettin), splitting them into
+    /// quasi-periodic, chaotic and converging (about twice a point's record for each).
+    #[arg(long)]
+    pub lyapunov: bool,
 }
 
 /// `sweep --direction`.

@@ -364,7 +364,10 @@ pub(super) fn map(sargs: &ScenarioArgs, a: &MapArgs, allow_large: bool) -> Resul
     cost::check(
         "--nx/--ny, --settle/--record",
         Cost {
-            steps: (a.nx * a.ny) as f64 * (a.settle + a.record) / m.time_step_s,
+            // With --lyapunov, at most every point aperiodic: two trajectories over its record.
+            steps: (a.nx * a.ny) as f64
+                * (a.settle + a.record * if a.lyapunov { 3.0 } else { 1.0 })
+                / m.time_step_s,
             bytes_written: 0.0,
             memory_bytes: (a.nx * a.ny) as f64 * 600.0,
         },
@@ -379,6 +382,7 @@ pub(super) fn map(sargs: &ScenarioArgs, a: &MapArgs, allow_large: bool) -> Resul
         settle_s: a.settle,
         record_s: a.record,
         threads,
+        lyapunov: a.lyapunov,
     };
     let t0 = std::time::Instant::now();
     let progress = Progress::new("map");
@@ -394,19 +398,21 @@ pub(super) fn map(sargs: &ScenarioArgs, a: &MapArgs, allow_large: bool) -> Resul
         write_atomic_with(out, |w| -> std::io::Result<()> {
             writeln!(
                 w,
-                "x,y,amplitude_at_bpf_x_m,amplitude_at_bpf_y_m,peak_to_peak_x_m,peak_to_peak_y_m,class"
+                "x,y,amplitude_at_bpf_x_m,amplitude_at_bpf_y_m,peak_to_peak_x_m,peak_to_peak_y_m,class,lyapunov_per_period"
             )?;
             for p in &r.points {
                 writeln!(
                     w,
-                    "{:e},{:e},{:e},{:e},{:e},{:e},{}",
+                    "{:e},{:e},{:e},{:e},{:e},{:e},{},{}",
                     p.x,
                     p.y,
                     p.amplitude_at_bpf_m[0],
                     p.amplitude_at_bpf_m[1],
                     p.peak_to_peak_m[0],
                     p.peak_to_peak_m[1],
-                    p.periodicity.label()
+                    p.periodicity.label(),
+                    p.lyapunov_per_period
+                        .map_or(String::new(), |l| format!("{l:e}"))
                 )?;
             }
             Ok(())
@@ -439,6 +445,7 @@ pub(super) fn map(sargs: &ScenarioArgs, a: &MapArgs, allow_large: bool) -> Resul
                 "amplitude_at_bpf_m": p.amplitude_at_bpf_m,
                 "peak_to_peak_m": p.peak_to_peak_m,
                 "periodicity": p.periodicity.label(),
+                "lyapunov_per_period": p.lyapunov_per_period,
             })).collect::<Vec<_>>(),
             "steps": r.steps,
             "elapsed_s": elapsed,

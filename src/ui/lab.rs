@@ -113,14 +113,16 @@ pub fn periodicity_color(p: Periodicity) -> Color32 {
 }
 
 /// The classes of the legend, in order.
-pub const PERIODICITY_LEGEND: [(Periodicity, &str); 7] = [
+pub const PERIODICITY_LEGEND: [(Periodicity, &str); 9] = [
     (Periodicity::Period(1), "period-1"),
     (Periodicity::Period(2), "period-2"),
     (Periodicity::Period(3), "period-3"),
     (Periodicity::Period(4), "period-4"),
     (Periodicity::Period(5), "period-5+"),
     (Periodicity::QuasiPeriodic, "quasi-periodic"),
-    (Periodicity::Aperiodic, "aperiodic"),
+    (Periodicity::Chaotic, "chaotic"),
+    (Periodicity::Converging, "converging"),
+    (Periodicity::Aperiodic, "aperiodic (no λ₁)"),
 ];
 
 fn log_value(v: f64) -> f64 {
