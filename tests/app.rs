@@ -20,6 +20,18 @@ fn harness() -> Harness<'static, Ctx> {
         )
 }
 
+/// Ticks the controller (without drawing) while `busy` says a background job runs, for at
+/// most 10 s.
+fn wait_while(h: &mut Harness<'static, Ctx>, busy: fn(&Controller) -> bool) {
+    for _ in 0..1000 {
+        h.state_mut().0.tick(0.01);
+        if !busy(&h.state().0) {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+}
+
 /// Advances the inline analysis and the animation by `seconds` of wall time, in frames.
 fn run_for(h: &mut Harness<'static, Ctx>, seconds: f64) {
     let frames = (seconds / 0.05).round() as usize;
@@ -406,13 +418,7 @@ fn a_bifurcation_diagram_varies_any_editor_key() {
         });
     h.step();
     assert!(h.state().0.bifurcation_running(), "started");
-    for _ in 0..1000 {
-        h.state_mut().0.tick(0.01);
-        if !h.state().0.bifurcation_running() {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
+    wait_while(&mut h, Controller::bifurcation_running);
     h.step();
     let data = h.state_mut().0.panel_data(None);
     assert_eq!(data.error, None);
@@ -461,13 +467,7 @@ fn a_full_sweep_continued_both_ways_draws_both_resonance_curves() {
     });
     h.step();
     assert!(h.state().0.sweep_running());
-    for _ in 0..1000 {
-        h.state_mut().0.tick(0.01);
-        if !h.state().0.sweep_running() {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
+    wait_while(&mut h, Controller::sweep_running);
     h.state_mut().0.tick(0.05);
     h.step();
     let data = h.state_mut().0.panel_data(None);

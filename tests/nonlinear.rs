@@ -29,6 +29,13 @@ fn model(sets: &[&str]) -> Arc<BearingModel> {
     Arc::new(BearingModel::new(&s.assembly).expect("model"))
 }
 
+/// Pixels of `img` within `tol` of colour `c` in each channel.
+fn pixels_near(img: &image::RgbaImage, c: [u8; 3], tol: i32) -> usize {
+    img.pixels()
+        .filter(|p| (0..3).all(|k| (p[k] as i32 - c[k] as i32).abs() < tol))
+        .count()
+}
+
 fn ballpass(args: &[&str]) -> std::process::Output {
     std::fs::create_dir_all("/tmp/xdg-ballpass-tests").ok();
     Command::new(env!("CARGO_BIN_EXE_ballpass"))
@@ -300,11 +307,7 @@ fn bifurcation_command_draws_both_branches() {
     );
     let img = image::open(&png).expect("png").to_rgba8();
     assert_eq!(img.dimensions(), (1280, 720));
-    let near = |c: [u8; 3]| {
-        img.pixels()
-            .filter(|p| (0..3).all(|k| (p[k] as i32 - c[k] as i32).abs() < 12))
-            .count()
-    };
+    let near = |c: [u8; 3]| pixels_near(&img, c, 12);
     // The up branch in the x colour, the down branch in the y colour.
     assert!(
         near([80, 170, 255]) > 50,
@@ -364,11 +367,7 @@ fn sweep_png_draws_the_up_and_the_down_run() {
     assert!(String::from_utf8_lossy(&out.stdout).contains("up and down differ"));
     let img = image::open(&png).expect("png").to_rgba8();
     assert_eq!(img.dimensions(), (1280, 720));
-    let near = |c: [u8; 3]| {
-        img.pixels()
-            .filter(|p| (0..3).all(|k| (p[k] as i32 - c[k] as i32).abs() < 12))
-            .count()
-    };
+    let near = |c: [u8; 3]| pixels_near(&img, c, 12);
     assert!(near([80, 170, 255]) > 150, "up: {}", near([80, 170, 255]));
     assert!(near([255, 150, 60]) > 150, "down: {}", near([255, 150, 60]));
     let missing = dir.join("missing").join("s.png");
@@ -519,11 +518,7 @@ fn map_command_finds_the_period_2_tongue() {
         }
     }
     let img = image::open(&png).expect("png").to_rgba8();
-    let count = |c: [u8; 3]| {
-        img.pixels()
-            .filter(|p| (0..3).all(|k| (p[k] as i32 - c[k] as i32).abs() < 6))
-            .count()
-    };
+    let count = |c: [u8; 3]| pixels_near(&img, c, 6);
     // Period-1 and period-2 cells (and their legend swatches).
     assert!(
         count([40, 70, 160]) > 2000,

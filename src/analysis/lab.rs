@@ -542,7 +542,7 @@ fn map_rows(
             left -= n;
         }
         steps_total += (settle + record) * rows.len();
-        let pts: Vec<MapPoint> = acc
+        let mut pts: Vec<MapPoint> = acc
             .iter()
             .enumerate()
             .map(|(k, a)| {
@@ -568,7 +568,6 @@ fn map_rows(
                 }
             })
             .collect();
-        let mut pts = pts;
         if cfg.lyapunov {
             for (k, p) in pts.iter_mut().enumerate() {
                 if p.periodicity != Periodicity::Aperiodic {
@@ -577,13 +576,13 @@ fn map_rows(
                 let Some(lane) = batch.lanes().get(k) else {
                     continue;
                 };
-                let sec_cfg = super::poincare::SectionConfig {
+                let sec_cfg = SectionConfig {
                     periods: acc[k].section.len().max(32),
                     transient_s: 0.0,
                     strobe: Strobe::BallPass,
                     lyapunov: true,
                 };
-                let (sec, _) = super::poincare::section_from(lane.clone(), &sec_cfg, Some(cancel))?;
+                let (sec, _) = section_from(lane.clone(), &sec_cfg, Some(cancel))?;
                 steps_total += 2 * (sec_cfg.periods as f64 * sec.period_s / dt).ceil() as usize;
                 p.periodicity = sec.periodicity;
                 p.lyapunov_per_period = sec.lyapunov.map(|l| l.per_period);

@@ -18,24 +18,11 @@ pub const DOWN_COLOR: Color32 = Y_COLOR;
 /// The second bearing of a compared sweep (`sweep --compare … --png`).
 pub const COMPARE_COLOR: Color32 = Color32::from_rgb(235, 170, 60);
 
-/// A bifurcation diagram: the section's x (µm) against the parameter, up and down branches in
-/// their colours; `mark` draws a vertical line (the app's current speed).
-pub fn bifurcation(
-    ui: &mut egui::Ui,
-    id: &str,
-    branches: &[Branch],
-    key: &str,
-    axis: usize,
-    mark: Option<f64>,
-    height: f32,
-) {
-    bifurcation_scaled(ui, id, branches, key, axis, mark, 1.0, height);
-}
-
-/// The same with the parameter drawn in a display unit: value × `scale` (1e6 for µm; `mark`
-/// in the key's own unit, scaled the same).
+/// A bifurcation diagram: the section's x or y (µm, `axis` 0 or 1) against the parameter drawn
+/// as value × `scale` (1 for the key's own unit, 1e6 for µm), up and down branches in their
+/// colours; `mark` (in the key's unit) draws a vertical line (the app's current value).
 #[allow(clippy::too_many_arguments)]
-pub fn bifurcation_scaled(
+pub fn bifurcation(
     ui: &mut egui::Ui,
     id: &str,
     branches: &[Branch],

@@ -769,20 +769,18 @@ fn dynamics(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &
     ui.horizontal_wrapped(|ui| {
         if speed {
             let (lo, hi) = params::speed_editor_range_rpm();
-            let l = ui.label("from");
-            ui.add(
-                egui::DragValue::new(&mut state.bifurcation_from_rpm)
-                    .range(lo.max(100.0)..=hi)
-                    .suffix(" rpm"),
-            )
-            .labelled_by(l.id);
-            let l = ui.label("to");
-            ui.add(
-                egui::DragValue::new(&mut state.bifurcation_to_rpm)
-                    .range(lo.max(100.0)..=hi)
-                    .suffix(" rpm"),
-            )
-            .labelled_by(l.id);
+            for (name, v) in [
+                ("from", &mut state.bifurcation_from_rpm),
+                ("to", &mut state.bifurcation_to_rpm),
+            ] {
+                let l = ui.label(name);
+                ui.add(
+                    egui::DragValue::new(v)
+                        .range(lo.max(100.0)..=hi)
+                        .suffix(" rpm"),
+                )
+                .labelled_by(l.id);
+            }
         } else if let Some(e) = editor(&state.bifurcation_param) {
             let (lo, hi) = e.range(d_m);
             for (name, v) in [
@@ -851,7 +849,7 @@ fn dynamics(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &
             }
             _ => ("shaft speed (rpm)".to_string(), 1.0),
         };
-        crate::ui::lab::bifurcation_scaled(
+        crate::ui::lab::bifurcation(
             ui,
             "live-bifurcation",
             b,
