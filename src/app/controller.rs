@@ -33,22 +33,59 @@ use crate::ui::{PanelData, UiAction, UiState};
 pub enum AnalysisRunner {
     /// On its own thread in real time (the app).
     Threaded(Worker),
-    /// Inline, advanced by [`Controller::tick`] (tests).
-    Inline(Box<Analysis>, Arc<Waterfall>),
+    /// Inline, advanced by [`Controller::tick`] (tests, and the browser, which has no
+    /// threads); published at every frame, or paced as the worker publishes.
+    Inline(Box<Analysis>, Arc<Waterfall>, Option<Box<Paced>>),
+}
+
+/// An inline analysis published at most every `every_s` of the time it is advanced by, as the
+/// threaded worker publishes ([`super::worker::PUBLISH`]): the browser's panels then change at
+/// the worker's rate, not at every frame, so the panels kept in the canvas are drawn again only
+/// then ([`crate::frame::cache::InPlace`]).
+pub struct Paced {
+    every_s: f64,
+    since_s: f64,
+    last: Option<Published>,
+}
+
+impl Paced {
+    /// Publishing every `every_s` seconds.
+    pub fn new(every_s: f64) -> Self {
+        Self {
+            every_s,
+            since_s: 0.0,
+            last: None,
+        }
+    }
 }
 
 impl AnalysisRunner {
     fn send(&mut self, c: Command) {
         match self {
             AnalysisRunner::Threaded(w) => w.send(c),
-            AnalysisRunner::Inline(a, _) => a.command(c),
+            AnalysisRunner::Inline(a, _, paced) => {
+                a.command(c);
+                // What a command changes is published at the next frame.
+                if let Some(p) = paced {
+                    p.last = None;
+                }
+            }
         }
     }
 
     fn latest(&mut self) -> Published {
         match self {
             AnalysisRunner::Threaded(w) => w.latest(),
-            AnalysisRunner::Inline(a, wf) => a.publish(wf),
+            AnalysisRunner::Inline(a, wf, None) => a.publish(wf),
+            AnalysisRunner::Inline(a, wf, Some(p)) => match &p.last {
+                Some(last) if p.since_s < p.every_s => last.clone(),
+                _ => {
+                    p.since_s = 0.0;
+                    let new = a.publish(wf);
+                    p.last = Some(new.clone());
+                    new
+                }
+            },
         }
     }
 }
@@ -265,7 +302,10 @@ impl Controller {
         let analysis = if threaded {
             AnalysisRunner::Threaded(Worker::spawn(analysis))
         } else {
-            AnalysisRunner::Inline(Box::new(analysis), Arc::default())
+            // The browser paces its inline analysis as the worker publishes.
+            let paced = cfg!(target_arch = "wasm32")
+                .then(|| Box::new(Paced::new(super::worker::PUBLISH.as_secs_f64())));
+            AnalysisRunner::Inline(Box::new(analysis), Arc::default(), paced)
         };
         let display = Self::display_sim(&models, rpm, state.ramp_rpm_per_s);
         let file = effective_file(&state);
@@ -1024,8 +1064,11 @@ impl Controller {
             self.error = Some(format!("{e} (press reset)"));
             self.state.paused = true;
         }
-        if let AnalysisRunner::Inline(a, _) = &mut self.analysis {
+        if let AnalysisRunner::Inline(a, _, paced) = &mut self.analysis {
             a.advance(dt);
+            if let Some(p) = paced {
+                p.since_s += dt;
+            }
         }
         self.poll_sweep();
         self.poll_bifurcation();
@@ -1211,5 +1254,39 @@ impl Drop for Controller {
         if let Some(j) = &mut self.diagnosis_job {
             j.cancel();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The browser's paced inline analysis publishes at most every 40 ms of the time it is
+    /// advanced by, as the worker thread does, and at once after a command.
+    #[test]
+    fn a_paced_analysis_publishes_at_the_workers_rate() {
+        let mut c = Controller::new(UiState::default(), false);
+        if let AnalysisRunner::Inline(_, _, paced) = &mut c.analysis {
+            *paced = Some(Box::new(Paced::new(0.04)));
+        } else {
+            panic!("an inline analysis");
+        }
+        let t = |c: &mut Controller| c.analysis.latest().sim_time_s;
+        c.tick(0.01);
+        let t0 = t(&mut c);
+        assert!(t0 > 0.0, "published first at once: {t0}");
+        for _ in 0..3 {
+            c.tick(0.01);
+            assert_eq!(t(&mut c), t0, "within 40 ms: the same publication");
+        }
+        c.tick(0.01);
+        let t1 = t(&mut c);
+        assert!(
+            (t1 - t0 - 0.04).abs() < 1e-9,
+            "40 ms later, a new one 40 ms on: {t0} → {t1}"
+        );
+        c.tick(0.01);
+        c.analysis.send(Command::SetTargetRpm(2500.0));
+        assert!(t(&mut c) > t1, "a command's effect is published at once");
     }
 }
