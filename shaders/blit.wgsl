@@ -1,6 +1,7 @@
 // Copies the resolved 3D view into egui's render pass (the viewport is the 3D panel's rect).
-// The 3D view is an sRGB texture sampled through a non-sRGB view, so the texels arrive still
-// gamma-encoded.
+// The 3D view's texels arrive still gamma-encoded: an sRGB texture sampled through a non-sRGB
+// view, or (WebGL2, which cannot reinterpret formats) a non-sRGB texture the scene shader
+// encoded into.
 
 @group(0) @binding(0) var scene_texture: texture_2d<f32>;
 @group(0) @binding(1) var scene_sampler: sampler;
@@ -43,10 +44,14 @@ fn fs_linear(in: VsOut) -> @location(0) vec4<f32> {
 
 // Gamma-space target, texture sampled through its sRGB view (decoded: the browser build, where
 // WebGL2 cannot reinterpret formats): encode again.
+
+// The 3D view's background where it is drawn straight into egui's target (the browser's
+// canvas): the colour as the target stores it.
+override BG_R: f32 = 0.0;
+override BG_G: f32 = 0.0;
+override BG_B: f32 = 0.0;
+
 @fragment
-fn fs_encode(in: VsOut) -> @location(0) vec4<f32> {
-    let c = textureSample(scene_texture, scene_sampler, in.uv);
-    let lo = c.rgb * 12.92;
-    let hi = 1.055 * pow(c.rgb, vec3<f32>(1.0 / 2.4)) - vec3<f32>(0.055);
-    return vec4<f32>(select(hi, lo, c.rgb <= vec3<f32>(0.0031308)), c.a);
+fn fs_background() -> @location(0) vec4<f32> {
+    return vec4<f32>(BG_R, BG_G, BG_B, 1.0);
 }

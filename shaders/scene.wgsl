@@ -17,6 +17,10 @@ struct Globals {
 
 @group(0) @binding(0) var<uniform> globals: Globals;
 
+// Whether the target is a non-sRGB texture (WebGL2's 3D view, see `SCENE_FORMAT`): the colour
+// is then sRGB-encoded here, as an sRGB target's rasteriser would.
+override ENCODE_SRGB: bool = false;
+
 // Keep in sync with `mesh::Vertex`.
 struct VertexInput {
     @location(0) position: vec3<f32>,
@@ -73,6 +77,19 @@ fn pow64(x: f32) -> f32 {
     return y * y;
 }
 
+fn linear_to_srgb(c: vec3<f32>) -> vec3<f32> {
+    let lo = c * 12.92;
+    let hi = 1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - vec3<f32>(0.055);
+    return select(hi, lo, c <= vec3<f32>(0.0031308));
+}
+
+fn output(c: vec4<f32>) -> vec4<f32> {
+    if (ENCODE_SRGB) {
+        return vec4<f32>(linear_to_srgb(clamp(c.rgb, vec3<f32>(0.0), vec3<f32>(1.0))), c.a);
+    }
+    return c;
+}
+
 @fragment
 fn fs_main(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
     if (globals.section.w > 0.5 && in.params.x > 0.5 && dot(in.world, globals.section.xyz) > 0.0) {
@@ -80,11 +97,11 @@ fn fs_main(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f
     }
     let base = in.color.rgb;
     if (in.params.y > 0.5) {
-        return vec4<f32>(base, in.color.a);
+        return output(vec4<f32>(base, in.color.a));
     }
     if (!front) {
         // The inside of a ring cut open by the section plane: a flat, darker cap.
-        return vec4<f32>(base * 0.2, 1.0);
+        return output(vec4<f32>(base * 0.2, 1.0));
     }
     let n = normalize(in.normal);
     let l = normalize(globals.light_dir.xyz);
@@ -95,5 +112,5 @@ fn fs_main(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f
     let rim = 0.15 * pow(1.0 - max(dot(n, view_dir), 0.0), 2.0);
     let spec = in.params.z * pow64(max(dot(n, h), 0.0));
     let c = base * (0.16 + 0.78 * key + fill) + vec3<f32>(spec + rim);
-    return vec4<f32>(c, in.color.a);
+    return output(vec4<f32>(c, in.color.a));
 }

@@ -471,26 +471,138 @@ fn kept_panels_give_the_frames_drawn_in_full() {
             differing <= 20,
             "frame {i}: {differing} pixels differ between the kept panels and the full drawing"
         );
-        // Regions: 0 top bar, 1 left, 2 right, 3 contact table, 4 bottom. After the first
-        // frames (egui measures and uploads its font), a frame without a publication draws
-        // only the contact table again; one with a publication also the plots (right and
-        // bottom panels) and the top bar (its time), never the left panel.
+        // Regions: 0 top bar, 1 left, 2 right, 3 contact table, 4 bottom, 5 spectrum. After
+        // the first frames (egui measures and uploads its font), a frame without a
+        // publication draws only the contact table again; one with a publication also the
+        // plots (the spectrum and the bottom panel) and the top bar (its time), never the left
+        // panel nor the rest of the right one (the waterfall).
         let redrawn = cached.last_panel_redraws();
-        if i >= 2 {
-            if i % 3 == 0 {
-                assert!(!redrawn.contains(&1), "frame {i}: {redrawn:?}");
-                assert!(
-                    redrawn.contains(&2) && redrawn.contains(&4),
-                    "frame {i}: {redrawn:?}"
-                );
-            } else {
-                assert_eq!(redrawn, vec![3], "frame {i}");
-            }
-        }
+        check_redraws(i, &redrawn);
     }
     let (_, frames) = cached.panel_redraws();
     assert_eq!(frames, 9);
     assert_eq!(full.panel_redraws(), (0, 0));
+}
+
+/// What the two kept-panel tests expect of frame `i`'s redrawn regions (0 top bar, 1 left,
+/// 2 right, 3 contact table, 4 bottom, 5 spectrum), from the third frame on.
+fn check_redraws(i: usize, redrawn: &[usize]) {
+    if i < 2 {
+        return;
+    }
+    if i.is_multiple_of(3) {
+        assert!(
+            !redrawn.contains(&1) && !redrawn.contains(&2),
+            "frame {i}: {redrawn:?}"
+        );
+        assert!(
+            redrawn.contains(&5) && redrawn.contains(&4),
+            "frame {i}: {redrawn:?}"
+        );
+    } else {
+        assert_eq!(redrawn, [3], "frame {i}");
+    }
+}
+
+/// Panels kept in the target itself (the browser's canvas, which keeps its pixels between
+/// frames and cannot be copied into; issue #10): the same sequence as the test above, drawn
+/// over what the target already holds, gives the frames drawn in full, and only what changed
+/// is drawn again. A tooltip-like layer drawn over the left panel in one frame and gone in the
+/// next must leave no trace: that panel is drawn again after it.
+#[test]
+fn panels_kept_in_the_target_give_the_frames_drawn_in_full() {
+    let size = [960, 540];
+    let (s, mut l) = live("6203-inner-race-fault", 3050.0, 0.5);
+    let state = ui_state_for(&s, View::Front, BallColoring::Regime, 40.0);
+    let mut kept = Headless::new(size, true, Msaa::Off).expect("adapter");
+    kept.set_target_keeps_pixels(true);
+    let mut full = Headless::new(size, true, Msaa::Off).expect("adapter");
+    full.set_panel_cache(false);
+    let mut data = panel_data(&mut l, &state, true);
+    for i in 0..9 {
+        l.advance(1.0 / 60.0).expect("advance");
+        let fresh = panel_data(&mut l, &state, true);
+        if i % 3 == 0 {
+            data = fresh;
+        } else {
+            data.scene = fresh.scene;
+            data.contacts = fresh.contacts;
+            data.rpm_now = fresh.rpm_now;
+        }
+        let a = kept.render(&mut state.clone(), &data).expect("kept");
+        let b = full.render(&mut state.clone(), &data).expect("full");
+        let differing = a
+            .chunks_exact(4)
+            .zip(b.chunks_exact(4))
+            .filter(|(p, q)| (0..3).any(|k| (p[k] as i32 - q[k] as i32).abs() > 2))
+            .count();
+        assert!(
+            differing <= 20,
+            "frame {i}: {differing} pixels differ between the panels kept in the target and \
+             the full drawing"
+        );
+        check_redraws(i, &kept.last_panel_redraws());
+    }
+    let (redraws, frames) = kept.panel_redraws();
+    assert_eq!(frames, 9);
+    assert!(
+        redraws < 9 * 6,
+        "{redraws} regions drawn in 9 frames: all of them every frame"
+    );
+}
+
+/// The browser's canvas path (issue #10) natively: the 3D view drawn straight into the target
+/// (its own pass before egui's, the shader encoding sRGB into the non-sRGB target) with the
+/// panels kept in the target, frame after frame, gives the frames drawn the ordinary way (the
+/// view into an offscreen sRGB texture at full resolution, copied in by egui's pass). Both
+/// encode the same linear colours to 8 bits, so a channel may differ by a rounding step (the
+/// bound of 2 per channel is the kept-panel tests' own).
+#[test]
+fn scene_drawn_into_the_target_gives_the_copied_frames() {
+    let size = [960, 540];
+    let (s, mut l) = live("6203-inner-race-fault", 3050.0, 0.5);
+    let state = ui_state_for(&s, View::Front, BallColoring::Regime, 40.0);
+    let mut direct = Headless::new(size, true, Msaa::Off).expect("adapter");
+    direct.set_target_keeps_pixels(true);
+    direct.set_scene_direct(true);
+    let mut full = Headless::new(size, true, Msaa::Off).expect("adapter");
+    full.set_panel_cache(false);
+    for i in 0..4 {
+        l.advance(1.0 / 60.0).expect("advance");
+        let mut data = panel_data(&mut l, &state, true);
+        // Without the orbit trail: its translucent quads are blended on encoded values there
+        // (on linear ones through the sRGB texture), up to about 17 levels darker on its few
+        // hundred pixels.
+        if let Some(scene) = &mut data.scene {
+            scene.trail_mm.clear();
+        }
+        let a = direct.render(&mut state.clone(), &data).expect("direct");
+        let b = full.render(&mut state.clone(), &data).expect("full");
+        let differing = a
+            .chunks_exact(4)
+            .zip(b.chunks_exact(4))
+            .filter(|(p, q)| (0..3).any(|k| (p[k] as i32 - q[k] as i32).abs() > 2))
+            .count();
+        assert!(
+            differing <= 20,
+            "frame {i}: {differing} pixels differ between the 3D view drawn into the target \
+             and the copied one"
+        );
+        // The bearing is there (not only the background): many distinct colours in the view.
+        let (w, h) = (size[0] as usize, size[1] as usize);
+        let mut colours = std::collections::HashSet::new();
+        for y in h / 4..h / 2 {
+            for x in w / 3..w / 2 {
+                let p = &a[4 * (y * w + x)..4 * (y * w + x) + 3];
+                colours.insert([p[0], p[1], p[2]]);
+            }
+        }
+        assert!(
+            colours.len() > 50,
+            "frame {i}: {} colours in the 3D view",
+            colours.len()
+        );
+    }
 }
 
 /// The app's measured window (issue #12) as drawn: record 105 opened beside the running 6205,

@@ -119,7 +119,7 @@ impl App {
         let canvas = crate::web::canvas()
             .ok_or_else(|| anyhow::anyhow!("the page has no canvas #{}", crate::web::CANVAS_ID))?;
         let attrs = winit::window::Window::default_attributes()
-            .with_canvas(Some(canvas))
+            .with_canvas(Some(canvas.clone()))
             .with_prevent_default(true)
             .with_focusable(true);
         let window = std::sync::Arc::new(el.create_window(attrs)?);
@@ -131,7 +131,15 @@ impl App {
         let slot = std::rc::Rc::clone(&self.pending);
         let scene_scale = self.scene_scale;
         wasm_bindgen_futures::spawn_local(async move {
-            let instance = wgpu::util::new_instance_with_webgpu_detection(desc).await;
+            if desc.backends.contains(wgpu::Backends::BROWSER_WEBGPU)
+                && !wgpu::util::is_browser_webgpu_supported().await
+            {
+                desc.backends.remove(wgpu::Backends::BROWSER_WEBGPU);
+            }
+            if !desc.backends.contains(wgpu::Backends::BROWSER_WEBGPU) {
+                crate::web::prepare_webgl2_context(&canvas);
+            }
+            let instance = wgpu::Instance::new(desc);
             let r = WindowSurface::with_window(window, instance)
                 .await
                 .map(|s| gfx_for(s, scene_scale));
@@ -191,6 +199,8 @@ fn gfx_for(surface: WindowSurface, scene_scale: Option<f32>) -> Gfx {
         let mut frame =
             FrameRenderer::new(&surface.gpu.device, surface.format(), msaa, scene_scale);
         frame.set_flip_y(surface.draws_into_canvas());
+        frame.set_target_keeps_pixels(surface.draws_into_canvas());
+        frame.set_scene_direct(surface.draws_into_canvas());
         let egui_state = egui_winit::State::new(
             frame.ctx.clone(),
             egui::ViewportId::ROOT,
@@ -369,7 +379,8 @@ impl App {
         let cache = self.gfx.as_ref().map_or((false, 0.0), |g| {
             let (redraws, cached) = g.frame.panel_redraws();
             (
-                g.surface.usage().contains(wgpu::TextureUsages::COPY_DST),
+                g.surface.usage().contains(wgpu::TextureUsages::COPY_DST)
+                    || g.surface.draws_into_canvas(),
                 redraws as f64 / cached.max(1) as f64,
             )
         });

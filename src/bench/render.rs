@@ -28,8 +28,8 @@ pub struct FrameTiming {
     pub stages: crate::frame::FrameStages,
     /// Mean wait for the GPU (lavapipe rasterising) and the read back, ms.
     pub gpu_ms: f64,
-    /// Regions of the panels drawn again per frame (of 5: top, left, right, contact table,
-    /// bottom; `frame::cache`), after the first frame.
+    /// Regions of the panels drawn again per frame (of 6: top, left, right, contact table,
+    /// bottom, spectrum; `frame::cache`), after the first frame.
     pub panel_redraws_per_frame: f64,
 }
 

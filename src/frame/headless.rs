@@ -98,7 +98,24 @@ impl Headless {
         }
     }
 
-    /// The regions (top, left, right, contact table, bottom) drawn again in the last frame.
+    /// Keep the panels in the target texture itself (it keeps its pixels from one render to
+    /// the next), as the browser does in its canvas ([`super::cache::InPlace`]).
+    pub fn set_target_keeps_pixels(&mut self, on: bool) {
+        if let Some(f) = &mut self.frame {
+            f.set_target_keeps_pixels(on);
+        }
+    }
+
+    /// Draw the 3D view straight into the target, as the browser does in its canvas
+    /// ([`super::FrameRenderer::set_scene_direct`]).
+    pub fn set_scene_direct(&mut self, on: bool) {
+        if let Some(f) = &mut self.frame {
+            f.set_scene_direct(on);
+        }
+    }
+
+    /// The regions (0 top, 1 left, 2 right, 3 contact table, 4 bottom, 5 spectrum) drawn again
+    /// in the last frame.
     pub fn last_panel_redraws(&self) -> Vec<usize> {
         self.frame
             .as_ref()

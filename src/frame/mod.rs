@@ -50,8 +50,13 @@ pub struct FrameRenderer {
     pub stages: FrameStages,
     /// The kept panels, with their own renderer (which gets every texture too).
     panel_cache: Option<cache::PanelCache>,
-    /// Whether to keep panels between frames (for targets that can be copied into).
+    /// Whether to keep panels between frames (for targets that can be copied into, or that
+    /// keep their pixels: [`FrameRenderer::set_target_keeps_pixels`]).
     use_cache: bool,
+    /// The panels kept in the target itself, when the target keeps its pixels between frames.
+    in_place: Option<cache::InPlace>,
+    /// Whether the 3D view is drawn straight into the target ([`Self::set_scene_direct`]).
+    scene_direct: bool,
 }
 
 impl FrameRenderer {
@@ -85,6 +90,8 @@ impl FrameRenderer {
             stages: FrameStages::default(),
             panel_cache: Some(cache::PanelCache::new(device, format)),
             use_cache: true,
+            in_place: None,
+            scene_direct: false,
         }
     }
 
@@ -101,6 +108,22 @@ impl FrameRenderer {
         {
             r.set_flip_y(on);
         }
+    }
+
+    /// Whether every target this renderer paints is one texture that keeps its pixels from one
+    /// frame to the next (the browser's canvas with `preserveDrawingBuffer`): then the panels
+    /// are kept in it ([`cache::InPlace`]) and only what changed is drawn, where the target
+    /// cannot be copied into.
+    pub fn set_target_keeps_pixels(&mut self, on: bool) {
+        self.in_place = on.then(cache::InPlace::default);
+    }
+
+    /// Whether the 3D view is drawn straight into the target, in a pass of its own before
+    /// egui's, rather than into an offscreen texture that egui's pass copies
+    /// ([`crate::render::renderer::SceneRenderer::render_direct`]; not with MSAA). The browser's
+    /// WebGL2 canvas does: SwiftShader spent about as long on the copy as on the scene.
+    pub fn set_scene_direct(&mut self, on: bool) {
+        self.scene_direct = on;
     }
 
     /// The target format.
@@ -168,8 +191,12 @@ impl FrameRenderer {
         self.use_cache = on;
     }
 
-    /// The regions (top, left, right, contact table, bottom) drawn again in the last frame.
+    /// The regions (0 top, 1 left, 2 right, 3 contact table, 4 bottom, 5 spectrum) drawn again
+    /// in the last frame.
     pub fn last_panel_redraws(&self) -> Vec<usize> {
+        if let Some(c) = &self.in_place {
+            return c.last_redrawn.clone();
+        }
         self.panel_cache
             .as_ref()
             .map_or_else(Vec::new, |c| c.last_redrawn.clone())
@@ -177,6 +204,9 @@ impl FrameRenderer {
 
     /// Panels drawn again and frames painted through the panel cache so far.
     pub fn panel_redraws(&self) -> (u64, u64) {
+        if let Some(c) = &self.in_place {
+            return (c.redraws, c.frames);
+        }
         self.panel_cache
             .as_ref()
             .map_or((0, 0), |c| (c.redraws, c.frames))
@@ -193,6 +223,7 @@ impl FrameRenderer {
                 ids::RIGHT_PANEL,
                 ids::CONTACTS,
                 ids::BOTTOM_PANEL,
+                ids::SPECTRUM,
             ]
             .iter()
             .map(|k| d.get_temp::<egui::Rect>(egui::Id::unique(*k)))
@@ -213,7 +244,11 @@ impl FrameRenderer {
         let view = &target.create_view(&wgpu::TextureViewDescriptor::default());
         let mut delta = std::mem::take(&mut self.pending);
         delta.append(std::mem::take(&mut out.textures_delta));
-        let cached = self.use_cache && target.usage().contains(wgpu::TextureUsages::COPY_DST);
+        // Panels kept in the target itself where it keeps its pixels, else in a texture of
+        // their own copied in where the target can be copied into.
+        let in_place = self.use_cache && self.in_place.is_some();
+        let cached =
+            self.use_cache && !in_place && target.usage().contains(wgpu::TextureUsages::COPY_DST);
         // Both renderers get every texture (egui sends each one once).
         for (id, images) in &delta.set {
             for image in images {
@@ -230,9 +265,13 @@ impl FrameRenderer {
             .set
             .iter()
             .any(|(_, images)| images.iter().any(|i| i.pos.is_none()))
-            && let Some(c) = &mut self.panel_cache
         {
-            c.invalidate();
+            if let Some(c) = &mut self.panel_cache {
+                c.invalidate();
+            }
+            if let Some(c) = &mut self.in_place {
+                c.invalidate();
+            }
         }
         let t0 = web_time::Instant::now();
         let ppp = out.pixels_per_point;
@@ -256,7 +295,11 @@ impl FrameRenderer {
         // `ui::panels::unfilled`); the 3D view covers the centre with its own background.
         let fill = self.ctx.global_style().visuals.panel_fill;
         let mut user = Vec::new();
-        let panels = if cached { self.panel_rects() } else { None };
+        let panels = if cached || in_place {
+            self.panel_rects()
+        } else {
+            None
+        };
         let (live, load) = match (&mut self.panel_cache, panels) {
             (Some(c), Some(panels)) if cached => {
                 let groups = cache::partition(&jobs, &panels);
@@ -279,18 +322,46 @@ impl FrameRenderer {
                     .collect();
                 (live, wgpu::LoadOp::Load)
             }
-            _ => {
-                let f = fill.to_normalized_gamma_f32();
-                (
-                    jobs,
-                    wgpu::LoadOp::Clear(wgpu::Color {
-                        r: f64::from(f[0]),
-                        g: f64::from(f[1]),
-                        b: f64::from(f[2]),
-                        a: 1.0,
-                    }),
-                )
+            (_, Some(panels)) if in_place => {
+                let groups = cache::partition(&jobs, &panels);
+                let centre = centre_of(&panels, screen_points(&screen));
+                match self
+                    .in_place
+                    .as_mut()
+                    .map(|c| c.plan(&jobs, &groups, &panels, centre, &screen, fill))
+                {
+                    Some(cache::Plan::Over(list)) => (list, wgpu::LoadOp::Load),
+                    _ => (jobs, clear(fill)),
+                }
             }
+            _ => (jobs, clear(fill)),
+        };
+        // The 3D view drawn straight into the target: its pass (in the callback's `prepare`,
+        // recorded before egui's) clears the target when the frame is drawn whole, and egui's
+        // pass keeps what it drew.
+        let direct = self.scene_direct
+            && live
+                .iter()
+                .any(|j| matches!(j.primitive, egui::epaint::Primitive::Callback(_)))
+            && self
+                .renderer
+                .callback_resources
+                .get::<crate::render::renderer::SceneRenderer>()
+                .is_some_and(crate::render::renderer::SceneRenderer::can_draw_direct);
+        let load = if direct {
+            self.renderer.callback_resources.insert(bridge::Direct {
+                view: view.clone(),
+                format: target.format(),
+                size: size_px,
+                clear: match load {
+                    wgpu::LoadOp::Clear(c) => Some(c),
+                    _ => None,
+                },
+            });
+            wgpu::LoadOp::Load
+        } else {
+            self.renderer.callback_resources.remove::<bridge::Direct>();
+            load
         };
         user.extend(
             self.renderer
@@ -329,5 +400,35 @@ impl FrameRenderer {
         }
         self.stages.encode_ms = t1.elapsed().as_secs_f64() * 1e3;
         index
+    }
+}
+
+/// A clear to egui's panel colour `fill`.
+fn clear(fill: egui::Color32) -> wgpu::LoadOp<wgpu::Color> {
+    let f = fill.to_normalized_gamma_f32();
+    wgpu::LoadOp::Clear(wgpu::Color {
+        r: f64::from(f[0]),
+        g: f64::from(f[1]),
+        b: f64::from(f[2]),
+        a: 1.0,
+    })
+}
+
+/// The screen's rectangle in points.
+fn screen_points(screen: &egui_wgpu::ScreenDescriptor) -> egui::Rect {
+    let [w, h] = screen.size_in_pixels;
+    let ppp = screen.pixels_per_point.max(1e-3);
+    egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(w as f32 / ppp, h as f32 / ppp))
+}
+
+/// The screen between the panels of [`FrameRenderer::panel_rects`] (top, left, right, contact
+/// table, bottom, spectrum): the 3D view's place.
+fn centre_of(panels: &[egui::Rect], screen: egui::Rect) -> egui::Rect {
+    match panels {
+        [top, left, right, _, bottom, _] => egui::Rect::from_min_max(
+            egui::pos2(left.max.x, top.max.y),
+            egui::pos2(right.min.x, bottom.min.y),
+        ),
+        _ => screen,
     }
 }

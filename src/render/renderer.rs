@@ -28,10 +28,25 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// The WGSL sources, compiled into the binary.
 pub const SCENE_WGSL: &str = include_str!("../../shaders/scene.wgsl");
 /// Whether the 3D view is sampled through a non-sRGB view of its sRGB texture (reinterpreting
-/// formats: wgpu's downlevel flag VIEW_FORMATS). WebGL2 lacks it, so the browser build samples
-/// the sRGB view (decoded) and the blit encodes again (`fs_encode`): the same bytes up to
-/// rounding.
+/// formats: wgpu's downlevel flag VIEW_FORMATS). WebGL2 lacks it, so the browser build draws
+/// the 3D view into a non-sRGB texture ([`SCENE_FORMAT`]) and its fragment shader encodes
+/// ([`SCENE_ENCODES`]): the same bytes up to rounding, and the blit a plain copy. (Sampling
+/// an sRGB texture and encoding again in the blit, as this build did first, cost SwiftShader
+/// about 14 ms of a 53 ms frame, measured; the blend of the trail's quads is then done on
+/// encoded values, a difference too faint to see.)
 const RAW_VIEWS: bool = !cfg!(target_arch = "wasm32");
+
+/// The format the 3D view draws into: [`COLOR_FORMAT`], or [`COLOR_FORMAT_RAW`] with the
+/// shader encoding where views cannot reinterpret formats.
+pub const SCENE_FORMAT: wgpu::TextureFormat = if RAW_VIEWS {
+    COLOR_FORMAT
+} else {
+    COLOR_FORMAT_RAW
+};
+
+/// Whether the 3D view's fragment shader writes sRGB-encoded colours itself (into a
+/// non-sRGB [`SCENE_FORMAT`]).
+const SCENE_ENCODES: bool = !RAW_VIEWS;
 
 /// The blit shader.
 pub const BLIT_WGSL: &str = include_str!("../../shaders/blit.wgsl");
@@ -44,6 +59,12 @@ struct Globals {
     eye: [f32; 4],
     light_dir: [f32; 4],
     section: [f32; 4],
+}
+
+/// The instance ranges of one frame's meshes.
+struct Ranges {
+    opaque: Vec<(MeshKind, std::ops::Range<u32>)>,
+    trail: std::ops::Range<u32>,
 }
 
 struct GpuMesh {
@@ -77,6 +98,11 @@ pub struct DrawTarget<'a> {
 
 /// Long-lived GPU state of the 3D view.
 pub struct SceneRenderer {
+    module: wgpu::ShaderModule,
+    layout: wgpu::PipelineLayout,
+    /// The pipelines for drawing straight into egui's target ([`Self::render_direct`]), built
+    /// for its format and orientation at first use.
+    direct: Option<DirectPipelines>,
     /// Opaque meshes, both faces (the section view).
     opaque: wgpu::RenderPipeline,
     /// Opaque meshes, back faces culled (the other views).
@@ -100,6 +126,122 @@ pub struct SceneRenderer {
     /// Linear scale of the offscreen 3D view against its panel (1 = full resolution); the blit
     /// upscales it with linear filtering.
     internal_scale: f32,
+}
+
+/// What a scene pipeline draws into.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ScenePipeline {
+    format: wgpu::TextureFormat,
+    samples: u32,
+    /// Whether the shader encodes sRGB itself (a non-sRGB target).
+    encode: bool,
+    /// Front faces wound clockwise: the projection mirrored in y (a target whose rows count
+    /// from the bottom).
+    clockwise: bool,
+}
+
+/// Builds one of the scene's pipelines (`transparent`: the trail, blended, no depth write;
+/// `cull`: back faces culled).
+fn scene_pipeline(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+    layout: &wgpu::PipelineLayout,
+    spec: ScenePipeline,
+    label: &str,
+    transparent: bool,
+    cull: bool,
+) -> wgpu::RenderPipeline {
+    let vertex_layout = wgpu::VertexBufferLayout {
+        array_stride: std::mem::size_of::<Vertex>() as u64,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+    };
+    let instance_layout = wgpu::VertexBufferLayout {
+        array_stride: std::mem::size_of::<Instance>() as u64,
+        step_mode: wgpu::VertexStepMode::Instance,
+        attributes: &wgpu::vertex_attr_array![
+            2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
+            6 => Float32x4, 7 => Float32x4
+        ],
+    };
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_main"),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            buffers: &[Some(vertex_layout), Some(instance_layout)],
+        },
+        primitive: wgpu::PrimitiveState {
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            front_face: if spec.clockwise {
+                wgpu::FrontFace::Cw
+            } else {
+                wgpu::FrontFace::Ccw
+            },
+            // Back faces culled except in the section view, which shows the rings' insides as
+            // caps, and for the trail quads, seen from either side. (On a software rasteriser
+            // every back face rasterised and then hidden by the depth test costs; culling them
+            // saved 1–2 ms of a 17 ms frame.)
+            cull_mode: cull.then_some(wgpu::Face::Back),
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(!transparent),
+            depth_compare: Some(wgpu::CompareFunction::LessEqual),
+            stencil: wgpu::StencilState::default(),
+            bias: wgpu::DepthBiasState::default(),
+        }),
+        multisample: wgpu::MultisampleState {
+            count: spec.samples,
+            mask: !0,
+            alpha_to_coverage_enabled: false,
+        },
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some("fs_main"),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants: &[("ENCODE_SRGB", f64::from(u8::from(spec.encode)))],
+                ..Default::default()
+            },
+            targets: &[Some(wgpu::ColorTargetState {
+                format: spec.format,
+                blend: transparent.then_some(wgpu::BlendState::ALPHA_BLENDING),
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+/// The pipelines of [`SceneRenderer::render_direct`] for one target format and orientation,
+/// and the fill of the view's background.
+struct DirectPipelines {
+    spec: ScenePipeline,
+    opaque: wgpu::RenderPipeline,
+    opaque_culled: wgpu::RenderPipeline,
+    transparent: wgpu::RenderPipeline,
+    background: wgpu::RenderPipeline,
+}
+
+/// Where [`SceneRenderer::render_direct`] draws: egui's target itself, the 3D view's place in
+/// it, and whether to clear the rest of it first.
+pub struct DirectTarget<'a> {
+    /// egui's target (single-sampled).
+    pub view: &'a wgpu::TextureView,
+    /// Its format.
+    pub format: wgpu::TextureFormat,
+    /// Its size, pixels.
+    pub size: [u32; 2],
+    /// The 3D view's rectangle in it, pixels from the top left: x, y, width, height.
+    pub viewport: [u32; 4],
+    /// The part of it drawn into (the viewport within egui's clip rectangle), the same way.
+    pub scissor: [u32; 4],
+    /// Clear the whole target to this colour first (a frame drawn whole), else keep it.
+    pub clear: Option<wgpu::Color>,
 }
 
 impl SceneRenderer {
@@ -143,63 +285,14 @@ impl SceneRenderer {
             bind_group_layouts: &[Some(&globals_layout)],
             immediate_size: 0,
         });
-        let vertex_layout = wgpu::VertexBufferLayout {
-            array_stride: std::mem::size_of::<Vertex>() as u64,
-            step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
-        };
-        let instance_layout = wgpu::VertexBufferLayout {
-            array_stride: std::mem::size_of::<Instance>() as u64,
-            step_mode: wgpu::VertexStepMode::Instance,
-            attributes: &wgpu::vertex_attr_array![
-                2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
-                6 => Float32x4, 7 => Float32x4
-            ],
+        let spec = ScenePipeline {
+            format: SCENE_FORMAT,
+            samples: sample_count,
+            encode: SCENE_ENCODES,
+            clockwise: false,
         };
         let make = |label: &str, transparent: bool, cull: bool| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some("vs_main"),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    buffers: &[Some(vertex_layout.clone()), Some(instance_layout.clone())],
-                },
-                primitive: wgpu::PrimitiveState {
-                    topology: wgpu::PrimitiveTopology::TriangleList,
-                    // Back faces culled except in the section view, which shows the rings'
-                    // insides as caps, and for the trail quads, seen from either side. (On a
-                    // software rasteriser every back face rasterised and then hidden by the
-                    // depth test costs; culling them saved 1–2 ms of a 17 ms frame.)
-                    cull_mode: cull.then_some(wgpu::Face::Back),
-                    ..Default::default()
-                },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(!transparent),
-                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
-                    stencil: wgpu::StencilState::default(),
-                    bias: wgpu::DepthBiasState::default(),
-                }),
-                multisample: wgpu::MultisampleState {
-                    count: sample_count,
-                    mask: !0,
-                    alpha_to_coverage_enabled: false,
-                },
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some("fs_main"),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: COLOR_FORMAT,
-                        blend: transparent.then_some(wgpu::BlendState::ALPHA_BLENDING),
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+            scene_pipeline(device, &module, &layout, spec, label, transparent, cull)
         };
         let opaque = make("ballpass opaque, two-sided", false, false);
         let opaque_culled = make("ballpass opaque", false, true);
@@ -248,6 +341,9 @@ impl SceneRenderer {
             ..Default::default()
         });
         Self {
+            module,
+            layout,
+            direct: None,
             opaque,
             opaque_culled,
             transparent,
@@ -389,7 +485,7 @@ impl SceneRenderer {
         let msaa = (self.sample_count > 1).then(|| {
             tex(
                 "ballpass msaa",
-                COLOR_FORMAT,
+                SCENE_FORMAT,
                 self.sample_count,
                 wgpu::TextureUsages::RENDER_ATTACHMENT,
             )
@@ -402,18 +498,15 @@ impl SceneRenderer {
                 mip_level_count: 1,
                 sample_count: 1,
                 dimension: wgpu::TextureDimension::D2,
-                format: COLOR_FORMAT,
+                format: SCENE_FORMAT,
                 usage: wgpu::TextureUsages::RENDER_ATTACHMENT
                     | wgpu::TextureUsages::TEXTURE_BINDING,
                 view_formats: if RAW_VIEWS { &[COLOR_FORMAT_RAW] } else { &[] },
             });
             let v = t.create_view(&wgpu::TextureViewDescriptor::default());
             let raw = t.create_view(&wgpu::TextureViewDescriptor {
-                format: Some(if RAW_VIEWS {
-                    COLOR_FORMAT_RAW
-                } else {
-                    COLOR_FORMAT
-                }),
+                // The texels as stored, sRGB-encoded (a non-sRGB view of either format).
+                format: Some(COLOR_FORMAT_RAW),
                 ..Default::default()
             });
             let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -473,24 +566,28 @@ impl SceneRenderer {
         self.draw(device, queue, encoder, None, snapshot, camera);
     }
 
-    fn draw(
+    /// Uploads the frame's uniforms (the projection for `aspect`, mirrored in y when
+    /// `mirror_y`) and instances; returns the instance ranges to draw.
+    fn upload(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        encoder: &mut wgpu::CommandEncoder,
-        target: Option<DrawTarget<'_>>,
         snapshot: &SceneSnapshot,
         camera: &Camera,
-    ) {
+        aspect: f32,
+        mirror_y: bool,
+    ) -> Ranges {
         self.ensure_meshes(device, &snapshot.dims);
-        let size = self.targets.as_ref().map_or([1, 1], |t| t.size);
-        let aspect = size[0].max(1) as f32 / size[1].max(1) as f32;
         let eye = camera.eye();
         // Key light from the upper left, in front of the bearing, following the camera's yaw so
         // that every view is lit from the front.
         let light = (eye.normalize() + Vec3::new(-0.6, 0.9, 0.0)).normalize();
+        let mut view_proj = camera.view_proj(aspect);
+        if mirror_y {
+            view_proj = glam::Mat4::from_scale(Vec3::new(1.0, -1.0, 1.0)) * view_proj;
+        }
         let g = Globals {
-            view_proj: camera.view_proj(aspect).to_cols_array_2d(),
+            view_proj: view_proj.to_cols_array_2d(),
             eye: [eye.x, eye.y, eye.z, 1.0],
             light_dir: [light.x, light.y, light.z, 0.0],
             // Cut away the half towards +x (the viewer's right in the section view).
@@ -529,7 +626,53 @@ impl SceneRenderer {
             });
         }
         queue.write_buffer(&self.instances, 0, bytemuck::cast_slice(&all));
+        Ranges {
+            opaque: ranges,
+            trail: trail_range,
+        }
+    }
 
+    /// Records the meshes of `ranges` into `pass` with `opaque` (both faces), `opaque_culled`
+    /// and `transparent` (the trail).
+    fn record(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        ranges: &Ranges,
+        section: bool,
+        [opaque, opaque_culled, transparent]: [&wgpu::RenderPipeline; 3],
+    ) {
+        pass.set_bind_group(0, &self.globals_bind, &[]);
+        pass.set_vertex_buffer(1, self.instances.slice(..));
+        pass.set_pipeline(if section { opaque } else { opaque_culled });
+        for (kind, range) in &ranges.opaque {
+            if let Some(m) = self.meshes.get(kind) {
+                pass.set_vertex_buffer(0, m.vertices.slice(..));
+                pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..m.count, 0, range.clone());
+            }
+        }
+        if !ranges.trail.is_empty()
+            && let Some(m) = self.meshes.get(&MeshKind::Quad)
+        {
+            pass.set_pipeline(transparent);
+            pass.set_vertex_buffer(0, m.vertices.slice(..));
+            pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..m.count, 0, ranges.trail.clone());
+        }
+    }
+
+    fn draw(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        target: Option<DrawTarget<'_>>,
+        snapshot: &SceneSnapshot,
+        camera: &Camera,
+    ) {
+        let size = self.targets.as_ref().map_or([1, 1], |t| t.size);
+        let aspect = size[0].max(1) as f32 / size[1].max(1) as f32;
+        let ranges = self.upload(device, queue, snapshot, camera, aspect, false);
         let Some(targets) = &self.targets else {
             return;
         };
@@ -549,12 +692,21 @@ impl SceneRenderer {
                 view,
                 resolve_target,
                 ops: wgpu::Operations {
-                    // Clear colours are linear for an sRGB target.
-                    load: wgpu::LoadOp::Clear(wgpu::Color {
-                        r: srgb_to_linear(bg[0]),
-                        g: srgb_to_linear(bg[1]),
-                        b: srgb_to_linear(bg[2]),
-                        a: 1.0,
+                    // Clear colours are linear for an sRGB target, stored as given otherwise.
+                    load: wgpu::LoadOp::Clear(if SCENE_ENCODES {
+                        wgpu::Color {
+                            r: f64::from(bg[0]),
+                            g: f64::from(bg[1]),
+                            b: f64::from(bg[2]),
+                            a: 1.0,
+                        }
+                    } else {
+                        wgpu::Color {
+                            r: srgb_to_linear(bg[0]),
+                            g: srgb_to_linear(bg[1]),
+                            b: srgb_to_linear(bg[2]),
+                            a: 1.0,
+                        }
                     }),
                     store: wgpu::StoreOp::Store,
                 },
@@ -572,27 +724,182 @@ impl SceneRenderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_bind_group(0, &self.globals_bind, &[]);
-        pass.set_vertex_buffer(1, self.instances.slice(..));
-        pass.set_pipeline(if snapshot.section {
-            &self.opaque
-        } else {
-            &self.opaque_culled
-        });
-        for (kind, range) in &ranges {
-            if let Some(m) = self.meshes.get(kind) {
-                pass.set_vertex_buffer(0, m.vertices.slice(..));
-                pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..m.count, 0, range.clone());
-            }
+        self.record(
+            &mut pass,
+            &ranges,
+            snapshot.section,
+            [&self.opaque, &self.opaque_culled, &self.transparent],
+        );
+    }
+
+    /// Draws `snapshot` straight into egui's target (`target.viewport` of it, over its
+    /// background) in a pass of its own before egui's, at the target's resolution, instead of
+    /// into the offscreen texture that [`Self::blit`] then copies. For the browser's WebGL2
+    /// canvas (single-sampled): on SwiftShader the offscreen texture's copy cost about as much
+    /// as drawing the scene (measured, README). The rows of a target whose rows count from the
+    /// bottom ([`Self::set_flip_y`]) are mirrored. egui's pass must then keep (load) what this
+    /// drew, and the callback's [`Self::blit`] draws nothing.
+    #[allow(clippy::too_many_arguments)]
+    pub fn render_direct(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &DirectTarget<'_>,
+        snapshot: &SceneSnapshot,
+        camera: &Camera,
+    ) {
+        let [w, h] = target.size;
+        let [x, y, vw, vh] = target.viewport;
+        let [sx, sy, sw, sh] = target.scissor;
+        if vw == 0 || vh == 0 || sw == 0 || sh == 0 || x + vw > w || y + vh > h {
+            return;
         }
-        if !trail_range.is_empty()
-            && let Some(m) = self.meshes.get(&MeshKind::Quad)
-        {
-            pass.set_pipeline(&self.transparent);
-            pass.set_vertex_buffer(0, m.vertices.slice(..));
-            pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..m.count, 0, trail_range);
+        let spec = ScenePipeline {
+            format: target.format,
+            samples: 1,
+            encode: !target.format.is_srgb(),
+            clockwise: self.flip_y,
+        };
+        if self.direct.as_ref().map(|d| d.spec) != Some(spec) {
+            self.direct = Some(self.direct_pipelines(device, spec));
+        }
+        if !self.can_draw_direct() {
+            return;
+        }
+        self.ensure_targets(device, target.size, false);
+        let ranges = self.upload(
+            device,
+            queue,
+            snapshot,
+            camera,
+            vw as f32 / vh as f32,
+            self.flip_y,
+        );
+        let (Some(targets), Some(direct)) = (&self.targets, &self.direct) else {
+            return;
+        };
+        // Rows from the bottom where the target counts them so.
+        let (vy, sy) = if self.flip_y {
+            (h - y - vh, h - sy - sh)
+        } else {
+            (y, sy)
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("ballpass scene, direct"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: target.view,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: target.clear.map_or(wgpu::LoadOp::Load, wgpu::LoadOp::Clear),
+                    store: wgpu::StoreOp::Store,
+                },
+                depth_slice: None,
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &targets.depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_viewport(x as f32, vy as f32, vw as f32, vh as f32, 0.0, 1.0);
+        pass.set_scissor_rect(sx, sy, sw, sh);
+        pass.set_pipeline(&direct.background);
+        pass.draw(0..3, 0..1);
+        self.record(
+            &mut pass,
+            &ranges,
+            snapshot.section,
+            [&direct.opaque, &direct.opaque_culled, &direct.transparent],
+        );
+    }
+
+    /// Whether [`Self::render_direct`] can draw: it draws single-sampled, so not with MSAA
+    /// (which the offscreen texture resolves).
+    pub fn can_draw_direct(&self) -> bool {
+        self.sample_count == 1
+    }
+
+    fn direct_pipelines(&self, device: &wgpu::Device, spec: ScenePipeline) -> DirectPipelines {
+        let make = |label: &str, transparent: bool, cull: bool| {
+            scene_pipeline(
+                device,
+                &self.module,
+                &self.layout,
+                spec,
+                label,
+                transparent,
+                cull,
+            )
+        };
+        let bg = palette::BACKGROUND;
+        // The background colour as the target stores it (sRGB-encoded either way: an sRGB
+        // target encodes the linear value written).
+        let colour = if spec.format.is_srgb() {
+            bg.map(|c| srgb_to_linear(c) as f32)
+        } else {
+            bg
+        };
+        let constants = [
+            ("BG_R", f64::from(colour[0])),
+            ("BG_G", f64::from(colour[1])),
+            ("BG_B", f64::from(colour[2])),
+        ];
+        let flip = [("FLIP_Y", 0.0)];
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("ballpass 3d background"),
+            bind_group_layouts: &[],
+            immediate_size: 0,
+        });
+        let background = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("ballpass 3d background"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &self.blit_module,
+                entry_point: Some("vs_main"),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: &flip,
+                    ..Default::default()
+                },
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(false),
+                depth_compare: Some(wgpu::CompareFunction::Always),
+                stencil: wgpu::StencilState::default(),
+                bias: wgpu::DepthBiasState::default(),
+            }),
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &self.blit_module,
+                entry_point: Some("fs_background"),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: &constants,
+                    ..Default::default()
+                },
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: spec.format,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        DirectPipelines {
+            spec,
+            opaque: make("ballpass opaque, two-sided, direct", false, false),
+            opaque_culled: make("ballpass opaque, direct", false, true),
+            transparent: make("ballpass trail, direct", true, false),
+            background,
         }
     }
 
@@ -647,12 +954,12 @@ impl SceneRenderer {
             multisample: wgpu::MultisampleState::default(),
             fragment: Some(wgpu::FragmentState {
                 module: &self.blit_module,
-                entry_point: Some(match (format.is_srgb(), RAW_VIEWS) {
-                    (true, true) => "fs_linear",
-                    (false, true) => "fs_gamma",
-                    // Sampled through the sRGB view: the texels arrive decoded.
-                    (true, false) => "fs_gamma",
-                    (false, false) => "fs_encode",
+                // The texels arrive sRGB-encoded (the raw view of an sRGB texture, or a
+                // non-sRGB texture the shader encoded into).
+                entry_point: Some(if format.is_srgb() {
+                    "fs_linear"
+                } else {
+                    "fs_gamma"
                 }),
                 compilation_options: wgpu::PipelineCompilationOptions::default(),
                 targets: &[Some(wgpu::ColorTargetState {

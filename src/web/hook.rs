@@ -41,8 +41,9 @@ pub struct HookState {
     /// Mean milliseconds per frame over the last 60 frames: tick (the physics), acquire, panel
     /// data and input, layout, tessellate, encode and submit, present.
     pub stages_ms: Vec<f64>,
-    /// Whether the kept panels are copied into the canvas (its texture allows COPY_DST), and
-    /// panel regions drawn per paint through them.
+    /// Whether panels are kept between frames (in the canvas itself where it is drawn into
+    /// directly, `frame::cache::InPlace`; or copied in where its texture allows COPY_DST), and
+    /// the panel regions drawn again per paint (of 6).
     pub panel_cache: (bool, f64),
     /// egui's draw calls, vertices and indices in the last frame.
     pub egui_counts: (usize, usize, usize),

@@ -23,3 +23,25 @@ pub(crate) fn canvas() -> Option<web_sys::HtmlCanvasElement> {
         .dyn_into()
         .ok()
 }
+
+/// Creates `canvas`'s WebGL2 context with the attributes the page wants, before wgpu asks for
+/// it (a canvas keeps the attributes of its first `getContext`; wgpu's GL backend asks only for
+/// `antialias: false`). Opaque (`alpha: false`): Chromium composites an opaque canvas without
+/// blending it over the page. No depth or stencil buffer: the 3D view draws into a texture of
+/// its own with its own depth buffer, and egui needs neither, so the browser does not clear
+/// (and keep) a 1280×720 depth-stencil buffer every frame.
+pub(crate) fn prepare_webgl2_context(canvas: &web_sys::HtmlCanvasElement) {
+    let options = js_sys::Object::new();
+    for (key, value) in [
+        ("antialias", wasm_bindgen::JsValue::FALSE),
+        ("alpha", wasm_bindgen::JsValue::FALSE),
+        ("depth", wasm_bindgen::JsValue::TRUE),
+        ("stencil", wasm_bindgen::JsValue::FALSE),
+        ("preserveDrawingBuffer", wasm_bindgen::JsValue::TRUE),
+        ("powerPreference", "high-performance".into()),
+    ] {
+        let _ = js_sys::Reflect::set(&options, &key.into(), &value);
+    }
+    // A failure here leaves the context to wgpu, which reports it.
+    let _ = canvas.get_context_with_context_options("webgl2", &options);
+}

@@ -24,6 +24,8 @@ pub mod layout_ids {
     pub const CONTACTS: &str = "ballpass.layout.contacts";
     /// The bottom panel's rect (points).
     pub const BOTTOM_PANEL: &str = "ballpass.layout.bottom_panel";
+    /// The live spectrum's place in the right panel, its heading included (points).
+    pub const SPECTRUM: &str = "ballpass.layout.spectrum";
 }
 
 /// Width of a section's value column: what is left beside a label column of `label_w` points.

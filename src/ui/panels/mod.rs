@@ -140,9 +140,31 @@ pub fn right_panel(
         .show(ui, |ui| {
             let h = ui.available_height();
             panel_scroll(ui, "plots", |ui| {
-                ui.strong("Live spectrum")
+                // The spectrum (changing at the analysis' rate) is a region of its own for the
+                // kept panels, so that the waterfall below it (changing only as a sweep runs)
+                // is not drawn again with it: its heading and plot get exactly this rectangle,
+                // and everything in it is clipped to it.
+                let plot_h = (0.46 * h - 30.0).max(110.0);
+                let heading_h = ui.text_style_height(&egui::TextStyle::Body);
+                let (rect, _) = ui.allocate_exact_size(
+                    egui::vec2(
+                        ui.available_width(),
+                        heading_h + ui.spacing().item_spacing.y + plot_h,
+                    ),
+                    egui::Sense::hover(),
+                );
+                let clip = rect.intersect(ui.clip_rect());
+                record_rect(ui.ctx(), controls::layout_ids::SPECTRUM, clip);
+                let mut child = ui.new_child(
+                    egui::UiBuilder::new()
+                        .max_rect(rect)
+                        .layout(egui::Layout::top_down(egui::Align::Min)),
+                );
+                child.set_clip_rect(clip);
+                child
+                    .strong("Live spectrum")
                     .on_hover_text("The spectrum over the last half second, updated continuously.");
-                plots::spectrum(ui, data, (0.46 * h - 30.0).max(110.0));
+                plots::spectrum(&mut child, data, plot_h);
                 ui.horizontal(|ui| {
                     ui.strong("Waterfall");
                     ui.selectable_value(&mut state.waterfall_axis, Axis::X, "x");

@@ -39,6 +39,8 @@ pub fn central_view(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData) {
             ui.painter().add(egui_wgpu::Callback::new_paint_callback(
                 rect,
                 SceneCallback {
+                    rect,
+                    clip: ui.clip_rect(),
                     snapshot: scene.clone(),
                     camera: state.camera,
                     size_px,
