@@ -195,12 +195,15 @@ impl App {
 fn gfx_for(surface: WindowSurface, scene_scale: Option<f32>) -> Gfx {
     {
         let msaa = default_msaa_4x(&surface.gpu.adapter);
+        let scene_scale_asked = scene_scale;
         let scene_scale = scene_scale.unwrap_or_else(|| default_scene_scale(&surface.gpu.adapter));
         let mut frame =
             FrameRenderer::new(&surface.gpu.device, surface.format(), msaa, scene_scale);
         frame.set_flip_y(surface.draws_into_canvas());
         frame.set_target_keeps_pixels(surface.draws_into_canvas());
-        frame.set_scene_direct(surface.draws_into_canvas());
+        // The 3D view straight into the canvas, unless a link asked for its internal
+        // resolution (`scene_scale`, which only the offscreen view has).
+        frame.set_scene_direct(surface.draws_into_canvas() && scene_scale_asked.is_none());
         let egui_state = egui_winit::State::new(
             frame.ctx.clone(),
             egui::ViewportId::ROOT,

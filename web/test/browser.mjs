@@ -271,6 +271,28 @@ try {
     report.webgpu = { failed: String(e).slice(0, 300) };
   }
   console.log(`WebGPU (not gated): ${JSON.stringify(report.webgpu)}`);
+  // 3. WebGL2 rasterised by Mesa's llvmpipe (ANGLE's GL-EGL backend over the Mesa that the
+  // native tests use) instead of Chromium's own SwiftShader: the frame rate of the same page,
+  // measured as the present=canvas figure above (reported, not gated: a browser setting).
+  try {
+    await session([...common, '--use-angle=gl-egl', '--ignore-gpu-blocklist'], '', async (page, errors) => {
+      await page.goto(base + '?rpm=2500&backend=webgl2');
+      const s = await waitFor(page, (s) => s.frames_drawn >= 20 || (s.error && !s.backend), 60000, '20 frames on llvmpipe');
+      await sleep(3000);
+      const pa = await page.evaluate(() => window.ballpass.state());
+      await sleep(5000);
+      const pb = await page.evaluate(() => window.ballpass.state());
+      const shot = await page.screenshot();
+      fs.writeFileSync(path.join(outDir, 'page-llvmpipe.png'), shot);
+      const st = await pixelStats(page, shot);
+      report.llvmpipe = { adapter: s.adapter, present: s.present, fps: (pb.frames_drawn - pa.frames_drawn) / 5,
+        upright_with_balls: st.green > 300 && st.grey > 300 && st.green_mean_y > st.grey_mean_y + 50,
+        colours: st.colours, console_errors: errors.slice(0, 3) };
+    });
+  } catch (e) {
+    report.llvmpipe = { failed: String(e).slice(0, 300) };
+  }
+  console.log(`WebGL2 on Mesa llvmpipe (not gated): ${JSON.stringify(report.llvmpipe)}`);
 } catch (e) {
   check('the browser test ran', false, String(e));
 } finally {
