@@ -435,17 +435,18 @@ fn missing_adapter_names_the_packages() {
     assert!(!out_file.exists());
 }
 
-/// Kept panels (issue #15): a sequence of frames drawn through the panel cache is the sequence
-/// drawn in full, and panels that did not change were not drawn again. Between frames the
-/// simulation advances 1/60 s (the animation, the contact table and the top bar change every
-/// frame); the analysis publishes every third frame (as the app's worker does, every 40 ms),
-/// so the plots change then; the left panel does not change at all.
-#[test]
-fn kept_panels_give_the_frames_drawn_in_full() {
-    let size = [960, 540];
+/// Nine frames of `6203-inner-race-fault` at 3050 rpm drawn through `kept` (a renderer that
+/// keeps its panels) and by one that draws everything every frame: each frame's pixels are the
+/// same (at most 20 differ by more than 2 levels: rounding where blends meet) and the regions
+/// drawn again are those that changed ([`check_redraws`]). Between frames the simulation
+/// advances 1/60 s (the animation, the contact table and the top bar change every frame); the
+/// analysis publishes every third frame (as the app's worker does, every 40 ms), so the plots
+/// change then; the left panel does not change at all. Returns `kept`'s regions drawn and
+/// frames.
+fn nine_frames_as_drawn_in_full(kept: &mut Headless, what: &str) -> (u64, u64) {
+    let size = kept.size();
     let (s, mut l) = live("6203-inner-race-fault", 3050.0, 0.5);
     let state = ui_state_for(&s, View::Front, BallColoring::Regime, 40.0);
-    let mut cached = Headless::new(size, true, Msaa::Off).expect("adapter");
     let mut full = Headless::new(size, true, Msaa::Off).expect("adapter");
     full.set_panel_cache(false);
     let mut data = panel_data(&mut l, &state, true);
@@ -460,7 +461,7 @@ fn kept_panels_give_the_frames_drawn_in_full() {
             data.contacts = fresh.contacts;
             data.rpm_now = fresh.rpm_now;
         }
-        let a = cached.render(&mut state.clone(), &data).expect("cached");
+        let a = kept.render(&mut state.clone(), &data).expect("kept");
         let b = full.render(&mut state.clone(), &data).expect("full");
         let differing = a
             .chunks_exact(4)
@@ -469,23 +470,20 @@ fn kept_panels_give_the_frames_drawn_in_full() {
             .count();
         assert!(
             differing <= 20,
-            "frame {i}: {differing} pixels differ between the kept panels and the full drawing"
+            "frame {i}: {differing} pixels differ between {what} and the full drawing"
         );
-        // Regions: 0 top bar, 1 left, 2 right, 3 contact table, 4 bottom, 5 spectrum. After
-        // the first frames (egui measures and uploads its font), a frame without a
-        // publication draws only the contact table again; one with a publication also the
-        // plots (the spectrum and the bottom panel) and the top bar (its time), never the left
-        // panel nor the rest of the right one (the waterfall).
-        let redrawn = cached.last_panel_redraws();
-        check_redraws(i, &redrawn);
+        check_redraws(i, &kept.last_panel_redraws());
     }
-    let (_, frames) = cached.panel_redraws();
-    assert_eq!(frames, 9);
     assert_eq!(full.panel_redraws(), (0, 0));
+    kept.panel_redraws()
 }
 
-/// What the two kept-panel tests expect of frame `i`'s redrawn regions (0 top bar, 1 left,
-/// 2 right, 3 contact table, 4 bottom, 5 spectrum), from the third frame on.
+/// What the kept-panel tests expect of frame `i`'s redrawn regions (0 top bar, 1 left, 2 right,
+/// 3 contact table, 4 bottom, 5 spectrum), from the third frame on (the first ones, egui
+/// measuring and uploading its font, draw everything): a frame without a publication draws
+/// only the contact table again; one with a publication also the plots (the spectrum and the
+/// bottom panel) and the top bar (its time), never the left panel nor the rest of the right
+/// one (the waterfall).
 fn check_redraws(i: usize, redrawn: &[usize]) {
     if i < 2 {
         return;
@@ -504,46 +502,26 @@ fn check_redraws(i: usize, redrawn: &[usize]) {
     }
 }
 
+/// Kept panels (issue #15): frames drawn through the panel cache (a texture of kept panels
+/// copied into the target) are the frames drawn in full, and panels that did not change were
+/// not drawn again.
+#[test]
+fn kept_panels_give_the_frames_drawn_in_full() {
+    let mut cached = Headless::new([960, 540], true, Msaa::Off).expect("adapter");
+    let (_, frames) = nine_frames_as_drawn_in_full(&mut cached, "the kept panels");
+    assert_eq!(frames, 9);
+}
+
 /// Panels kept in the target itself (the browser's canvas, which keeps its pixels between
-/// frames and cannot be copied into; issue #10): the same sequence as the test above, drawn
-/// over what the target already holds, gives the frames drawn in full, and only what changed
-/// is drawn again. A tooltip-like layer drawn over the left panel in one frame and gone in the
-/// next must leave no trace: that panel is drawn again after it.
+/// frames and cannot be copied into; issue #10): the same frames, each drawn over what the
+/// target already holds, are the frames drawn in full, and only what changed is drawn again.
+/// (What crosses a panel's edge and goes, a tooltip, is `frame::cache`'s unit test.)
 #[test]
 fn panels_kept_in_the_target_give_the_frames_drawn_in_full() {
-    let size = [960, 540];
-    let (s, mut l) = live("6203-inner-race-fault", 3050.0, 0.5);
-    let state = ui_state_for(&s, View::Front, BallColoring::Regime, 40.0);
-    let mut kept = Headless::new(size, true, Msaa::Off).expect("adapter");
+    let mut kept = Headless::new([960, 540], true, Msaa::Off).expect("adapter");
     kept.set_target_keeps_pixels(true);
-    let mut full = Headless::new(size, true, Msaa::Off).expect("adapter");
-    full.set_panel_cache(false);
-    let mut data = panel_data(&mut l, &state, true);
-    for i in 0..9 {
-        l.advance(1.0 / 60.0).expect("advance");
-        let fresh = panel_data(&mut l, &state, true);
-        if i % 3 == 0 {
-            data = fresh;
-        } else {
-            data.scene = fresh.scene;
-            data.contacts = fresh.contacts;
-            data.rpm_now = fresh.rpm_now;
-        }
-        let a = kept.render(&mut state.clone(), &data).expect("kept");
-        let b = full.render(&mut state.clone(), &data).expect("full");
-        let differing = a
-            .chunks_exact(4)
-            .zip(b.chunks_exact(4))
-            .filter(|(p, q)| (0..3).any(|k| (p[k] as i32 - q[k] as i32).abs() > 2))
-            .count();
-        assert!(
-            differing <= 20,
-            "frame {i}: {differing} pixels differ between the panels kept in the target and \
-             the full drawing"
-        );
-        check_redraws(i, &kept.last_panel_redraws());
-    }
-    let (redraws, frames) = kept.panel_redraws();
+    let (redraws, frames) =
+        nine_frames_as_drawn_in_full(&mut kept, "the panels kept in the target");
     assert_eq!(frames, 9);
     assert!(
         redraws < 9 * 6,

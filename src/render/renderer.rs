@@ -61,6 +61,18 @@ struct Globals {
     section: [f32; 4],
 }
 
+/// `view` as a pass's depth attachment, cleared to the far plane and not kept.
+fn cleared_depth(view: &wgpu::TextureView) -> wgpu::RenderPassDepthStencilAttachment<'_> {
+    wgpu::RenderPassDepthStencilAttachment {
+        view,
+        depth_ops: Some(wgpu::Operations {
+            load: wgpu::LoadOp::Clear(1.0),
+            store: wgpu::StoreOp::Discard,
+        }),
+        stencil_ops: None,
+    }
+}
+
 /// The instance ranges of one frame's meshes.
 struct Ranges {
     opaque: Vec<(MeshKind, std::ops::Range<u32>)>,
@@ -686,6 +698,13 @@ impl SceneRenderer {
             None => (resolve, None),
         };
         let bg = palette::BACKGROUND;
+        let bg_channel = |k: usize| {
+            if SCENE_ENCODES {
+                f64::from(bg[k])
+            } else {
+                srgb_to_linear(bg[k])
+            }
+        };
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("ballpass scene"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -693,33 +712,17 @@ impl SceneRenderer {
                 resolve_target,
                 ops: wgpu::Operations {
                     // Clear colours are linear for an sRGB target, stored as given otherwise.
-                    load: wgpu::LoadOp::Clear(if SCENE_ENCODES {
-                        wgpu::Color {
-                            r: f64::from(bg[0]),
-                            g: f64::from(bg[1]),
-                            b: f64::from(bg[2]),
-                            a: 1.0,
-                        }
-                    } else {
-                        wgpu::Color {
-                            r: srgb_to_linear(bg[0]),
-                            g: srgb_to_linear(bg[1]),
-                            b: srgb_to_linear(bg[2]),
-                            a: 1.0,
-                        }
+                    load: wgpu::LoadOp::Clear(wgpu::Color {
+                        r: bg_channel(0),
+                        g: bg_channel(1),
+                        b: bg_channel(2),
+                        a: 1.0,
                     }),
                     store: wgpu::StoreOp::Store,
                 },
                 depth_slice: None,
             })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &targets.depth,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Discard,
-                }),
-                stencil_ops: None,
-            }),
+            depth_stencil_attachment: Some(cleared_depth(&targets.depth)),
             timestamp_writes: None,
             occlusion_query_set: None,
             multiview_mask: None,
@@ -796,14 +799,7 @@ impl SceneRenderer {
                 },
                 depth_slice: None,
             })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &targets.depth,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Discard,
-                }),
-                stencil_ops: None,
-            }),
+            depth_stencil_attachment: Some(cleared_depth(&targets.depth)),
             timestamp_writes: None,
             occlusion_query_set: None,
             multiview_mask: None,
