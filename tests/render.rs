@@ -435,6 +435,14 @@ fn missing_adapter_names_the_packages() {
     assert!(!out_file.exists());
 }
 
+/// How many RGBA pixels of `a` and `b` differ by more than 2 levels in a colour channel.
+fn pixels_differing_by_more_than_2(a: &[u8], b: &[u8]) -> usize {
+    a.chunks_exact(4)
+        .zip(b.chunks_exact(4))
+        .filter(|(p, q)| (0..3).any(|k| (p[k] as i32 - q[k] as i32).abs() > 2))
+        .count()
+}
+
 /// Nine frames of `6203-inner-race-fault` at 3050 rpm drawn through `kept` (a renderer that
 /// keeps its panels) and by one that draws everything every frame: each frame's pixels are the
 /// same (at most 20 differ by more than 2 levels: rounding where blends meet) and the regions
@@ -463,11 +471,7 @@ fn nine_frames_as_drawn_in_full(kept: &mut Headless, what: &str) -> (u64, u64) {
         }
         let a = kept.render(&mut state.clone(), &data).expect("kept");
         let b = full.render(&mut state.clone(), &data).expect("full");
-        let differing = a
-            .chunks_exact(4)
-            .zip(b.chunks_exact(4))
-            .filter(|(p, q)| (0..3).any(|k| (p[k] as i32 - q[k] as i32).abs() > 2))
-            .count();
+        let differing = pixels_differing_by_more_than_2(&a, &b);
         assert!(
             differing <= 20,
             "frame {i}: {differing} pixels differ between {what} and the full drawing"
@@ -556,11 +560,7 @@ fn scene_drawn_into_the_target_gives_the_copied_frames() {
         }
         let a = direct.render(&mut state.clone(), &data).expect("direct");
         let b = full.render(&mut state.clone(), &data).expect("full");
-        let differing = a
-            .chunks_exact(4)
-            .zip(b.chunks_exact(4))
-            .filter(|(p, q)| (0..3).any(|k| (p[k] as i32 - q[k] as i32).abs() > 2))
-            .count();
+        let differing = pixels_differing_by_more_than_2(&a, &b);
         assert!(
             differing <= 20,
             "frame {i}: {differing} pixels differ between the 3D view drawn into the target \

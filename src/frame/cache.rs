@@ -11,6 +11,7 @@
 //! panel's edge — is drawn over it as before, so the result is the frame drawn in full (tested
 //! pixel for pixel in `tests/render.rs`).
 
+use std::borrow::Cow;
 use std::hash::Hasher;
 
 use egui::epaint::{ClippedPrimitive, Primitive};
@@ -60,8 +61,8 @@ pub fn partition(jobs: &[ClippedPrimitive], panels: &[egui::Rect]) -> Vec<Option
 }
 
 /// The hash of each panel's primitives (with the panel's rectangle and the scale), in order.
-pub fn group_hashes(
-    jobs: &[ClippedPrimitive],
+pub fn group_hashes<'a>(
+    jobs: impl IntoIterator<Item = &'a ClippedPrimitive>,
     groups: &[Option<usize>],
     panels: &[egui::Rect],
     pixels_per_point: f32,
@@ -76,7 +77,7 @@ pub fn group_hashes(
             h
         })
         .collect();
-    for (j, g) in jobs.iter().zip(groups) {
+    for (j, g) in jobs.into_iter().zip(groups) {
         let (Some(g), Primitive::Mesh(m)) = (g, &j.primitive) else {
             continue;
         };
@@ -117,10 +118,10 @@ fn changed_panels(
 
 /// Appends to `list` each panel of `changed` in order: a fill of `fill` over its rectangle,
 /// then its primitives in egui's order.
-fn push_panels(
+fn push_panels<J: std::borrow::Borrow<ClippedPrimitive>>(
     list: &mut Vec<ClippedPrimitive>,
     changed: &[usize],
-    jobs: &[ClippedPrimitive],
+    jobs: &[J],
     groups: &[Option<usize>],
     panels: &[egui::Rect],
     fill: egui::Color32,
@@ -131,7 +132,7 @@ fn push_panels(
             jobs.iter()
                 .zip(groups)
                 .filter(|(_, gg)| **gg == Some(g))
-                .map(|(j, _)| j.clone()),
+                .map(|(j, _)| j.borrow().clone()),
         );
     }
 }
@@ -154,7 +155,7 @@ fn drawn_bounds(job: &ClippedPrimitive) -> Option<egui::Rect> {
             if m.indices.is_empty() {
                 return None;
             }
-            egui::Rect::from_points(&m.vertices.iter().map(|v| v.pos).collect::<Vec<_>>())
+            m.calc_bounds()
         }
         Primitive::Callback(c) => c.rect,
     };
@@ -282,13 +283,15 @@ impl InPlace {
         let outer: Vec<usize> = (0..panels.len())
             .filter(|&g| !(0..panels.len()).any(|h| h != g && panels[h].contains_rect(panels[g])))
             .collect();
-        let mut split: Vec<ClippedPrimitive> = Vec::with_capacity(jobs.len() + 8);
+        // The panels' own primitives borrowed (most of them, hashed every frame and drawn only
+        // when their panel changed), the pieces split off owned.
+        let mut split: Vec<Cow<'_, ClippedPrimitive>> = Vec::with_capacity(jobs.len() + 8);
         let mut split_groups: Vec<Option<usize>> = Vec::with_capacity(jobs.len() + 8);
         let mut views: Vec<egui::Rect> = Vec::new();
         let mut outside = false;
         for (j, g) in jobs.iter().zip(groups) {
             if g.is_some() {
-                split.push(j.clone());
+                split.push(Cow::Borrowed(j));
                 split_groups.push(*g);
                 continue;
             }
@@ -304,7 +307,7 @@ impl InPlace {
                     outside = true;
                 }
                 views.push(c.rect.intersect(j.clip_rect));
-                split.push(j.clone());
+                split.push(Cow::Borrowed(j));
                 split_groups.push(None);
                 continue;
             }
@@ -314,7 +317,7 @@ impl InPlace {
             let mut covered = 0.0;
             for (h, p) in panels.iter().enumerate() {
                 if overlap(b, *p) {
-                    split.push(clipped(j, *p));
+                    split.push(Cow::Owned(clipped(j, *p)));
                     split_groups.push(Some(h));
                 }
                 if outer.contains(&h) {
@@ -322,7 +325,7 @@ impl InPlace {
                 }
             }
             if overlap(b, centre) {
-                split.push(clipped(j, centre));
+                split.push(Cow::Owned(clipped(j, centre)));
                 split_groups.push(None);
             }
             covered += area(drawn.intersect(pixels(centre, ppp)));
@@ -330,7 +333,7 @@ impl InPlace {
                 outside = true;
             }
         }
-        let hashes = group_hashes(&split, &split_groups, panels, ppp);
+        let hashes = group_hashes(split.iter().map(|j| j.as_ref()), &split_groups, panels, ppp);
         let kept = Some((screen.size_in_pixels, ppp.to_bits()));
         let same_rects = self.drawn.len() == panels.len()
             && self.drawn.iter().zip(panels).all(|((a, _), b)| a == b);
@@ -360,7 +363,7 @@ impl InPlace {
                 .into_iter()
                 .zip(split_groups)
                 .filter(|(_, g)| g.is_none())
-                .map(|(j, _)| j),
+                .map(|(j, _)| j.into_owned()),
         );
         Plan::Over(list)
     }

@@ -847,49 +847,26 @@ impl SceneRenderer {
             ("BG_G", f64::from(colour[1])),
             ("BG_B", f64::from(colour[2])),
         ];
-        let flip = [("FLIP_Y", 0.0)];
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("ballpass 3d background"),
             bind_group_layouts: &[],
             immediate_size: 0,
         });
-        let background = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("ballpass 3d background"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &self.blit_module,
-                entry_point: Some("vs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &flip,
-                    ..Default::default()
-                },
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: Some(wgpu::DepthStencilState {
+        let background = self.fullscreen_pipeline(
+            device,
+            "ballpass 3d background",
+            &layout,
+            false,
+            ("fs_background", &constants),
+            spec.format,
+            Some(wgpu::DepthStencilState {
                 format: DEPTH_FORMAT,
                 depth_write_enabled: Some(false),
                 depth_compare: Some(wgpu::CompareFunction::Always),
                 stencil: wgpu::StencilState::default(),
                 bias: wgpu::DepthBiasState::default(),
             }),
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &self.blit_module,
-                entry_point: Some("fs_background"),
-                compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &constants,
-                    ..Default::default()
-                },
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: spec.format,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        );
         DirectPipelines {
             spec,
             opaque: make("ballpass opaque, two-sided, direct", false, false),
@@ -931,11 +908,43 @@ impl SceneRenderer {
         if self.blit_pipelines.contains_key(&key) {
             return;
         }
-        let flip = [("FLIP_Y", f64::from(u8::from(self.flip_y)))];
         self.blit_pipelines.clear();
-        let p = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("ballpass blit"),
-            layout: Some(&self.blit_pipeline_layout),
+        // The texels arrive sRGB-encoded (the raw view of an sRGB texture, or a non-sRGB
+        // texture the shader encoded into).
+        let entry = if format.is_srgb() {
+            "fs_linear"
+        } else {
+            "fs_gamma"
+        };
+        let p = self.fullscreen_pipeline(
+            device,
+            "ballpass blit",
+            &self.blit_pipeline_layout,
+            self.flip_y,
+            (entry, &[]),
+            format,
+            None,
+        );
+        self.blit_pipelines.insert(key, p);
+    }
+
+    /// A pipeline of `shaders/blit.wgsl`'s full-screen triangle (`vs_main`, mirrored in y when
+    /// `flip_y`) drawing `fragment` (entry point, override constants) unblended into `format`.
+    #[allow(clippy::too_many_arguments)]
+    fn fullscreen_pipeline(
+        &self,
+        device: &wgpu::Device,
+        label: &str,
+        layout: &wgpu::PipelineLayout,
+        flip_y: bool,
+        (entry, constants): (&str, &[(&str, f64)]),
+        format: wgpu::TextureFormat,
+        depth_stencil: Option<wgpu::DepthStencilState>,
+    ) -> wgpu::RenderPipeline {
+        let flip = [("FLIP_Y", f64::from(u8::from(flip_y)))];
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(label),
+            layout: Some(layout),
             vertex: wgpu::VertexState {
                 module: &self.blit_module,
                 entry_point: Some("vs_main"),
@@ -946,18 +955,15 @@ impl SceneRenderer {
                 buffers: &[],
             },
             primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
+            depth_stencil,
             multisample: wgpu::MultisampleState::default(),
             fragment: Some(wgpu::FragmentState {
                 module: &self.blit_module,
-                // The texels arrive sRGB-encoded (the raw view of an sRGB texture, or a
-                // non-sRGB texture the shader encoded into).
-                entry_point: Some(if format.is_srgb() {
-                    "fs_linear"
-                } else {
-                    "fs_gamma"
-                }),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
+                entry_point: Some(entry),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants,
+                    ..Default::default()
+                },
                 targets: &[Some(wgpu::ColorTargetState {
                     format,
                     blend: None,
@@ -966,8 +972,7 @@ impl SceneRenderer {
             }),
             multiview_mask: None,
             cache: None,
-        });
-        self.blit_pipelines.insert(key, p);
+        })
     }
 }
 
