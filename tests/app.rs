@@ -1,4 +1,4 @@
-//! The app's real panels driven with egui_kittest (issue #4): the speed slider changes the
+//! The app's real panels driven with egui_kittest: the speed slider changes the
 //! simulation's target and moves the spectrum's strongest line to the new BPF; a full sweep
 //! starts and is cancelled; an invalid value is refused. The analysis runs inline here, so
 //! simulated time advances only when the test ticks the controller.
@@ -129,7 +129,7 @@ fn an_invalid_scenario_is_refused_in_the_ui() {
     assert!(h.query_by_label_contains("shaft.mass_kg = -1").is_some());
 }
 
-/// Save writes the scenario that runs, speed included (issue #9: it used to write the preset's
+/// Save writes the scenario that runs, speed included (it used to write the preset's
 /// speed), and opening that file runs it at that speed.
 #[test]
 fn save_round_trips_the_running_state() {
@@ -173,7 +173,7 @@ fn save_round_trips_the_running_state() {
 /// An edit is carried out with the least work its kind needs: a speed change builds nothing and
 /// solves no equilibrium; a mass change builds nothing and solves the static equilibria of the
 /// feasibility check (a ball at the bottom, then 13 positions over half a ball pass, each
-/// started from its neighbour); a material change builds the model once (issues #9, #8).
+/// started from its neighbour); a material change builds the model once.
 /// Counted with the physics' work counters, analysis inline.
 #[test]
 fn edits_cost_what_their_kind_needs() {
@@ -240,7 +240,7 @@ fn drawing_the_slider_keeps_an_exact_speed() {
     assert!((h.state().0.display().sim().target_shaft_speed_rpm() - 1234.5).abs() < 1e-9);
 }
 
-/// A measured record opened in the app (issue #12): typed into the "Measured record" section
+/// A measured record opened in the app: typed into the "Measured record" section
 /// and opened with its button, it is compared in the background while the UI keeps drawing;
 /// then the window shows both verdicts, and the record's is the literature's (record 105:
 /// inner race) beside the running 6205's healthy simulation ("none").
@@ -307,7 +307,7 @@ fn a_measured_record_opens_beside_the_simulation() {
     assert!(h.state().0.measured().is_none());
 }
 
-/// The "listen" toggle (issue #13): on a machine with a sound card the sound starts and stops
+/// The "listen" toggle: on a machine with a sound card the sound starts and stops
 /// with it; without one (CI) it says so, switches itself off and the app goes on — never a
 /// panic, never a frozen frame.
 #[test]
@@ -343,7 +343,7 @@ fn listen_toggle_plays_or_says_why_not() {
     c.tick(0.01);
 }
 
-/// The Dynamics section (issue #11): at the paper's 3050 rpm the live Poincaré section fills and
+/// The Dynamics section: at the paper's 3050 rpm the live Poincaré section fills and
 /// is classified period-1; a bifurcation diagram started from the panel runs in the background
 /// with a progress bar, the UI still drawing, and arrives with both branches at every speed.
 #[test]
@@ -396,7 +396,7 @@ fn dynamics_section_shows_the_live_section_and_a_bifurcation_diagram() {
     assert_eq!(data.status.as_deref(), Some("bifurcation diagram done"));
 }
 
-/// A bifurcation diagram against a key other than the speed (issue #11): the radial clearance
+/// A bifurcation diagram against a key other than the speed: the radial clearance
 /// from 0 to 10 µm at the running speed, each value's model built from the running scenario in
 /// the background; the diagram's values are the clearances (m), and the running scenario's
 /// clearance is the value marked on it.
@@ -452,7 +452,7 @@ fn a_bifurcation_diagram_varies_any_editor_key() {
     );
 }
 
-/// A full sweep continued up and down (issue #11): the panel's mode runs both continuations in
+/// A full sweep continued up and down: the panel's mode runs both continuations in
 /// the background; the waterfall takes the up sweep and the right panel draws both resonance
 /// curves (one per direction, every speed).
 #[test]

@@ -1,4 +1,4 @@
-//! The sound of the bearing (issue #13): `ballpass audio` writes a WAV of the requested rate
+//! The sound of the bearing: `ballpass audio` writes a WAV of the requested rate
 //! and length whose spectrum peaks at the BPF, a run-up's BPF rises, and a faulty bearing knocks
 //! (its sound is impulsive where the healthy one's is a hum).
 

@@ -1,4 +1,4 @@
-//! The binary's handling of bad input (issue #2, item 2): every class of invalid value is
+//! The binary's handling of bad input: every class of invalid value is
 //! rejected before anything runs, with a message naming the key, the value and the allowed
 //! range, exit code 2, and no panic or backtrace. Also the happy paths' output shape.
 
@@ -168,7 +168,7 @@ fn negative_mass() {
     );
 }
 
-/// A wrong type is named in words, not Rust's (issue #8: "expected f64", "struct
+/// A wrong type is named in words, not Rust's ("expected f64", "struct
 /// GeometryFile").
 #[test]
 fn wrong_type() {
@@ -191,7 +191,7 @@ fn wrong_type() {
     );
 }
 
-/// The literal Table 1 raceway diameters (physics.md §2) are caught as inconsistent.
+/// The literal Table 1 raceway diameters (docs/model.md §2) are caught as inconsistent.
 #[test]
 fn literal_table_1_is_caught() {
     rejects(
@@ -461,7 +461,7 @@ fn runup_and_envelope_commands() {
 }
 
 /// The paper's figures appear beside the model's only for a scenario that reproduces the paper
-/// (the seed's preset says so), not for every bearing (issue #14).
+/// (the seed's preset says so), not for every bearing.
 #[test]
 fn paper_comparison_only_for_the_seed_case() {
     let out = ballpass(&["modal"]);
@@ -478,7 +478,7 @@ fn paper_comparison_only_for_the_seed_case() {
 }
 
 /// `spectrum --envelope` reports the envelope at the fault frequencies in m/s², not a
-/// displacement at the BPF (issue #14).
+/// displacement at the BPF.
 #[test]
 fn envelope_reports_fault_lines_in_its_unit() {
     let out = ballpass(&[
@@ -527,7 +527,7 @@ fn envelope_reports_fault_lines_in_its_unit() {
 }
 
 /// The drawing-only keys may be left out (defaults from the geometry); given, they are still
-/// checked (issue #14).
+/// checked.
 #[test]
 fn drawing_keys_are_optional() {
     let dir = std::env::temp_dir().join(format!("ballpass-drawing-{}", std::process::id()));
@@ -566,7 +566,7 @@ fn drawing_keys_are_optional() {
 
 /// With no static load and no clearance a Hertz contact has no stiffness, so there is no
 /// linear natural frequency: `modal` says so instead of printing 0 Hz or a free-vibration peak
-/// that is not there (issues #8, #14).
+/// that is not there.
 #[test]
 fn no_preload_means_no_natural_frequency_and_says_so() {
     let out = ballpass(&["modal", "--set", "shaft.gravity_m_s2=0"]);

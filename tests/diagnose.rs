@@ -1,4 +1,4 @@
-//! Diagnosis (issue #12): the shared CWRU records get the verdicts the literature gives them,
+//! Diagnosis: the shared CWRU records get the verdicts the literature gives them,
 //! the simulated 6205 with realism on gets the verdict of its defect from the same command, and
 //! the simulated fault lines lie where the measured ones are.
 //!

@@ -1,4 +1,4 @@
-//! Faulty bearings and elasto-plastic contact in the dynamics (issue #5).
+//! Faulty bearings and elasto-plastic contact in the dynamics.
 //!
 //! Envelope analysis of the acceleration (band 2–10 kHz, Hilbert envelope, spectrum) at
 //! 3050 rpm, 2 s records (0.5 Hz bins): each fault's characteristic line is found within one

@@ -1,4 +1,4 @@
-//! Nothing half-written, nothing unbounded (issue #8), tried on the binary: a failed or
+//! Nothing half-written, nothing unbounded, tried on the binary: a failed or
 //! interrupted export (an error, SIGINT, SIGTERM, a full disk, a failed rename) leaves no file
 //! and no temporary file; output paths and costs are checked before any work (exit 2, the flag
 //! named, within a second); messages name files once and use no Rust type names.
@@ -336,7 +336,7 @@ fn messages_a_person_understands() {
     assert_eq!(err.matches("No such file").count(), 1, "{err}");
 }
 
-/// Animations, WAVs and sensor exports are written whole or not at all (issue #13): a disk that
+/// Animations, WAVs and sensor exports are written whole or not at all: a disk that
 /// fills up leaves no GIF, animated PNG, WAV or CSV and no temporary; an MP4 without ffmpeg is
 /// refused before any work, naming the package.
 #[test]

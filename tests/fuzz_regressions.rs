@@ -1,4 +1,4 @@
-//! Every input a fuzz run found (fuzz/run.sh, issue #8) replayed through the fuzz targets' own
+//! Every input a fuzz run found (fuzz/run.sh) replayed through the fuzz targets' own
 //! checks: `tests/fuzz/scenario_toml/*` as scenario files, `tests/fuzz/set_overrides/*` as
 //! `--set` lines. Each was a failure when found; what it found is named in its file name:
 //! - `u64-too-large.toml`: a whole number past 2^64 got TOML's "u64 value was too large" (now a

@@ -1,4 +1,4 @@
-//! The crate's layers only look down (issue #9): each top-level module of `src/` uses only the
+//! The crate's layers only look down: each top-level module of `src/` uses only the
 //! modules listed before it in `LAYERS` (the order `src/lib.rs` documents), so there is no
 //! import cycle. Test modules (`#[cfg(test)]` to the end of a file) may use anything.
 

@@ -1,4 +1,4 @@
-//! Projector sizes (issue #15): the app's real panels laid out by egui at the sizes a classroom
+//! Projector sizes: the app's real panels laid out by egui at the sizes a classroom
 //! uses — 1280×720, 1366×768 and 1920×1080 pixels, each at UI scale 1 and 1.5 — and checked
 //! through egui's own layout (the AccessKit tree egui_kittest reads, widget rects in points):
 //!
@@ -20,7 +20,7 @@ use egui_kittest::kittest::NodeT;
 
 type Ctx = (Controller, PlotCache);
 
-/// The six size/scale pairs of the issue: window pixels and UI scale (pixels per point).
+/// The six classroom size/scale pairs: window pixels and UI scale (pixels per point).
 const SIZES: [([f32; 2], f32); 6] = [
     ([1280.0, 720.0], 1.0),
     ([1280.0, 720.0], 1.5),
@@ -205,7 +205,7 @@ fn check_reachable(h: &mut Harness<'static, Ctx>, panel_key: &str, what: &str, m
     );
 }
 
-/// Requirement 2 of issue #15 at all six sizes, on the preset with the most controls shown (a
+/// Every control reachable and unclipped at all six sizes, on the preset with the most controls shown (a
 /// faulty bearing adds the "defects on" switch and the fault frequencies).
 #[test]
 fn every_control_is_reachable_and_unclipped_at_classroom_sizes() {
@@ -219,7 +219,7 @@ fn every_control_is_reachable_and_unclipped_at_classroom_sizes() {
                 .flat_map(|w| [w.name, w.value])
                 .collect()
         };
-        // The derived quantities the issue found hidden are in the panel (reachable is checked
+        // The derived quantities once found hidden are in the panel (reachable is checked
         // below), and so is the screenshot button.
         for needed in [
             "target speed",

@@ -1,4 +1,4 @@
-//! Every shipped lesson walked as a teacher clicks through it (issue #13): in the app's real
+//! Every shipped lesson walked as a teacher clicks through it: in the app's real
 //! panels (egui_kittest), the lesson starts, each step's scenario validates and runs, the panel
 //! says "step k of n", each highlighted line is placed in the step's spectrum panel (and an
 //! excitation line — the BPF — is a real line of its spectrum), a step's stated verdict is the

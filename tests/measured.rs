@@ -1,4 +1,4 @@
-//! The shared CWRU records (issue #12, part 1) read by `ballpass::measured`: each record's
+//! The shared CWRU records read by `ballpass::measured`: each record's
 //! drive-end channel has the sample count of the data set's README, its first and last samples
 //! and RMS as an independent reader (Python's `struct`, reading the element tags by hand) gave
 //! them, and its speed from the file's RPM variable; a channel a record lacks is an error that

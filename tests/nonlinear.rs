@@ -1,4 +1,4 @@
-//! The nonlinear-dynamics lab (issue #11): Poincaré sections and their classes, the largest
+//! The nonlinear-dynamics lab: Poincaré sections and their classes, the largest
 //! Lyapunov exponent against its analytic value, a known period-doubling case, hysteresis
 //! between up and down continuation, Stribeck's load distribution, the unbalance force, and the
 //! commands' outputs.

@@ -1,4 +1,4 @@
-//! The seed paper's headline results, reproduced by the default preset (issue #2, item 8).
+//! The seed paper's headline results, reproduced by the default preset.
 //!
 //! Only the shaft mass was chosen (so that f_x = 212.40 Hz); f_y and both resonance speeds are
 //! consequences of the model. The pinned values below are what the model gives; their tolerances
@@ -21,7 +21,7 @@ fn default_model() -> Arc<BearingModel> {
     Arc::new(BearingModel::new(&s.assembly).expect("model"))
 }
 
-/// The x natural frequency is the paper's 212.40 Hz within 1 % (the issue's requirement), both
+/// The x natural frequency is the paper's 212.40 Hz within 1 % (the target), both
 /// linearised (ball at the bottom) and read the paper's way off a free vibration.
 #[test]
 fn x_natural_frequency_is_the_papers() {

@@ -1,4 +1,4 @@
-//! An independent code as the reference (issue #14): the public MATLAB model
+//! An independent code as the reference: the public MATLAB model
 //! HakuYuri/Bearing-Dynamics (2-DOF shaft on 8 massless balls, Q = K δ^1.5, K = 1e8 N/m^1.5,
 //! 4 µm clearance, 300 N + 300 N, an 8° × 50 µm outer-race spall, ode45), run under GNU Octave
 //! 7.3 with its support spring set to zero and its speed held at 1500 rpm, and with its own

@@ -506,7 +506,7 @@ fn check_redraws(i: usize, redrawn: &[usize]) {
     }
 }
 
-/// Kept panels (issue #15): frames drawn through the panel cache (a texture of kept panels
+/// Kept panels: frames drawn through the panel cache (a texture of kept panels
 /// copied into the target) are the frames drawn in full, and panels that did not change were
 /// not drawn again.
 #[test]
@@ -517,7 +517,7 @@ fn kept_panels_give_the_frames_drawn_in_full() {
 }
 
 /// Panels kept in the target itself (the browser's canvas, which keeps its pixels between
-/// frames and cannot be copied into; issue #10): the same frames, each drawn over what the
+/// frames and cannot be copied into): the same frames, each drawn over what the
 /// target already holds, are the frames drawn in full, and only what changed is drawn again.
 /// (What crosses a panel's edge and goes, a tooltip, is `frame::cache`'s unit test.)
 #[test]
@@ -533,7 +533,7 @@ fn panels_kept_in_the_target_give_the_frames_drawn_in_full() {
     );
 }
 
-/// The browser's canvas path (issue #10) natively: the 3D view drawn straight into the target
+/// The browser's canvas path natively: the 3D view drawn straight into the target
 /// (its own pass before egui's, the shader encoding sRGB into the non-sRGB target) with the
 /// panels kept in the target, frame after frame, gives the frames drawn the ordinary way (the
 /// view into an offscreen sRGB texture at full resolution, copied in by egui's pass). Both
@@ -583,7 +583,7 @@ fn scene_drawn_into_the_target_gives_the_copied_frames() {
     }
 }
 
-/// The app's measured window (issue #12) as drawn: record 105 opened beside the running 6205,
+/// The app's measured window as drawn: record 105 opened beside the running 6205,
 /// rendered headless at 1280×800 — the window's measured trace (light grey) and simulated
 /// trace (green) are both in the centre, where the 3D view would otherwise be.
 #[test]
@@ -637,7 +637,7 @@ fn measured_window_shows_both_traces() {
     assert!(light > 300 && green > 300, "light {light}, green {green}");
 }
 
-/// `render --frames 12 --out a.gif` (issue #13): a looping GIF of 12 frames of the requested
+/// `render --frames 12 --out a.gif`: a looping GIF of 12 frames of the requested
 /// size, and consecutive frames differ where the balls moved — in the bearing, not in the
 /// background corners (the 3D view alone, slow motion 0.02: the cage turns 5° a frame).
 #[test]

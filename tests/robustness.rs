@@ -1,4 +1,4 @@
-//! Validation is closed (issue #8): random scenarios across the documented ranges either run —
+//! Validation is closed: random scenarios across the documented ranges either run —
 //! static analysis over a ball pass, and a simulation from the static equilibrium at their
 //! speed — or are refused with violations that name keys. A numerical divergence (one that
 //! vanishes at a quarter of the step) is a validation bug: the time-step check let it through.

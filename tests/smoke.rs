@@ -1,4 +1,4 @@
-//! The real binary in a real window under Xvfb (issue #4): it starts, changes the speed by itself
+//! The real binary in a real window under Xvfb: it starts, changes the speed by itself
 //! (`--script-after-s`), writes a screenshot through the headless path, and exits cleanly. CI
 //! installs `xvfb` (see `.ci/run`); without `xvfb-run` this test fails and says so.
 
@@ -80,7 +80,7 @@ fn window_changes_speed_screenshots_and_exits() {
     );
 }
 
-/// SIGTERM ends the app as closing its window does (issue #8): the settings are saved (here the
+/// SIGTERM ends the app as closing its window does: the settings are saved (here the
 /// speed given on the command line), it says so, and it exits with 0. The app runs directly on
 /// an Xvfb display (xvfb-run would not pass the signal on).
 #[cfg(unix)]

@@ -1,4 +1,4 @@
-//! 30 s of the soak run (issue #8): the app's controller driven by random actions — speeds,
+//! 30 s of the soak run: the app's controller driven by random actions — speeds,
 //! ramps, presets, materials, loads valid and refused, defects toggled, sweeps started and
 //! cancelled, waterfalls cleared and exported, scenarios saved and opened, missing and broken
 //! files — with no panic on any thread, and the live heap at the end within 10 % of its value

@@ -1,5 +1,5 @@
 //! A linear spring read back at its analytic frequency through the same RK4 and spectrum path
-//! the bearing uses (issue #2, "tests that must exist").
+//! the bearing uses.
 
 use ballpass::analysis::spectrum::{SpectrumAnalyzer, Window};
 use ballpass::physics::dynamics::rk4_step;

@@ -1,7 +1,7 @@
 //! The fuzz targets' checks, shared with the regression tests (`tests/fuzz_regressions.rs`
 //! replays every input a fuzz run found through the same functions): what every message and
-//! every refusal must satisfy (issue #8, "messages a person understands" and "validation is
-//! closed").
+//! every refusal must satisfy (messages a person understands, and validation is
+//! closed).
 
 #![allow(dead_code)]
 

@@ -1,4 +1,4 @@
-//! Validation is closed (issue #8), coverage-guided: edits of the default preset — any numeric
+//! Validation is closed, coverage-guided: edits of the default preset — any numeric
 //! key set to any number (raw bits, in range, at and just past the range's ends), any material,
 //! contact law and defects — are validated with the full feasibility check. A refusal names the
 //! keys; an accepted case builds its model and runs 2 000 steps from its static equilibrium at

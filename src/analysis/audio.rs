@@ -1,4 +1,4 @@
-//! The sound of the bearing (issue #13): the simulated vibration resampled to an audio rate and
+//! The sound of the bearing: the simulated vibration resampled to an audio rate and
 //! normalised, so that a lecture hall hears the hum of the ball pass and the knock of a spall.
 //!
 //! The signal (the shaft's x displacement or velocity, or the acceleration the sensor chain of

@@ -1,4 +1,4 @@
-//! A measured record beside the simulation (issue #12): the record and the scenario's simulated
+//! A measured record beside the simulation: the record and the scenario's simulated
 //! sensor signal at the record's speed ([`super::sensor`]), each analysed the same way — the
 //! amplitude spectrum (Welch, Hann, 2 s segments: 0.5 Hz lines) and the diagnosis with its
 //! squared envelope spectrum ([`super::diagnose`], each signal in the band its own kurtogram

@@ -1,4 +1,4 @@
-//! Bearing fault diagnosis of one vibration record (issue #12): the demodulation band chosen by
+//! Bearing fault diagnosis of one vibration record: the demodulation band chosen by
 //! the kurtogram, the squared envelope spectrum of that band, the fault lines searched in it
 //! with a tolerance for slip, a score per fault and a verdict. The same function diagnoses a
 //! measured record (the CWRU data) and a simulated one.

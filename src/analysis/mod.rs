@@ -460,7 +460,7 @@ pub fn free_vibration(model: &BearingModel, record_s: f64) -> Result<FreeVibrati
 
 /// The shaft mass (kg) that puts the linearised x natural frequency (ball at the bottom) at
 /// `target_hz`, all else as in `scenario`. For zero clearance and a gravity-only load,
-/// f ∝ (K/M)^{1/3} (physics.md §1), so M ← M (f/f_target)³ converges in one step; loads and
+/// f ∝ (K/M)^{1/3} (docs/model.md §1), so M ← M (f/f_target)³ converges in one step; loads and
 /// clearance break the exact scaling, and the iteration continues until f is within 1e-9. A
 /// target that needs a mass outside `shaft.mass_kg`'s range, or one that would overload the
 /// bearing, is refused with what can be reached.

@@ -1,4 +1,4 @@
-//! The simulated sensor signal (issue #12): what an accelerometer on the bearing's housing would
+//! The simulated sensor signal: what an accelerometer on the bearing's housing would
 //! record, as opposed to the shaft's own acceleration. The chain, after Sawalhi & Randall's
 //! gear–bearing model (MSSP 22, 2008, 1924–1951: a pedestal degree of freedom and a lightly
 //! damped high-frequency "sprung mass" standing for the structure's resonance):

@@ -1,4 +1,4 @@
-//! The app's "listen" toggle (issue #13): the live vibration played through the sound card
+//! The app's "listen" toggle: the live vibration played through the sound card
 //! (cpal; ALSA on Linux). A producer thread runs [`LiveAudio`] — its own simulation at real
 //! time, following the app's target speed and ramp — about [`LEAD_S`] ahead of playback into a
 //! lock-free single-producer ring; the sound card's callback only copies from the ring (a

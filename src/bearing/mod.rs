@@ -35,7 +35,7 @@ pub struct Geometry {
 }
 
 impl Geometry {
-    /// Inner raceway (groove bottom) diameter d_i = d_m − D − c_r, m (physics.md §2).
+    /// Inner raceway (groove bottom) diameter d_i = d_m − D − c_r, m (docs/model.md §2).
     pub fn inner_raceway_diameter_m(&self) -> f64 {
         self.pitch_diameter_m - self.ball_diameter_m - self.radial_clearance_m
     }
@@ -69,9 +69,9 @@ pub enum ContactModelKind {
     /// Harris' elliptical Hertz contact, Q = K δ^{3/2} (the paper's simulations).
     #[default]
     Hertz,
-    /// Jackson & Green (2005) elasto-plastic loading law (physics.md §4).
+    /// Jackson & Green (2005) elasto-plastic loading law (docs/model.md §4).
     JacksonGreen,
-    /// Kogut & Etsion (2002) elasto-plastic loading law (physics.md §4).
+    /// Kogut & Etsion (2002) elasto-plastic loading law (docs/model.md §4).
     KogutEtsion,
 }
 
@@ -206,7 +206,7 @@ pub struct Slip {
     pub seed: u64,
 }
 
-/// What the sensor sees beyond the shaft (issue #12): an outer ring/housing degree of freedom
+/// What the sensor sees beyond the shaft: an outer ring/housing degree of freedom
 /// driven by the bearing's force, a lightly damped structural resonance between it and the
 /// accelerometer, measurement noise and the sensor's sampling rate ([`crate::bearing`] plain
 /// data; the signal chain is `analysis::sensor`). Off by default (no housing, no resonance, no

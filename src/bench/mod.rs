@@ -23,7 +23,7 @@ use crate::analysis::sweep::{SweepConfig, default_threads, run_sweep};
 use crate::physics::BearingModel;
 use crate::scenario::{DEFAULT_PRESET, Scenario};
 
-/// Reference figures quoted in the issue for this kind of machine (steps per second on one
+/// Reference figures stated for this kind of machine (docs/performance.md) (steps per second on one
 /// core): a tight scalar C step, a vectorised NumPy RK4 over all speeds, SciPy's solve_ivp.
 pub mod reference {
     /// Scalar C, one core.

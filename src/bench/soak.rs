@@ -1,4 +1,4 @@
-//! The soak run (issue #8): the app's controller — threaded analysis, as in the app, and every
+//! The soak run: the app's controller — threaded analysis, as in the app, and every
 //! panel laid out by egui each frame, but no window — driven by random actions for a set time:
 //! speeds, ramps, presets, materials, loads (valid and not), defects toggled, full sweeps
 //! started and cancelled, waterfalls cleared and exported, scenarios saved and opened (and

@@ -135,7 +135,7 @@ fn core(json_out: bool, quick: bool) -> Result<ExitCode> {
         );
     }
     println!(
-        "  reference points (issue): scalar C {:.1} M/s, NumPy {:.2} M/s, SciPy {:.2} M/s; healthy Hertz here = {:.2} × the C figure",
+        "  reference points (stated): scalar C {:.1} M/s, NumPy {:.2} M/s, SciPy {:.2} M/s; healthy Hertz here = {:.2} × the C figure",
         bench::reference::C_STEPS_PER_S / 1e6,
         bench::reference::NUMPY_STEPS_PER_S / 1e6,
         bench::reference::SCIPY_STEPS_PER_S / 1e6,

@@ -1,4 +1,4 @@
-//! Animations for slides (issue #13): frames encoded as a looping GIF or animated PNG, or an
+//! Animations for slides: frames encoded as a looping GIF or animated PNG, or an
 //! MP4 through `ffmpeg` where it is installed — written whole or not at all, like every export.
 //!
 //! - **GIF** (`gif`): each frame quantised to its own 256-colour palette by NeuQuant

@@ -1,4 +1,4 @@
-//! Measured vibration records (issue #12, part 1): the CWRU bearing data's MATLAB files and
+//! Measured vibration records: the CWRU bearing data's MATLAB files and
 //! plain CSV, read into one [`Record`] — a channel's samples, its sampling rate and the shaft
 //! speed when the file has them.
 //!

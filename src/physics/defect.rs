@@ -1,4 +1,4 @@
-//! Localised defects as extra clearance β_j (physics.md §5; Patil et al. 2010, Int. J. Mech.
+//! Localised defects as extra clearance β_j (docs/model.md §5; Patil et al. 2010, Int. J. Mech.
 //! Sci. 52:1193; Sassi et al. 2007, J. Vib. Control 13:1603):
 //! δ_j = x cos θ_j + y sin θ_j − c_r − β_j.
 //!

@@ -8,7 +8,7 @@
 //! M ÿ + c ẏ + Σ Q_j sin θ_j = P_y
 //!
 //! so P_x and P_y are external forces on the shaft along +x and +y (the seed writes them on the
-//! other side of the equation; physics.md §1).
+//! other side of the equation; docs/model.md §1).
 //!
 //! The cage angle is integrated, θ_cage += ω_cage dt, not computed as ω_cage t, so a speed change
 //! during a run moves no ball. The ball directions are handled in the cage frame: the shaft

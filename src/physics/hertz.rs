@@ -1,5 +1,5 @@
 //! Hertz point contact of a ball on a raceway, after Harris (Rolling Bearing Analysis, ch. 6),
-//! the seed paper's Eq. 5, with exact complete elliptic integrals (physics.md §3).
+//! the seed paper's Eq. 5, with exact complete elliptic integrals (docs/model.md §3).
 //!
 //! Curvatures (1/m), ball diameter D: ρ_I1 = ρ_I2 = 2/D; inner raceway ρ_II1 = +2/d_i (convex),
 //! outer raceway ρ_II1 = −2/d_o (concave); groove ρ_II2 = −1/r. Index 1 is the rolling
@@ -245,7 +245,7 @@ mod tests {
         2.0 * (1.0 - 0.3 * 0.3) / 2.1e11
     }
 
-    /// Published worked example (physics.md §3; Tiwari, NPTEL 112103024, module 3 lecture 1):
+    /// Published worked example (docs/model.md §3; Tiwari, NPTEL 112103024, module 3 lecture 1):
     /// D = 6 mm, r_i = r_o = 3.09 mm, d_i = 14 mm, d_o = 26 mm. The text reads F(ρ_i) = 0.96,
     /// δ*_i = 0.545 and δ*_o = 0.63 off Harris' charts. F(ρ) is printed to two decimals, so
     /// ±0.005; δ* is read off a chart to two or three figures, so ±1 % (0.0055, 0.0063).
@@ -321,7 +321,7 @@ mod tests {
     }
 
     /// Hamrock–Brewe's fits agree with the exact κ to within their published accuracy (a few
-    /// per cent for 1 < α ≤ 10; physics.md §3), over ball-in-groove geometries.
+    /// per cent for 1 < α ≤ 10; docs/model.md §3), over ball-in-groove geometries.
     #[test]
     fn hamrock_brewe_cross_check() {
         for (dr, r, race) in [

@@ -1,5 +1,5 @@
 //! Rolling kinematics: cage speed (Eq. 7), ball pass frequency (Eq. 6) and the defect
-//! frequencies BPFO, BPFI, BSF and FTF (physics.md §5). Pure rolling, no slip.
+//! frequencies BPFO, BPFI, BSF and FTF (docs/model.md §5). Pure rolling, no slip.
 
 use serde::{Deserialize, Serialize};
 
@@ -99,7 +99,7 @@ mod tests {
         }
     }
 
-    /// physics.md §1: with d_m = 25.995 mm the BPF at 3050 rpm is 212.5 Hz. Closed form:
+    /// docs/model.md §1: with d_m = 25.995 mm the BPF at 3050 rpm is 212.5 Hz. Closed form:
     /// 10 · (3050/60) · (1 − 4.26/25.995)/2 = 212.5144 Hz; exact arithmetic, 1e-9 tolerance.
     #[test]
     fn bpf_of_the_paper() {

@@ -1,5 +1,5 @@
 //! Elasto-plastic contact: critical interference, regimes, and the Jackson–Green and
-//! Kogut–Etsion loading laws (the seed paper's Section 2; physics.md §4).
+//! Kogut–Etsion loading laws (the seed paper's Section 2; docs/model.md §4).
 //!
 //! **Critical interference** (Eq. 1–3, Jackson & Green 2005, J. Tribol. 127:343):
 //! δ_c = (π C S_y / (2E'))² R, C = 1.295 exp(0.736 ν), with S_y and ν of the material that yields
@@ -208,7 +208,7 @@ impl YieldOnset {
     }
 }
 
-/// Jackson–Green (2005) loading law, P/P_c as a function of δ* = δ/δ_c (physics.md §4):
+/// Jackson–Green (2005) loading law, P/P_c as a function of δ* = δ/δ_c (docs/model.md §4):
 /// δ* ≤ 1.9: δ*^{3/2};
 /// δ* > 1.9: exp(−0.25 δ*^{5/12}) δ*^{3/2} + (4 H_G/(C S_y)) [1 − exp(−δ*^{5/9}/25)] δ*,
 /// H_G/S_y = 2.84 {1 − exp[−0.82 (π C e_y/2 · √δ* · (δ*/1.9)^{B/2})^{−0.7}]}, B = 0.14 exp(23 e_y).
@@ -285,7 +285,7 @@ mod tests {
     }
 
     /// Values computed by hand from the published formula (Jackson & Green 2005, as written in
-    /// physics.md §4), step by step in Python's `math` module, for steel-like ν = 0.3
+    /// docs/model.md §4), step by step in Python's `math` module, for steel-like ν = 0.3
     /// (C = 1.295 e^{0.2208} = 1.614961) and e_y = 0.01 (B = 0.14 e^{0.23} = 0.176204):
     ///
     /// | δ*  | a/R term  | H_G/S_y  | P/P_c      |
@@ -317,7 +317,7 @@ mod tests {
         }
     }
 
-    /// The published fit's jump at δ* = 1.9 (physics.md §4: about −0.7 %) for POM on steel
+    /// The published fit's jump at δ* = 1.9 (docs/model.md §4: about −0.7 %) for POM on steel
     /// (ν = 0.35, e_y = 70 MPa / 3.37 GPa = 0.0208): −0.733 % by the same hand calculation,
     /// checked to ±0.01 % (the e_y above is rounded to three figures).
     #[test]
@@ -390,7 +390,7 @@ mod tests {
         let eq1 = (std::f64::consts::PI * y.c_factor * 70e6 / (2.0 * e_prime)).powi(2) * r;
         assert!((y.critical_interference_m / eq1 - 1.0).abs() < 1e-9);
         assert!((y.equivalent_radius_m / r - 1.0).abs() < 1e-9);
-        // Eq. of the critical load, P_c = (4/3)(R/E')²(CπS_y/2)³ (physics.md §4).
+        // Eq. of the critical load, P_c = (4/3)(R/E')²(CπS_y/2)³ (docs/model.md §4).
         let pc = 4.0 / 3.0
             * (r / e_prime).powi(2)
             * (y.c_factor * std::f64::consts::PI * 70e6 / 2.0).powi(3);

@@ -60,7 +60,7 @@ pub enum Reproduces {
 pub struct GeometryFile {
     /// Ball diameter D, m.
     pub ball_diameter_m: f64,
-    /// Pitch diameter d_m, m (for Table 1, (23.58 + 28.41)/2 mm: physics.md §2).
+    /// Pitch diameter d_m, m (for Table 1, (23.58 + 28.41)/2 mm: docs/model.md §2).
     pub pitch_diameter_m: f64,
     /// Inner race groove (cross-section) radius r_i, m.
     pub inner_groove_radius_m: f64,
@@ -283,7 +283,7 @@ impl Default for SolverFile {
     }
 }
 
-/// `[signal]`: the realism of the simulated signal (issue #12). Every default leaves it out.
+/// `[signal]`: the realism of the simulated signal. Every default leaves it out.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SignalFile {

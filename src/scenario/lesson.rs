@@ -1,4 +1,4 @@
-//! Lessons (issue #13): a sequence of steps a teacher clicks through, each setting up the
+//! Lessons: a sequence of steps a teacher clicks through, each setting up the
 //! simulation it talks about. A lesson is a TOML file, shipped in `assets/lessons/` (embedded
 //! at compile time) or any user file:
 //!

@@ -348,7 +348,7 @@ fn plain_type_message(msg: &str) -> String {
 mod tests {
     use super::*;
 
-    /// The selector (issue #15: `render --preset 6203-inner-race-fault` showed the default
+    /// The selector (`render --preset 6203-inner-race-fault` showed the default
     /// preset's name): a preset's own file, at any speed, shows its name; an edited key, another
     /// preset's name or a file not from a preset shows "custom".
     #[test]

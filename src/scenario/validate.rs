@@ -500,7 +500,7 @@ pub(super) fn validate_fields(
     })
 }
 
-/// Optional raceway diameters must agree with d_m, D and c_r (physics.md §2: the literal Table 1
+/// Optional raceway diameters must agree with d_m, D and c_r (docs/model.md §2: the literal Table 1
 /// has d_o − d_i = 4.83 mm where two balls need 8.52 mm).
 fn check_raceways(c: &mut Checker, g: &GeometryFile) {
     let di_expected = g.pitch_diameter_m - g.ball_diameter_m - g.radial_clearance_m;

@@ -406,7 +406,7 @@ mod tests {
     }
 
     /// After a speed change the live spectrum's strongest line moves to the new BPF within the
-    /// ramp time plus one window (the "within about a second"): 3050 → 2000 rpm at
+    /// ramp time plus one window (the target: within about a second): 3050 → 2000 rpm at
     /// 4000 rpm/s is 0.26 s of ramp, then 0.5 s of window.
     #[test]
     fn spectrum_follows_a_speed_change() {

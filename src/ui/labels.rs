@@ -91,7 +91,7 @@ mod tests {
         Rect::from_min_size(pos2(0.0, 0.0), vec2(400.0, 200.0))
     }
 
-    /// The case: BPFO, BPFI and 2·BSF lines a few pixels apart all get a place, none on
+    /// The crowded case: BPFO, BPFI and 2·BSF lines a few pixels apart all get a place, none on
     /// another, and in order of importance.
     #[test]
     fn close_lines_stack_their_labels() {

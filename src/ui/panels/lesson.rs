@@ -1,4 +1,4 @@
-//! The lesson panel (issue #13): the running lesson's step — step k of n, its title and text,
+//! The lesson panel: the running lesson's step — step k of n, its title and text,
 //! previous / next — at the top of the left panel, or a selector to start one; and the window
 //! with the diagnosis of the simulated sensor signal that a lesson step (or the user) asks for.
 

@@ -1,4 +1,4 @@
-//! The measured record beside the simulation (issue #12): the left panel's "Measured record"
+//! The measured record beside the simulation: the left panel's "Measured record"
 //! section opens a file; this window shows its spectrum or squared envelope spectrum over the
 //! running scenario's simulated sensor signal at the record's speed, both verdicts, and the
 //! record's diagnosis with its fault lines.
