@@ -6,16 +6,13 @@
 //! Hertz and elasto-plastic contact and fixed-step RK4, analysed by spectra and waterfalls, and
 //! shown in 3D.
 //!
-//! Layers, each using only those above it in this list (`tests/layers.rs` checks it):
-//! - [`bearing`]: plain descriptions of a bearing case (geometry, materials, defects, the
-//!   contact law, the shaft);
-//! - [`measured`]: measured vibration records read from MAT-files and CSV;
-//! - [`physics`]: contact mechanics, kinematics, equations of motion, modal analysis,
-//!   feasibility;
-//! - [`scenario`]: the TOML bearing case, presets, `--set`, the parameter table, validation;
-//! - [`analysis`]: spectra, envelope spectra, sweeps, run-ups;
-//! - [`sim`]: the running simulation, its waterfall and summary;
-//! - [`export`]: files written whole or not at all, CSV and PNG;
+//! The numeric core is the crate `ballpass-core` (`crates/ballpass-core`), re-exported here
+//! module by module so that `ballpass::physics` and `crate::physics` name it: [`bearing`],
+//! [`measured`], [`physics`], [`scenario`], [`analysis`], [`sim`], [`export`]. It has no GPU,
+//! window or sound library among its dependencies.
+//!
+//! This crate's layers, each using only the core and those above it in this list
+//! (`tests/layers.rs` checks it):
 //! - [`render`]: the wgpu scene, drawn from a plain snapshot into any texture view;
 //! - [`view`]: the simulation as the renderer's snapshot, and the palette;
 //! - [`ui`]: the egui panels on plain state;
@@ -30,20 +27,15 @@
 //! what needs a native process (the command line, benchmarks, signals, sound through ALSA,
 //! threads) is behind `cfg(not(target_arch = "wasm32"))`.
 
-pub mod analysis;
+pub use ballpass_core::{analysis, bearing, export, measured, physics, scenario, sim};
+
 pub mod app;
-pub mod bearing;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod bench;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
-pub mod export;
 pub mod frame;
-pub mod measured;
-pub mod physics;
 pub mod render;
-pub mod scenario;
-pub mod sim;
 pub mod ui;
 pub mod view;
 #[cfg(target_arch = "wasm32")]

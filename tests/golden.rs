@@ -53,12 +53,7 @@ fn cases() -> Vec<(&'static str, Vec<String>)> {
         ("modal", s(&["modal", "--json"])),
         (
             "modal_heavy_load_jackson_green",
-            s(&[
-                "--preset",
-                "6203-heavy-load",
-                "modal",
-                "--json",
-            ]),
+            s(&["--preset", "6203-heavy-load", "modal", "--json"]),
         ),
         (
             "spectrum",
@@ -241,9 +236,12 @@ fn cases() -> Vec<(&'static str, Vec<String>)> {
 fn diff(path: &str, a: &Value, b: &Value, out: &mut Vec<String>) {
     match (a, b) {
         (Value::Number(x), Value::Number(y)) => {
-            let (x, y) = (x.as_f64().unwrap_or(f64::NAN), y.as_f64().unwrap_or(f64::NAN));
+            let (x, y) = (
+                x.as_f64().unwrap_or(f64::NAN),
+                y.as_f64().unwrap_or(f64::NAN),
+            );
             let tol = REL_TOL * x.abs().max(y.abs()) + ABS_TOL;
-            if !((x - y).abs() <= tol) {
+            if (x - y).abs() > tol || x.is_nan() || y.is_nan() {
                 out.push(format!("{path}: {x:e} against {y:e}"));
             }
         }

@@ -39,7 +39,10 @@ fn scenario_key_table_matches_the_parameter_table() {
 #[test]
 fn readme_is_a_front_door() {
     let n = read("README.md").lines().count();
-    assert!(n <= 300, "README.md has {n} lines; reference belongs in docs/");
+    assert!(
+        n <= 300,
+        "README.md has {n} lines; reference belongs in docs/"
+    );
 }
 
 /// The Markdown files whose links are checked: the README, CHANGELOG and everything under
@@ -91,11 +94,18 @@ fn every_relative_link_resolves() {
         let dir = f.parent().expect("a folder");
         for t in link_targets(&text) {
             if !dir.join(&t).exists() {
-                broken.push(format!("{}: {t}", f.strip_prefix(root()).unwrap_or(f).display()));
+                broken.push(format!(
+                    "{}: {t}",
+                    f.strip_prefix(root()).unwrap_or(f).display()
+                ));
             }
         }
     }
-    assert!(broken.is_empty(), "links to nothing:\n{}", broken.join("\n"));
+    assert!(
+        broken.is_empty(),
+        "links to nothing:\n{}",
+        broken.join("\n")
+    );
 }
 
 #[test]
@@ -113,7 +123,10 @@ fn model_sections_cited_in_code_exist() {
         .filter_map(|l| l.split_whitespace().next())
         .map(str::to_string)
         .collect();
-    assert!(have.len() >= 6, "docs/model.md's numbered sections: {have:?}");
+    assert!(
+        have.len() >= 6,
+        "docs/model.md's numbered sections: {have:?}"
+    );
     let mut cited = Vec::new();
     fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
         for e in std::fs::read_dir(dir).expect("read dir").flatten() {
@@ -148,5 +161,8 @@ fn model_sections_cited_in_code_exist() {
         .filter(|(_, n)| !have.contains(n))
         .map(|(f, n)| format!("{}: §{n}", f.display()))
         .collect();
-    assert!(missing.is_empty(), "sections not in docs/model.md: {missing:?}");
+    assert!(
+        missing.is_empty(),
+        "sections not in docs/model.md: {missing:?}"
+    );
 }

@@ -14,7 +14,7 @@ if [ "$have" != "$version" ]; then
   echo "  cargo install wasm-bindgen-cli --version $version --locked" >&2
   exit 2
 fi
-cargo rustc --lib --release --target wasm32-unknown-unknown --crate-type cdylib
+cargo rustc -p ballpass --lib --release --target wasm32-unknown-unknown --crate-type cdylib
 out=web/dist
 rm -rf "$out.tmp"
 mkdir -p "$out.tmp"

@@ -10,43 +10,43 @@ pub const DEFAULT_PRESET: &str = "6203-polymer-hybrid";
 pub const PRESETS: &[(&str, &str)] = &[
     (
         "6203-polymer-hybrid",
-        include_str!("../../assets/presets/6203-polymer-hybrid.toml"),
+        include_str!("../../../../assets/presets/6203-polymer-hybrid.toml"),
     ),
     (
         "6203-glass-balls",
-        include_str!("../../assets/presets/6203-glass-balls.toml"),
+        include_str!("../../../../assets/presets/6203-glass-balls.toml"),
     ),
     (
         "6203-all-polymer",
-        include_str!("../../assets/presets/6203-all-polymer.toml"),
+        include_str!("../../../../assets/presets/6203-all-polymer.toml"),
     ),
     (
         "6203-heavy-load",
-        include_str!("../../assets/presets/6203-heavy-load.toml"),
+        include_str!("../../../../assets/presets/6203-heavy-load.toml"),
     ),
     (
         "6203-outer-race-fault",
-        include_str!("../../assets/presets/6203-outer-race-fault.toml"),
+        include_str!("../../../../assets/presets/6203-outer-race-fault.toml"),
     ),
     (
         "6203-inner-race-fault",
-        include_str!("../../assets/presets/6203-inner-race-fault.toml"),
+        include_str!("../../../../assets/presets/6203-inner-race-fault.toml"),
     ),
     (
         "6203-ball-fault",
-        include_str!("../../assets/presets/6203-ball-fault.toml"),
+        include_str!("../../../../assets/presets/6203-ball-fault.toml"),
     ),
     (
         "6201-polymer-hybrid",
-        include_str!("../../assets/presets/6201-polymer-hybrid.toml"),
+        include_str!("../../../../assets/presets/6201-polymer-hybrid.toml"),
     ),
     (
         "6205-polymer-hybrid",
-        include_str!("../../assets/presets/6205-polymer-hybrid.toml"),
+        include_str!("../../../../assets/presets/6205-polymer-hybrid.toml"),
     ),
     (
         "6205-2rs-steel",
-        include_str!("../../assets/presets/6205-2rs-steel.toml"),
+        include_str!("../../../../assets/presets/6205-2rs-steel.toml"),
     ),
 ];
 

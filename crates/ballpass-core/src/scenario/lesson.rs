@@ -33,13 +33,16 @@ use super::{ScenarioError, ScenarioFile};
 pub const LESSONS: &[(&str, &str)] = &[
     (
         "ball-pass",
-        include_str!("../../assets/lessons/ball-pass.toml"),
+        include_str!("../../../../assets/lessons/ball-pass.toml"),
     ),
     (
         "resonance",
-        include_str!("../../assets/lessons/resonance.toml"),
+        include_str!("../../../../assets/lessons/resonance.toml"),
     ),
-    ("spalls", include_str!("../../assets/lessons/spalls.toml")),
+    (
+        "spalls",
+        include_str!("../../../../assets/lessons/spalls.toml"),
+    ),
 ];
 
 /// The spectrum lines a step may highlight.

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 /// The table as shipped, embedded at compile time.
-pub const MATERIALS_TOML: &str = include_str!("../../assets/materials.toml");
+pub const MATERIALS_TOML: &str = include_str!("../../../../assets/materials.toml");
 
 /// Elastic and strength properties of one material, SI units.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
