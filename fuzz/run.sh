@@ -9,8 +9,8 @@
 # Prints, per target, libFuzzer's final statistics (executions, corpus) and the crashes found
 # (fuzz/artifacts/TARGET/); a crash is reproduced with
 #   cargo +nightly fuzz run -s none TARGET fuzz/artifacts/TARGET/crash-…
-# and then, once fixed, goes into tests/fuzz/TARGET/ (a name that says what it found), where
-# tests/fuzz_regressions.rs replays it through the same checks in every `cargo test`.
+# and then, once fixed, goes into crates/ballpass-core/tests/fuzz/TARGET/ (a name that says what it found), where
+# crates/ballpass-core/tests/fuzz_regressions.rs replays it through the same checks in every `cargo test`.
 #
 # Built without a sanitizer (-s none): ballpass is safe Rust but for the signal handling in
 # src/export/interrupt.rs, which no target reaches; panics are what the targets look for, and

@@ -1,4 +1,4 @@
-//! The fuzz targets' checks, shared with the regression tests (`tests/fuzz_regressions.rs`
+//! The fuzz targets' checks, shared with the regression tests (`crates/ballpass-core/tests/fuzz_regressions.rs`
 //! replays every input a fuzz run found through the same functions): what every message and
 //! every refusal must satisfy (messages a person understands, and validation is
 //! closed).

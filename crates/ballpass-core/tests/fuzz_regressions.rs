@@ -7,7 +7,10 @@
 //!   quoted values with escapes, keys made of digits) for ballpass's words; kept so that the
 //!   checks stay right.
 
-#[path = "../fuzz/fuzz_targets/common.rs"]
+// The fuzz targets name the core `ballpass` (fuzz/Cargo.toml); so does this test.
+extern crate ballpass_core as ballpass;
+
+#[path = "../../../fuzz/fuzz_targets/common.rs"]
 mod common;
 
 fn replay(folder: &str, run: fn(&[u8])) -> usize {

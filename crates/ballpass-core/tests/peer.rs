@@ -9,12 +9,12 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use ballpass::analysis::envelope::envelope;
-use ballpass::analysis::spectrum::{Window, amplitude_at};
-use ballpass::analysis::{RecordSpec, free_vibration, steady_record};
-use ballpass::physics::BearingModel;
-use ballpass::physics::modal::analyse_at;
-use ballpass::scenario::Scenario;
+use ballpass_core::analysis::envelope::envelope;
+use ballpass_core::analysis::spectrum::{Window, amplitude_at};
+use ballpass_core::analysis::{RecordSpec, free_vibration, steady_record};
+use ballpass_core::physics::BearingModel;
+use ballpass_core::physics::modal::analyse_at;
+use ballpass_core::scenario::Scenario;
 
 const CASE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),

@@ -8,15 +8,15 @@
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
-use ballpass::analysis::envelope::envelope_spectrum;
-use ballpass::analysis::runup::{RunupConfig, run_runup};
-use ballpass::analysis::spectrum::Spectrum;
-use ballpass::analysis::sweep::{SweepConfig, run_sweep};
-use ballpass::analysis::{RecordSpec, steady_record};
-use ballpass::physics::BearingModel;
-use ballpass::physics::kinematics::CharacteristicFrequencies;
-use ballpass::physics::modal::analyse_at;
-use ballpass::scenario::Scenario;
+use ballpass_core::analysis::envelope::envelope_spectrum;
+use ballpass_core::analysis::runup::{RunupConfig, run_runup};
+use ballpass_core::analysis::spectrum::Spectrum;
+use ballpass_core::analysis::sweep::{SweepConfig, run_sweep};
+use ballpass_core::analysis::{RecordSpec, steady_record};
+use ballpass_core::physics::BearingModel;
+use ballpass_core::physics::kinematics::CharacteristicFrequencies;
+use ballpass_core::physics::modal::analyse_at;
+use ballpass_core::scenario::Scenario;
 
 const RPM: f64 = 3050.0;
 

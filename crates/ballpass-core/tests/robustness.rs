@@ -8,10 +8,10 @@
 
 use std::sync::Arc;
 
-use ballpass::bearing::{DefectKind, DefectProfile};
-use ballpass::physics::{BearingModel, Simulation};
-use ballpass::scenario::{DefectFile, MaterialSpec, Scenario, ScenarioError, ScenarioFile};
-use ballpass::sim::ModalSummary;
+use ballpass_core::bearing::{DefectKind, DefectProfile};
+use ballpass_core::physics::{BearingModel, Simulation};
+use ballpass_core::scenario::{DefectFile, MaterialSpec, Scenario, ScenarioError, ScenarioFile};
+use ballpass_core::sim::ModalSummary;
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 
@@ -128,7 +128,7 @@ prop_compose! {
         f.shaft.support_damping_n_s_per_m = support_damping;
         f.operation.shaft_speed_rpm = rpm;
         f.operation.outer_race_speed_rpm = outer_rpm;
-        f.contact.model = ballpass::bearing::ContactModelKind::ALL[law];
+        f.contact.model = ballpass_core::bearing::ContactModelKind::ALL[law];
         f.solver.time_step_s = dt;
         // Defects drawn from a second seed (the defect strategy depends on D and Z).
         let mut runner = proptest::test_runner::TestRunner::new_with_rng(
@@ -160,11 +160,11 @@ prop_compose! {
         snr in prop_oneof![Just(None), (-20.0..=200.0f64).prop_map(Some)],
         noise in maybe_zero(1e-6, 1e3),
         rate in prop_oneof![3 => Just(12_000.0), 1 => log_uniform(1000.0, 1e7)],
-    ) -> ballpass::scenario::SignalFile {
+    ) -> ballpass_core::scenario::SignalFile {
         if !on {
-            return ballpass::scenario::SignalFile::default();
+            return ballpass_core::scenario::SignalFile::default();
         }
-        ballpass::scenario::SignalFile {
+        ballpass_core::scenario::SignalFile {
             slip_fraction: slip,
             seed,
             housing_mass_kg: housing_mass,
@@ -252,7 +252,7 @@ proptest! {
                 // finite samples over 5 ms (where that is at most 20 000 steps).
                 let sensor = checked.scenario.sensor;
                 if !file.signal.is_default() && 0.005 / model.time_step_s <= 20_000.0 {
-                    match ballpass::analysis::sensor::sensor_signal(&model, &sensor, rpm, 0.0, 0.005, None) {
+                    match ballpass_core::analysis::sensor::sensor_signal(&model, &sensor, rpm, 0.0, 0.005, None) {
                         Ok(sig) => prop_assert!(
                             sig.samples_m_s2.iter().all(|v| v.is_finite()),
                             "a sensor signal that is not finite\n{file:#?}"

@@ -1,4 +1,4 @@
-//! The shared CWRU records read by `ballpass::measured`: each record's
+//! The shared CWRU records read by `ballpass_core::measured`: each record's
 //! drive-end channel has the sample count of the data set's README, its first and last samples
 //! and RMS as an independent reader (Python's `struct`, reading the element tags by hand) gave
 //! them, and its speed from the file's RPM variable; a channel a record lacks is an error that
@@ -10,12 +10,14 @@
 
 use std::path::PathBuf;
 
-use ballpass::measured;
+use ballpass_core::measured;
 
 fn dir() -> Option<PathBuf> {
     let d = std::env::var_os("BALLPASS_CWRU_DIR")
         .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data/cwru"));
+        .unwrap_or_else(|| {
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/cwru")
+        });
     if d.join("normal_0_97.mat").is_file() {
         Some(d)
     } else {

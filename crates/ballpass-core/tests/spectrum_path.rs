@@ -1,8 +1,8 @@
 //! A linear spring read back at its analytic frequency through the same RK4 and spectrum path
 //! the bearing uses.
 
-use ballpass::analysis::spectrum::{SpectrumAnalyzer, Window};
-use ballpass::physics::dynamics::rk4_step;
+use ballpass_core::analysis::spectrum::{SpectrumAnalyzer, Window};
+use ballpass_core::physics::dynamics::rk4_step;
 
 /// m ẍ + k x = 0 with k/m = (2π · 187.3 Hz)², lightly damped, sampled at every RK4 step of
 /// 1e-5 s for 2 s (0.5 Hz bins). The interpolated peak lies within 0.05 Hz (a tenth of a bin)

@@ -7,11 +7,11 @@
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
-use ballpass::analysis::sweep::{SweepConfig, run_sweep};
-use ballpass::analysis::{calibrate_mass_kg, free_vibration};
-use ballpass::physics::BearingModel;
-use ballpass::physics::modal::{analyse_at, range_over_ball_pass};
-use ballpass::scenario::Scenario;
+use ballpass_core::analysis::sweep::{SweepConfig, run_sweep};
+use ballpass_core::analysis::{calibrate_mass_kg, free_vibration};
+use ballpass_core::physics::BearingModel;
+use ballpass_core::physics::modal::{analyse_at, range_over_ball_pass};
+use ballpass_core::scenario::Scenario;
 
 const PAPER_FX_HZ: f64 = 212.40;
 const PAPER_FY_HZ: f64 = 179.95;
@@ -119,9 +119,9 @@ fn sweep_resonances_are_the_papers() {
 /// never smaller by much).
 #[test]
 fn bpf_lines_match_the_quasi_static_prediction() {
-    use ballpass::analysis::spectrum::{Window, amplitude_at};
-    use ballpass::analysis::{RecordSpec, steady_record};
-    use ballpass::physics::modal::static_equilibrium;
+    use ballpass_core::analysis::spectrum::{Window, amplitude_at};
+    use ballpass_core::analysis::{RecordSpec, steady_record};
+    use ballpass_core::physics::modal::static_equilibrium;
     let m = default_model();
     let z = m.ball_count;
     let n = 64;
