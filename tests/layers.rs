@@ -140,8 +140,8 @@ fn every_module_uses_only_the_layers_below_it() {
 
 /// Packages of the GPU, window and sound stack (and Python's) that the core must not pull in.
 const NOT_IN_CORE: &[&str] = &[
-    "wgpu", "egui", "epaint", "emath", "winit", "cpal", "alsa", "naga", "glow", "web-sys",
-    "pyo3", "clap",
+    "wgpu", "egui", "epaint", "emath", "winit", "cpal", "alsa", "naga", "glow", "web-sys", "pyo3",
+    "clap",
 ];
 
 /// Each package of a `Cargo.lock` with the names of its dependencies (any version).
