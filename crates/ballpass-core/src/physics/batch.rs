@@ -4,17 +4,20 @@
 //! Each lane is a whole [`Simulation`] with its own model (speed, clearance, load, mass,
 //! materials, defects may all differ; the ball count and the time step must be the same). The
 //! per-trajectory bookkeeping of a step (speed ramp, slip, cage and unbalance directions,
-//! defect clearances, angles, the divergence check) is the scalar code's own
-//! ([`Simulation::prepare_step`] and [`Simulation::finish_step`]); only the four right-hand
-//! sides, where the time goes (Z Hertz contacts each), are evaluated on lane arrays. They
-//! repeat the scalar arithmetic operation for operation (no fused multiply-adds, the same
-//! order), so a batched trajectory is the scalar trajectory to the last bit — the tests check
-//! it. One opt-in exception, [`Batch::set_fast`] (which the analyses use): the AVX-512 kernel
-//! of eight lanes then takes the Hertz law's d^{3/2} through a reciprocal-square-root estimate
-//! and two Newton steps instead of the square root (the step's bottleneck), each contact force
-//! within about 2⁻⁵⁰ relative of the exact one; tested against the exact trajectory. Two kinds of lane leave the vector path for the step and run the scalar code:
-//! a lane whose ball crosses a rectangular defect's edge (the split step) and, per stage, a lane
-//! beyond its elasto-plastic law's elastic limit (a table lookup per ball).
+//! defect clearances, angles, the divergence check) is the simulation's own
+//! ([`Simulation::prepare_step`] and [`Simulation::finish_step`]); the four right-hand sides,
+//! where the time goes (Z Hertz contacts each), are the step kernel's ([`super::kernel`]), the
+//! same kernel a lone simulation steps through at one lane, so a batched trajectory is the lone
+//! trajectory to the last bit — the tests check it. Where every lane is steady (healthy, no
+//! slip, at its target speed) the bookkeeping runs on lane arrays too (`run_steady`: the
+//! phasors, [`super::defect::Angles::advanced`] and the bound check per lane). One opt-in
+//! exception, [`Batch::set_fast`] (which the analyses use): the AVX-512 kernel of eight lanes
+//! then takes the Hertz law's d^{3/2} through a reciprocal-square-root estimate and two Newton
+//! steps instead of the square root (the step's bottleneck), each contact force within about
+//! 2⁻⁵⁰ relative of the exact one; tested against the exact trajectory. Two kinds of lane leave
+//! the vector path for the step: a lane whose ball crosses a rectangular defect's edge (the
+//! split step) and, per stage, a lane beyond its elasto-plastic law's elastic limit (a table
+//! lookup per ball).
 //!
 //! The kernels are plain loops over `[f64; W]` arrays, compiled three times: for AVX-512, for
 //! AVX2 + FMA and for the baseline x86-64 (or any other target), and chosen at run time
@@ -31,9 +34,10 @@ use std::f64::consts::TAU;
 
 use super::defect::Angles;
 use super::dynamics::{
-    Hot, Phasor, Prepared, RESYNC_STEPS, Simulation, StepPlan, ball_forces, wrap_tau,
+    Hot, Phasor, Prepared, RESYNC_STEPS, Simulation, StepPlan, ball_forces_of, wrap_tau,
 };
-use super::law::{HertzLaw, RadialLoad};
+use super::kernel::{BeyondElastic, LaneConsts, Masks, StageIn, rk4_lanes};
+use super::law::HertzLaw;
 use super::model::BearingModel;
 
 /// The widest batch: 8 lanes of f64 fill an AVX-512 register.
@@ -97,20 +101,6 @@ pub struct LaneError {
     pub error: PhysicsError,
 }
 
-/// Per-lane constants of the right-hand side, read from each lane's model.
-#[derive(Debug, Clone, Copy)]
-struct Consts {
-    inv_m: [f64; MAX_LANES],
-    damping: [f64; MAX_LANES],
-    support: [f64; MAX_LANES],
-    force_x: [f64; MAX_LANES],
-    force_y: [f64; MAX_LANES],
-    clearance: [f64; MAX_LANES],
-    stiffness: [f64; MAX_LANES],
-    /// The elastic limit of the law plus the clearance, m (infinite for Hertz).
-    elastic: [f64; MAX_LANES],
-}
-
 /// Up to [`MAX_LANES`] simulations stepped together.
 #[derive(Debug, Clone)]
 pub struct Batch {
@@ -119,7 +109,7 @@ pub struct Batch {
     used: usize,
     width: usize,
     isa: Isa,
-    consts: Consts,
+    consts: LaneConsts<MAX_LANES>,
     ball_cos: Vec<f64>,
     ball_sin: Vec<f64>,
     /// Failed lanes stop: they are no longer stepped.
@@ -180,16 +170,7 @@ impl Batch {
             used,
             width,
             isa,
-            consts: Consts {
-                inv_m: [0.0; MAX_LANES],
-                damping: [0.0; MAX_LANES],
-                support: [0.0; MAX_LANES],
-                force_x: [0.0; MAX_LANES],
-                force_y: [0.0; MAX_LANES],
-                clearance: [0.0; MAX_LANES],
-                stiffness: [0.0; MAX_LANES],
-                elastic: [f64::INFINITY; MAX_LANES],
-            },
+            consts: LaneConsts::new(),
             ball_cos: first.ball_cos.clone(),
             ball_sin: first.ball_sin.clone(),
             stopped: [false; MAX_LANES],
@@ -205,19 +186,7 @@ impl Batch {
     }
 
     fn load_consts(&mut self, l: usize) {
-        let m = &**self.lanes[l].model();
-        let c = &mut self.consts;
-        c.inv_m[l] = 1.0 / m.mass_kg;
-        c.damping[l] = m.total_damping_n_s_per_m;
-        c.support[l] = m.support_stiffness_n_per_m;
-        c.force_x[l] = m.force_x_n;
-        c.force_y[l] = m.force_y_n;
-        c.clearance[l] = m.clearance_m;
-        c.stiffness[l] = m.law.radial_stiffness;
-        c.elastic[l] = match m.law.tabulated() {
-            Some(t) => t.elastic_limit_m() + m.clearance_m,
-            None => f64::INFINITY,
-        };
+        self.consts.set(l, self.lanes[l].model());
     }
 
     /// The lanes in use.
@@ -540,7 +509,7 @@ fn run_steady<const W: usize, F: FnMut(&[[f64; 4]]) -> bool, const FAST: bool>(
             active,
             defects: [false; W],
         };
-        y = rk4_lanes::<W, false, FAST>(b, &y, &stages, &beta, &masks);
+        y = step_lanes::<W, false, FAST>(b, &y, &stages, &beta, &masks);
         for l in 0..W {
             t[l] += dt;
         }
@@ -576,20 +545,6 @@ fn run_steady<const W: usize, F: FnMut(&[[f64; 4]]) -> bool, const FAST: bool>(
             write_back(b, l, &y, &t, [&ac, &ash, &ao, &asp], &cage, &unb);
         }
     }
-}
-
-/// Which lanes a stage computes, and which of those have defect clearances.
-struct Masks<const W: usize> {
-    active: [bool; W],
-    defects: [bool; W],
-}
-
-/// Lane arrays of one stage's inputs.
-struct StageIn<const W: usize> {
-    sin: [f64; W],
-    cos: [f64; W],
-    ux: [f64; W],
-    uy: [f64; W],
 }
 
 #[inline(always)]
@@ -668,9 +623,9 @@ fn run_lanes<const W: usize, F: FnMut(&[[f64; 4]]) -> bool, const FAST: bool>(
             defects: std::array::from_fn(|l| plans[l].is_some_and(|p| p.defects)),
         };
         let y1 = if any_defects {
-            rk4_lanes::<W, true, FAST>(b, &y0, &stages, &beta, &masks)
+            step_lanes::<W, true, FAST>(b, &y0, &stages, &beta, &masks)
         } else {
-            rk4_lanes::<W, false, FAST>(b, &y0, &stages, &beta, &masks)
+            step_lanes::<W, false, FAST>(b, &y0, &stages, &beta, &masks)
         };
         for l in 0..W {
             if let Some(p) = &plans[l] {
@@ -696,11 +651,10 @@ fn stop(b: &mut Batch, l: usize, e: PhysicsError, first: &mut Option<LaneError>)
     }
 }
 
-/// RK4 over the lanes, as [`super::dynamics::rk4_step`] does it for one. Plain loops and
-/// `inline(always)` helpers only (no closures), so that everything is compiled into the
-/// dispatching function with its instruction set.
+/// One RK4 step of the batch's lanes through the step kernel ([`super::kernel`]), the extra
+/// clearances `beta` laid out per stage time, per ball, per lane.
 #[inline(always)]
-fn rk4_lanes<const W: usize, const DEFECTS: bool, const FAST: bool>(
+fn step_lanes<const W: usize, const DEFECTS: bool, const FAST: bool>(
     b: &Batch,
     y0: &[[f64; W]; 4],
     stages: &[StageIn<W>; 3],
@@ -708,191 +662,51 @@ fn rk4_lanes<const W: usize, const DEFECTS: bool, const FAST: bool>(
     masks: &Masks<W>,
 ) -> [[f64; W]; 4] {
     let dt = b.lanes[0].model().time_step_s;
-    let half = 0.5 * dt;
     let z = b.ball_cos.len();
-    let (b0, b1, b2) = (&beta[..z], &beta[z..2 * z], &beta[2 * z..3 * z]);
-    let k1 = rhs_lanes::<W, DEFECTS, FAST>(b, y0, &stages[0], b0, 0, masks);
-    let k2 = rhs_lanes::<W, DEFECTS, FAST>(b, &axpy(y0, half, &k1), &stages[1], b1, 1, masks);
-    let k3 = rhs_lanes::<W, DEFECTS, FAST>(b, &axpy(y0, half, &k2), &stages[1], b1, 1, masks);
-    let k4 = rhs_lanes::<W, DEFECTS, FAST>(b, &axpy(y0, dt, &k3), &stages[2], b2, 2, masks);
-    let sixth = dt / 6.0;
-    let mut out = [[0.0; W]; 4];
-    for i in 0..4 {
-        for l in 0..W {
-            out[i][l] = y0[i][l] + sixth * (k1[i][l] + 2.0 * (k2[i][l] + k3[i][l]) + k4[i][l]);
-        }
-    }
-    out
+    rk4_lanes::<W, MAX_LANES, DEFECTS, FAST>(
+        &b.consts,
+        &b.ball_cos,
+        &b.ball_sin,
+        dt,
+        y0,
+        stages,
+        [&beta[..z], &beta[z..2 * z], &beta[2 * z..3 * z]],
+        masks,
+        &LanesBeyond(b),
+    )
 }
 
-/// y0 + h k on lane arrays.
-#[inline(always)]
-fn axpy<const W: usize>(y0: &[[f64; W]; 4], h: f64, k: &[[f64; W]; 4]) -> [[f64; W]; 4] {
-    let mut out = [[0.0; W]; 4];
-    for i in 0..4 {
-        for l in 0..W {
-            out[i][l] = y0[i][l] + h * k[i][l];
-        }
-    }
-    out
-}
+/// A lane past its law's elastic limit: that lane's own law and extra clearances.
+struct LanesBeyond<'a>(&'a Batch);
 
-/// The right-hand side on lane arrays, operation for operation as the scalar `rhs`.
-#[inline(always)]
-fn rhs_lanes<const W: usize, const DEFECTS: bool, const FAST: bool>(
-    b: &Batch,
-    st: &[[f64; W]; 4],
-    inp: &StageIn<W>,
-    beta: &[[f64; W]],
-    stage: usize,
-    masks: &Masks<W>,
-) -> [[f64; W]; 4] {
-    let k = &b.consts;
-    let [x, y, vx, vy] = st;
-    let (c, s) = (&inp.cos, &inp.sin);
-    let mut xr = [0.0f64; W];
-    let mut yr = [0.0f64; W];
-    for l in 0..W {
-        xr[l] = x[l] * c[l] + y[l] * s[l];
-        yr[l] = y[l] * c[l] - x[l] * s[l];
-    }
-    let mut fx = [0.0f64; W];
-    let mut fy = [0.0f64; W];
-    for ((&cj, &sj), bj) in b.ball_cos.iter().zip(&b.ball_sin).zip(beta) {
-        let mut dd = [0.0f64; W];
-        for l in 0..W {
-            let mut d = xr[l] * cj + yr[l] * sj - k.clearance[l];
-            if DEFECTS {
-                d -= bj[l];
-            }
-            dd[l] = d.max(0.0);
+impl BeyondElastic for LanesBeyond<'_> {
+    #[cold]
+    #[inline(never)]
+    fn forces(&self, l: usize, xr: f64, yr: f64, stage: usize, with_defects: bool) -> (f64, f64) {
+        let sim = &self.0.lanes[l];
+        let m: &BearingModel = sim.model();
+        let z = m.ball_count;
+        let beta = &sim.beta()[stage * z..(stage + 1) * z];
+        match m.law.tabulated() {
+            Some(t) => ball_forces_of(m, &t, xr, yr, beta, with_defects),
+            None => ball_forces_of(
+                m,
+                &HertzLaw {
+                    stiffness: m.law.radial_stiffness,
+                },
+                xr,
+                yr,
+                beta,
+                with_defects,
+            ),
         }
-        let q = hertz_lanes::<W, FAST>(&k.stiffness[..W], &dd);
-        for l in 0..W {
-            fx[l] += q[l] * cj;
-            fy[l] += q[l] * sj;
-        }
-    }
-    // A lane beyond its law's elastic limit takes the elasto-plastic law instead (scalar).
-    let mut beyond = false;
-    for l in 0..W {
-        let lim = k.elastic[l];
-        beyond |= !(x[l] * x[l] + y[l] * y[l] <= lim * lim);
-    }
-    if beyond {
-        for l in 0..W {
-            let lim = k.elastic[l];
-            if !(x[l] * x[l] + y[l] * y[l] <= lim * lim) && masks.active[l] {
-                (fx[l], fy[l]) = elastoplastic_forces(b, l, xr[l], yr[l], stage, masks.defects[l]);
-            }
-        }
-    }
-    let mut out = [*vx, *vy, [0.0; W], [0.0; W]];
-    for l in 0..W {
-        let fxw = c[l] * fx[l] - s[l] * fy[l];
-        let fyw = s[l] * fx[l] + c[l] * fy[l];
-        out[2][l] = (k.force_x[l] + inp.ux[l] - k.damping[l] * vx[l] - fxw - k.support[l] * x[l])
-            * k.inv_m[l];
-        out[3][l] = (k.force_y[l] + inp.uy[l] - k.damping[l] * vy[l] - fyw - k.support[l] * y[l])
-            * k.inv_m[l];
-    }
-    out
-}
-
-/// K d^{3/2} on lane arrays (d ≥ 0). Exact — K·d·√d as the scalar law computes it — unless
-/// `FAST` (the AVX-512 kernel of eight lanes when [`Batch::set_fast`] asked for it), which
-/// replaces the square root by AVX-512's 14-bit reciprocal square root and two Newton steps:
-/// K·d·(d·r), r ≈ 1/√d to about 2⁻⁵⁰ relative.
-#[inline(always)]
-fn hertz_lanes<const W: usize, const FAST: bool>(k: &[f64], d: &[f64; W]) -> [f64; W] {
-    #[cfg(target_arch = "x86_64")]
-    if FAST && W == 8 {
-        let mut out = [0.0f64; W];
-        // SAFETY: FAST is only instantiated from `run_avx512` (AVX-512 F checked by
-        // `Batch::with_isa`), with W = 8: the three pointers address 8 f64 each.
-        unsafe { hertz8_avx512(k.as_ptr(), d.as_ptr(), out.as_mut_ptr()) };
-        return out;
-    }
-    let mut out = [0.0f64; W];
-    for l in 0..W {
-        out[l] = k[l] * d[l] * d[l].sqrt();
-    }
-    out
-}
-
-/// The fast K d^{3/2} of eight lanes ([`hertz_lanes`]).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-#[inline]
-unsafe fn hertz8_avx512(k: *const f64, d: *const f64, out: *mut f64) {
-    use std::arch::x86_64::*;
-    // SAFETY: the caller passes pointers to 8 readable (k, d) and writable (out) f64.
-    unsafe {
-        let dv = _mm512_loadu_pd(d);
-        let kv = _mm512_loadu_pd(k);
-        // r ≈ 1/√d from a floor above zero (d = 0 gives K·0·(0·r) = 0, as the exact law).
-        let dt = _mm512_max_pd(dv, _mm512_set1_pd(1e-300));
-        let mut r = _mm512_rsqrt14_pd(dt);
-        let half = _mm512_set1_pd(0.5);
-        let three_halves = _mm512_set1_pd(1.5);
-        for _ in 0..2 {
-            let t = _mm512_mul_pd(_mm512_mul_pd(dt, r), r);
-            r = _mm512_mul_pd(r, _mm512_fnmadd_pd(half, t, three_halves));
-        }
-        let q = _mm512_mul_pd(_mm512_mul_pd(kv, dv), _mm512_mul_pd(dv, r));
-        _mm512_storeu_pd(out, q);
-    }
-}
-
-/// One lane's ball forces by its tabulated law (scalar), as the scalar `rhs` does beyond the
-/// elastic limit.
-#[cold]
-#[inline(never)]
-fn elastoplastic_forces(
-    b: &Batch,
-    l: usize,
-    xr: f64,
-    yr: f64,
-    stage: usize,
-    with_defects: bool,
-) -> (f64, f64) {
-    let sim = &b.lanes[l];
-    let m: &BearingModel = sim.model();
-    let z = m.ball_count;
-    let beta = &sim.beta()[stage * z..(stage + 1) * z];
-    match m.law.tabulated() {
-        Some(t) => lane_forces(m, &t, xr, yr, beta, with_defects),
-        None => lane_forces(
-            m,
-            &HertzLaw {
-                stiffness: m.law.radial_stiffness,
-            },
-            xr,
-            yr,
-            beta,
-            with_defects,
-        ),
-    }
-}
-
-fn lane_forces<L: RadialLoad>(
-    m: &BearingModel,
-    law: &L,
-    xr: f64,
-    yr: f64,
-    beta: &[f64],
-    with_defects: bool,
-) -> (f64, f64) {
-    if with_defects {
-        ball_forces::<L, true>(m, law, xr, yr, beta)
-    } else {
-        ball_forces::<L, false>(m, law, xr, yr, beta)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::physics::law::RadialLoad;
     use crate::physics::modal::static_equilibrium;
     use crate::scenario::Scenario;
 

@@ -245,6 +245,31 @@ pub struct Angles {
     pub spin_rad: f64,
 }
 
+impl Angles {
+    /// The angles `tau` seconds later at constant `speeds` (rad/s, as [`Angles`]), unwrapped.
+    #[inline(always)]
+    pub fn advanced(&self, speeds: &Angles, tau: f64) -> Angles {
+        Angles {
+            cage_rad: self.cage_rad + speeds.cage_rad * tau,
+            shaft_rad: self.shaft_rad + speeds.shaft_rad * tau,
+            outer_rad: self.outer_rad + speeds.outer_rad * tau,
+            spin_rad: self.spin_rad + speeds.spin_rad * tau,
+        }
+    }
+
+    /// Every angle wrapped into [0, 2π).
+    #[inline(always)]
+    pub fn wrapped(&self) -> Angles {
+        use super::dynamics::wrap_tau;
+        Angles {
+            cage_rad: wrap_tau(self.cage_rad),
+            shaft_rad: wrap_tau(self.shaft_rad),
+            outer_rad: wrap_tau(self.outer_rad),
+            spin_rad: wrap_tau(self.spin_rad),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -11,7 +11,10 @@
 //! other side of the equation; docs/model.md §1).
 //!
 //! The cage angle is integrated, θ_cage += ω_cage dt, not computed as ω_cage t, so a speed change
-//! during a run moves no ball. The ball directions are handled in the cage frame: the shaft
+//! during a run moves no ball. A step is the bookkeeping here ([`Simulation::prepare_step`]:
+//! ramp, slip, directions, unbalance, defect clearances; [`Simulation::finish_step`]: time,
+//! angles, the bound check) around the step kernel ([`super::kernel`]) at one lane — the kernel
+//! a batch of eight steps through too, so the force on the shaft is written once. The ball directions are handled in the cage frame: the shaft
 //! displacement is rotated into it once per force evaluation, so each ball costs a dot product
 //! with its fixed direction (cos φ_j, sin φ_j) and no trigonometry.
 
@@ -20,7 +23,8 @@ use std::sync::Arc;
 
 use super::PhysicsError;
 use super::defect::Angles;
-use super::law::{HertzLaw, RadialLoad};
+use super::kernel::{BeyondElastic, LaneConsts, Masks, StageIn, rk4_lanes};
+use super::law::RadialLoad;
 use super::model::{BallContact, BearingModel};
 
 /// Default rate at which the shaft speed follows a new target, rad/s² (4000 rpm per second):
@@ -147,12 +151,16 @@ impl Simulation {
         }
     }
 
-    /// The check after a step whose state left the displacement bound (`limit_sq_m2`).
+    /// The bound of the displacement within which no ball is past the contact model's limit,
+    /// squared, m² ((δ_max + c_r)²).
     pub(crate) fn limit_sq_m2(&self) -> f64 {
         self.limit_sq_m2
     }
 
-    /// The same check [`Self::finish_step`] makes, for a state set by the batch.
+    /// The check after every step (here, in a split step and in the batch): within the
+    /// displacement bound nothing more is checked (no ball deflects more than |r| − c_r; the
+    /// comparison is also false for NaN, so one test catches both kinds of divergence), beyond
+    /// it the balls themselves.
     pub(crate) fn check_state(&self) -> Result<(), PhysicsError> {
         let [x, y, _, _] = self.state;
         if x * x + y * y <= self.limit_sq_m2 {
@@ -263,11 +271,12 @@ impl Simulation {
         mut each: F,
     ) -> Result<(), PhysicsError> {
         let model = Arc::clone(&self.model);
+        let consts = LaneConsts::of(&model);
         macro_rules! go {
             ($law:expr, $def:literal) => {{
                 let law = $law;
                 for _ in 0..n {
-                    self.step_with::<_, $def>(&law)?;
+                    self.step_with::<_, $def>(&law, &consts)?;
                     each(self);
                 }
                 Ok(())
@@ -300,36 +309,92 @@ impl Simulation {
         })
     }
 
+    /// One step: the bookkeeping of [`Self::prepare_step`], the step kernel at one lane
+    /// ([`super::kernel`]), then [`Self::finish_step`].
     #[inline(always)]
     fn step_with<L: RadialLoad, const DEFECTS: bool>(
         &mut self,
         law: &L,
+        consts: &LaneConsts<1>,
     ) -> Result<(), PhysicsError> {
         let plan = match self.prepare_step::<DEFECTS>() {
             Prepared::Plan(p) => p,
             Prepared::Split(speeds) => return self.split_step(law, speeds),
         };
-        let m = &*self.model;
-        let dt = m.time_step_s;
-        let y0 = self.state;
-        let [(s0, c0), (s1, c1), (s2, c2)] = plan.cage;
-        let [u0, u1, u2] = plan.unbalance_n;
-        self.state = if plan.defects {
-            let z = m.ball_count;
-            let (b0, b1, b2) = (&self.beta[..z], &self.beta[z..2 * z], &self.beta[2 * z..]);
-            rk4_step(&y0, dt, |stage, y| match stage {
-                0 => rhs::<L, true>(m, law, y, c0, s0, b0, u0),
-                1 | 2 => rhs::<L, true>(m, law, y, c1, s1, b1, u1),
-                _ => rhs::<L, true>(m, law, y, c2, s2, b2, u2),
-            })
-        } else {
-            rk4_step(&y0, dt, |stage, y| match stage {
-                0 => rhs::<L, false>(m, law, y, c0, s0, &[], u0),
-                1 | 2 => rhs::<L, false>(m, law, y, c1, s1, &[], u1),
-                _ => rhs::<L, false>(m, law, y, c2, s2, &[], u2),
-            })
-        };
+        let stages: [StageIn<1>; 3] = std::array::from_fn(|k| StageIn {
+            sin: [plan.cage[k].0],
+            cos: [plan.cage[k].1],
+            ux: [plan.unbalance_n[k][0]],
+            uy: [plan.unbalance_n[k][1]],
+        });
+        let y1 = self.kernel_step(
+            law,
+            consts,
+            self.model.time_step_s,
+            &stages,
+            None,
+            plan.defects,
+        );
+        self.state = y1;
         self.finish_step(&plan)
+    }
+
+    /// The step kernel at one lane from the current state over `dt`: the extra clearances of
+    /// the three stage times from `self.beta`, or `constant_beta` for all three (a split step's
+    /// sub-step), applied when `defects`.
+    #[inline(always)]
+    fn kernel_step<L: RadialLoad>(
+        &self,
+        law: &L,
+        consts: &LaneConsts<1>,
+        dt: f64,
+        stages: &[StageIn<1>; 3],
+        constant_beta: Option<&[f64]>,
+        defects: bool,
+    ) -> [f64; 4] {
+        let m = &*self.model;
+        let z = m.ball_count;
+        let betas: [&[f64]; 3] = match constant_beta {
+            Some(b) => [b, b, b],
+            None => [
+                &self.beta[..z],
+                &self.beta[z..2 * z],
+                &self.beta[2 * z..3 * z],
+            ],
+        };
+        let lanes = betas.map(|b| b.as_chunks::<1>().0);
+        let y0 = self.state.map(|v| [v]);
+        let masks = Masks {
+            active: [true],
+            defects: [defects],
+        };
+        let beyond = LawBeyond { m, law, betas };
+        let y1 = if defects {
+            rk4_lanes::<1, 1, true, false>(
+                consts,
+                &m.ball_cos,
+                &m.ball_sin,
+                dt,
+                &y0,
+                stages,
+                lanes,
+                &masks,
+                &beyond,
+            )
+        } else {
+            rk4_lanes::<1, 1, false, false>(
+                consts,
+                &m.ball_cos,
+                &m.ball_sin,
+                dt,
+                &y0,
+                stages,
+                lanes,
+                &masks,
+                &beyond,
+            )
+        };
+        y1.map(|v| v[0])
     }
 
     /// The first half of a step, everything but the RK4 stages: the speed ramp, the slip, the
@@ -362,7 +427,6 @@ impl Simulation {
         }
         let half = 0.5 * dt;
         let a0 = self.angles.cage_rad;
-        let a2 = a0 + wc * dt;
         // Cage direction at t, t + dt/2, t + dt (a cached rotation at constant speed).
         let cage = self.cage.advance(a0, wc, dt);
         let ws = self.shaft_speed_rad_s;
@@ -409,12 +473,7 @@ impl Simulation {
             let z = m.ball_count;
             self.beta.iter_mut().for_each(|b| *b = 0.0);
             for (k, tau) in [0.0, half, dt].into_iter().enumerate() {
-                let a = Angles {
-                    cage_rad: a0 + wc * tau,
-                    shaft_rad: self.angles.shaft_rad + ws * tau,
-                    outer_rad: self.angles.outer_rad + wo * tau,
-                    spin_rad: self.angles.spin_rad + wb * tau,
-                };
+                let a = self.angles.advanced(&speeds, tau);
                 let slot = &mut self.beta[k * z..(k + 1) * z];
                 for d in &m.defects {
                     d.add_clearance(&a, slot);
@@ -425,7 +484,6 @@ impl Simulation {
             cage,
             unbalance_n,
             defects: active,
-            cage_end_rad: a2,
             speeds,
         })
     }
@@ -435,21 +493,9 @@ impl Simulation {
     #[inline(always)]
     pub(crate) fn finish_step(&mut self, plan: &StepPlan) -> Result<(), PhysicsError> {
         let dt = self.model.time_step_s;
-        let w = &plan.speeds;
         self.time_s += dt;
-        self.angles.cage_rad = wrap_tau(plan.cage_end_rad);
-        self.angles.shaft_rad = wrap_tau(self.angles.shaft_rad + w.shaft_rad * dt);
-        self.angles.outer_rad = wrap_tau(self.angles.outer_rad + w.outer_rad * dt);
-        self.angles.spin_rad = wrap_tau(self.angles.spin_rad + w.spin_rad * dt);
-
-        let [x, y, _, _] = self.state;
-        // Also false for NaN: one comparison catches both kinds of divergence. No ball deflects
-        // more than |r| − c_r, so within that bound nothing more is checked.
-        if x * x + y * y <= self.limit_sq_m2 {
-            Ok(())
-        } else {
-            self.check_deflections()
-        }
+        self.angles = self.angles.advanced(&plan.speeds, dt).wrapped();
+        self.check_state()
     }
 
     /// A step with clearance jumps inside it (a ball crossing a rectangular defect's edge at the
@@ -462,18 +508,14 @@ impl Simulation {
         speeds: Angles,
     ) -> Result<(), PhysicsError> {
         let m = Arc::clone(&self.model);
+        let consts = LaneConsts::of(&m);
         let dt = m.time_step_s;
         let z = m.ball_count;
         let mut times = std::mem::take(&mut self.crossings);
         times.sort_by(f64::total_cmp);
         times.push(dt);
         let start = self.angles;
-        let at = |tau: f64| Angles {
-            cage_rad: start.cage_rad + speeds.cage_rad * tau,
-            shaft_rad: start.shaft_rad + speeds.shaft_rad * tau,
-            outer_rad: start.outer_rad + speeds.outer_rad * tau,
-            spin_rad: start.spin_rad + speeds.spin_rad * tau,
-        };
+        let at = |tau: f64| start.advanced(&speeds, tau);
         let mut beta = vec![0.0; z];
         let mut t0 = 0.0;
         for &t1 in &times {
@@ -498,37 +540,23 @@ impl Simulation {
                     [0.0; 2]
                 }
             });
-            let y0 = self.state;
-            self.state = rk4_step(&y0, h, |stage, y| {
-                let k = match stage {
-                    0 => 0,
-                    1 | 2 => 1,
-                    _ => 2,
-                };
-                let (s, c) = dirs[k];
-                rhs::<L, true>(&m, law, y, c, s, &beta, unb[k])
+            let stages: [StageIn<1>; 3] = std::array::from_fn(|k| StageIn {
+                sin: [dirs[k].0],
+                cos: [dirs[k].1],
+                ux: [unb[k][0]],
+                uy: [unb[k][1]],
             });
+            self.state = self.kernel_step(law, &consts, h, &stages, Some(&beta), true);
             t0 = t1;
         }
         times.clear();
         self.crossings = times;
-        let end = at(dt);
         self.time_s += dt;
-        self.angles = Angles {
-            cage_rad: wrap_tau(end.cage_rad),
-            shaft_rad: wrap_tau(end.shaft_rad),
-            outer_rad: wrap_tau(end.outer_rad),
-            spin_rad: wrap_tau(end.spin_rad),
-        };
+        self.angles = at(dt).wrapped();
         // The cached rotations start again from the exact angles.
         self.cage = Phasor::at(self.angles.cage_rad);
         self.unbalance = Phasor::at(self.angles.shaft_rad + m.shaft.unbalance_phase_rad);
-        let [x, y, _, _] = self.state;
-        if x * x + y * y <= self.limit_sq_m2 {
-            Ok(())
-        } else {
-            self.check_deflections()
-        }
+        self.check_state()
     }
 
     /// Beyond the displacement bound, the balls themselves: a shaft that has sunk into a deep
@@ -658,8 +686,6 @@ pub(crate) struct StepPlan {
     pub unbalance_n: [[f64; 2]; 3],
     /// Whether the defect clearances in `Simulation::beta` apply to this step.
     pub defects: bool,
-    /// The cage angle at t + dt before wrapping, rad.
-    cage_end_rad: f64,
     /// The speeds during the step, rad/s.
     speeds: Angles,
 }
@@ -719,8 +745,10 @@ impl Phasor {
 
 /// One classical fourth-order Runge–Kutta step of ẏ = f(y) from `y0` over `dt`. `f` receives the
 /// stage (0 at t, 1 and 2 at t + dt/2, 3 at t + dt) so that time-dependent terms (the cage
-/// angle) are evaluated where RK4 needs them. Every trajectory in ballpass goes through this
-/// function; the tests check its order on a linear oscillator.
+/// angle) are evaluated where RK4 needs them. For the small systems beside the bearing (the
+/// sensor chain's housing); the bearing's own step is the same scheme on lane arrays, the step
+/// kernel's. The tests check the order of both: this one on a linear oscillator, the kernel on
+/// the bearing itself (Richardson).
 #[inline(always)]
 pub fn rk4_step<const N: usize, F: FnMut(usize, &[f64; N]) -> [f64; N]>(
     y0: &[f64; N],
@@ -737,76 +765,45 @@ pub fn rk4_step<const N: usize, F: FnMut(usize, &[f64; N]) -> [f64; N]>(
     std::array::from_fn(|i| y0[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]))
 }
 
-/// Right-hand side of the equations of motion with the cage at (cos, sin) = (c, s).
-#[inline(always)]
-fn rhs<L: RadialLoad, const DEFECTS: bool>(
-    m: &BearingModel,
-    law: &L,
-    st: &[f64; 4],
-    c: f64,
-    s: f64,
-    beta: &[f64],
-    unbalance_n: [f64; 2],
-) -> [f64; 4] {
-    let [x, y, vx, vy] = *st;
-    // Displacement in the cage frame.
-    let xr = x * c + y * s;
-    let yr = y * c - x * s;
-    // No ball deflects more than |(x, y)| − c_r: when that is within the law's elastic limit
-    // (always, for Hertz), every ball follows Hertz and the elasto-plastic law is not evaluated.
-    let lim = law.elastic_limit_m() + m.clearance_m;
-    let (fx, fy) = if x * x + y * y <= lim * lim {
-        ball_forces::<_, DEFECTS>(
-            m,
-            &HertzLaw {
-                stiffness: law.stiffness(),
-            },
-            xr,
-            yr,
-            beta,
-        )
-    } else {
-        ball_forces::<_, DEFECTS>(m, law, xr, yr, beta)
-    };
-    // Back to the fixed frame.
-    let fxw = c * fx - s * fy;
-    let fyw = s * fx + c * fy;
-    let inv_m = 1.0 / m.mass_kg;
-    let (c, ks) = (m.total_damping_n_s_per_m, m.support_stiffness_n_per_m);
-    [
-        vx,
-        vy,
-        (m.force_x_n + unbalance_n[0] - c * vx - fxw - ks * x) * inv_m,
-        (m.force_y_n + unbalance_n[1] - c * vy - fyw - ks * y) * inv_m,
-    ]
-}
-
-/// Σ Q_j (cos φ_j, sin φ_j) in the cage frame for a cage-frame displacement (xr, yr).
-#[inline(always)]
-pub(crate) fn ball_forces<L: RadialLoad, const DEFECTS: bool>(
+/// Σ Q_j (cos φ_j, sin φ_j) in the cage frame for a cage-frame displacement (xr, yr), by the
+/// law `law`, with the extra clearances `beta` (one per ball) when `with_defects`: the step
+/// kernel's forces of a lane past its law's elastic limit.
+pub(crate) fn ball_forces_of<L: RadialLoad>(
     m: &BearingModel,
     law: &L,
     xr: f64,
     yr: f64,
     beta: &[f64],
+    with_defects: bool,
 ) -> (f64, f64) {
     let cr = m.clearance_m;
     let mut fx = 0.0;
     let mut fy = 0.0;
-    if DEFECTS {
-        for ((&cj, &sj), &bj) in m.ball_cos.iter().zip(&m.ball_sin).zip(beta) {
-            let q = law.load_n(xr * cj + yr * sj - cr - bj);
-            fx += q * cj;
-            fy += q * sj;
+    for (j, (&cj, &sj)) in m.ball_cos.iter().zip(&m.ball_sin).enumerate() {
+        let mut d = xr * cj + yr * sj - cr;
+        if with_defects {
+            d -= beta[j];
         }
-    } else {
-        for (&cj, &sj) in m.ball_cos.iter().zip(&m.ball_sin) {
-            let q = law.load_n(xr * cj + yr * sj - cr);
-            fx += q * cj;
-            fy += q * sj;
-        }
+        let q = law.load_n(d);
+        fx += q * cj;
+        fy += q * sj;
     }
     (fx, fy)
+}
+
+/// A lone simulation past its law's elastic limit: its law and the extra clearances of the
+/// three stage times.
+struct LawBeyond<'a, L> {
+    m: &'a BearingModel,
+    law: &'a L,
+    betas: [&'a [f64]; 3],
+}
+
+impl<L: RadialLoad> BeyondElastic for LawBeyond<'_, L> {
+    #[inline(always)]
+    fn forces(&self, _: usize, xr: f64, yr: f64, stage: usize, with_defects: bool) -> (f64, f64) {
+        ball_forces_of(self.m, self.law, xr, yr, self.betas[stage], with_defects)
+    }
 }
 
 /// Wraps an angle that has just left [0, 2π) by less than a turn back into it (the step's

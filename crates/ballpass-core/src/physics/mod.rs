@@ -8,6 +8,7 @@ pub mod dynamics;
 pub mod elliptic;
 pub mod feasibility;
 pub mod hertz;
+pub(crate) mod kernel;
 pub mod kinematics;
 pub mod law;
 pub mod modal;
