@@ -522,3 +522,56 @@ fn a_full_sweep_continued_both_ways_draws_both_resonance_curves() {
         data.status
     );
 }
+
+/// The "diagnose the simulation" button, clicked as a student would: on the healthy seed
+/// bearing at 2500 rpm (the lesson "Resonance", step 2) the window says no fault, with the
+/// explanation of the varying-compliance lines every bearing has; on the outer-race fault it
+/// names the fault.
+#[test]
+fn the_diagnose_button_tells_health_from_a_fault() {
+    for (preset, rpm, want) in [
+        ("6203-polymer-hybrid", 2500.0, "none"),
+        ("6203-outer-race-fault", 1800.0, "outer"),
+    ] {
+        let state = UiState {
+            scenario: ballpass::scenario::ScenarioFile::from_preset(preset, &[]).unwrap(),
+            preset: preset.into(),
+            ..UiState::default()
+        };
+        let mut ctrl = Controller::new(state, false);
+        ctrl.handle(ballpass::ui::UiAction::SetTargetRpm(rpm));
+        let mut h = Harness::builder()
+            .with_size(egui::vec2(1280.0, 800.0))
+            .build_ui_state(
+                |ui, c: &mut Ctx| c.0.ui(ui, &mut c.1, None),
+                (ctrl, PlotCache::default()),
+            );
+        h.step();
+        h.get_by_label("diagnose the simulation").click();
+        h.step();
+        assert!(h.state().0.diagnosis_running(), "{preset}: the job started");
+        wait_while(&mut h, Controller::diagnosis_running);
+        let d = h
+            .state()
+            .0
+            .simulated_diagnosis()
+            .cloned()
+            .expect("the window's diagnosis");
+        assert_eq!(
+            d.diagnosis.verdict, want,
+            "{preset}: {:?}",
+            d.diagnosis.scores
+        );
+        assert!(d.diagnosis.ambiguous_with.is_empty(), "{preset}");
+        assert!(d.label.contains("0.05 m/s²"), "{preset}: {}", d.label);
+        h.run_steps(2);
+        // The window shows the verdict and the explanation.
+        let shown = if want == "none" {
+            "no fault found"
+        } else {
+            "outer race fault"
+        };
+        h.get_by_label(shown);
+        h.get_by_label_contains("Every bearing, healthy or not");
+    }
+}

@@ -357,3 +357,132 @@ fn exported_sensor_signal_diagnoses_the_same() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The simulated diagnosis of every shipped preset across the speed editor's range, from the
+/// CLI: a healthy bearing is "none" (varying compliance is in every bearing: its BPF = BPFO
+/// lines are not a spall), a faulty one names its fault — alone, or with the faults whose lines
+/// the method cannot tell from it (`ambiguous_with`), never a wrong fault alone. Without a
+/// `[signal]` noise, the output says that a measurement floor was added.
+#[test]
+fn simulated_presets_get_truthful_verdicts_at_every_speed() {
+    let presets = [
+        ("6203-polymer-hybrid", None),
+        ("6203-glass-balls", None),
+        ("6203-all-polymer", None),
+        ("6203-heavy-load", None),
+        ("6201-polymer-hybrid", None),
+        ("6205-polymer-hybrid", None),
+        ("6205-2rs-steel", None),
+        ("6203-outer-race-fault", Some("outer")),
+        ("6203-inner-race-fault", Some("inner")),
+        ("6203-ball-fault", Some("ball")),
+    ];
+    let speeds = [600.0, 1000.0, 1800.0, 2500.0, 3050.0, 4000.0];
+    let cases: Vec<(&str, Option<&str>, f64)> = presets
+        .iter()
+        .flat_map(|&(p, f)| speeds.iter().map(move |&r| (p, f, r)))
+        .collect();
+    let results = std::sync::Mutex::new(Vec::new());
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    std::thread::scope(|s| {
+        for _ in 0..2 {
+            s.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    let Some(&(p, f, r)) = cases.get(i) else {
+                        break;
+                    };
+                    let rpm = r.to_string();
+                    let out = ballpass(&[
+                        "--preset", p, "diagnose", "--rpm", &rpm, "--record", "5", "--json",
+                    ]);
+                    assert!(
+                        out.status.success(),
+                        "{p} {r}: {}",
+                        String::from_utf8_lossy(&out.stderr)
+                    );
+                    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+                    results.lock().unwrap().push((p, f, r, v));
+                }
+            });
+        }
+    });
+    let results = results.into_inner().unwrap();
+    assert_eq!(results.len(), cases.len());
+    let mut wrong = Vec::new();
+    for (p, fault, r, v) in &results {
+        let verdict = v["verdict"].as_str().expect("verdict");
+        let others: Vec<&str> = v["ambiguous_with"]
+            .as_array()
+            .expect("ambiguous_with")
+            .iter()
+            .map(|a| a.as_str().expect("a fault"))
+            .collect();
+        let ok = match fault {
+            None => verdict == "none" && others.is_empty(),
+            Some(f) => verdict == *f || others.contains(f),
+        };
+        if !ok {
+            wrong.push(format!(
+                "{p} at {r} rpm: {verdict} {others:?}, scores {}, band {}",
+                v["scores"], v["band"]
+            ));
+        }
+        // The healthy presets without a [signal] noise say that a floor was added.
+        let note = v["record"]["note"].as_str();
+        if *p != "6205-2rs-steel" {
+            assert!(
+                note.is_some_and(|n| n.contains("0.05 m/s²")),
+                "{p}: {:?}",
+                v["record"]
+            );
+        } else {
+            assert!(note.is_none(), "{p} has its own noise: {:?}", v["record"]);
+        }
+    }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+/// Where two faults' lines lie within the slip tolerance of each other (the 6203's BPFI and
+/// 2·BSF, 2 % apart), the text output names both instead of a winner by a fraction of a dB; for
+/// the 6205 (BPFI 5.415 f_s, 2·BSF 4.713 f_s) there is no such pair.
+#[test]
+fn coinciding_fault_lines_are_named_together() {
+    let out = ballpass(&[
+        "--preset",
+        "6203-ball-fault",
+        "diagnose",
+        "--rpm",
+        "1800",
+        "--record",
+        "5",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let verdict = text
+        .lines()
+        .find(|l| l.starts_with("verdict:"))
+        .expect("a verdict line");
+    assert!(
+        verdict.contains("inner") && verdict.contains("ball") && verdict.contains("slip tolerance"),
+        "{verdict}"
+    );
+    let out = ballpass(&[
+        "--preset",
+        "6205-2rs-steel",
+        "--set",
+        "defect.0.kind=inner",
+        "--set",
+        "defect.0.width_deg=0.434",
+        "--set",
+        "defect.0.depth_m=0.28e-3",
+        "diagnose",
+        "--rpm",
+        "1797",
+        "--record",
+        "5",
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!(v["verdict"], "inner", "{}", v["scores"]);
+    assert_eq!(v["ambiguous_with"], serde_json::json!([]));
+}

@@ -184,9 +184,10 @@ pub fn diagnose_simulation(
             0.5 / model.time_step_s
         ));
     }
+    let (sensor, note) = sensor.for_diagnosis();
     let sig = crate::analysis::sensor::sensor_signal(
         model,
-        sensor,
+        &sensor,
         rpm,
         0.5,
         SIMULATED_DIAGNOSIS_S,
@@ -204,10 +205,12 @@ pub fn diagnose_simulation(
     .map_err(|e| e.to_string())?;
     Ok(crate::ui::SimulatedDiagnosis {
         diagnosis,
-        label: format!(
-            "simulated {} at {rpm} rpm ({}), {SIMULATED_DIAGNOSIS_S} s",
-            scenario.name,
-            sig.describe()
+        label: crate::analysis::sensor::simulated_label(
+            &scenario.name,
+            rpm,
+            &sig.describe(),
+            note.as_deref(),
+            &format!(", {SIMULATED_DIAGNOSIS_S} s"),
         ),
     })
 }

@@ -40,7 +40,8 @@ pub struct Cli {
 /// Which bearing case.
 #[derive(Debug, Clone, Args, Default)]
 pub struct ScenarioArgs {
-    /// A shipped preset (see `ballpass presets`). Default: 6203-polymer-hybrid.
+    /// A shipped preset (see `ballpass presets`). Default: 6203-polymer-hybrid; for `diagnose`
+    /// and `spectrum --measured`, 6205-2rs-steel (the CWRU records' bearing).
     #[arg(long, global = true, value_name = "NAME", conflicts_with = "scenario")]
     pub preset: Option<String>,
     /// A scenario TOML file.

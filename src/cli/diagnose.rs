@@ -29,6 +29,8 @@ pub(crate) struct Source {
     pub fs_hz: f64,
     /// Shaft speed, rpm.
     pub rpm: f64,
+    /// What the diagnosis added to a simulated record (the default noise floor), if anything.
+    pub note: Option<String>,
 }
 
 pub(super) fn run(sargs: &ScenarioArgs, a: &DiagnoseArgs) -> Result<ExitCode> {
@@ -83,6 +85,7 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &DiagnoseArgs) -> Result<ExitCode> {
             "source": source.label,
             "samples": source.samples.len(),
             "unit": source.unit,
+            "note": source.note,
         });
         v["bearing"] = json!(s.name);
         return print_json(&v);
@@ -158,6 +161,7 @@ pub(super) fn measured_source(
         unit: unit.into(),
         fs_hz,
         rpm,
+        note: None,
     })
 }
 
@@ -172,10 +176,18 @@ fn simulated_source(s: &Scenario, a: &DiagnoseArgs) -> Result<Source> {
     check_sensor_rate(s)?;
     let model = std::sync::Arc::new(crate::physics::BearingModel::new(&s.assembly)?);
     super::check_step_at("--rpm", rpm, &model)?;
+    let (sensor, note) = s.sensor.for_diagnosis();
     let sig =
-        crate::analysis::sensor::sensor_signal(&model, &s.sensor, rpm, a.settle, a.record, None)?;
+        crate::analysis::sensor::sensor_signal(&model, &sensor, rpm, a.settle, a.record, None)?;
     Ok(Source {
-        label: format!("simulated {} at {rpm} rpm ({})", s.name, sig.describe()),
+        label: crate::analysis::sensor::simulated_label(
+            &s.name,
+            rpm,
+            &sig.describe(),
+            note.as_deref(),
+            "",
+        ),
+        note,
         fs_hz: sig.fs_hz,
         samples: sig.samples_m_s2,
         unit: "m/s²".into(),
@@ -272,5 +284,13 @@ fn print_text(d: &Diagnosis, src: &Source, bearing: &str) {
         m.ball / f.shaft_hz,
         2.0 * f.bsf_hz / f.shaft_hz
     );
-    println!("verdict: {}", d.verdict);
+    match d.ambiguous_with.as_slice() {
+        [] => println!("verdict: {}", d.verdict),
+        others => println!(
+            "verdict: {} or {} (their lines lie within the slip tolerance of each other: the \
+             envelope spectrum cannot tell them apart)",
+            d.verdict,
+            others.join(" or ")
+        ),
+    }
 }

@@ -943,12 +943,17 @@ pub fn diagnosis_figure(
     title: &str,
     unit: &str,
 ) {
-    let verdict = match d.verdict {
+    let name = |v: &str| match v {
         "inner" => "inner race fault",
         "outer" => "outer race fault",
         "ball" => "ball fault",
         _ => "no fault found",
     };
+    let mut verdict = name(d.verdict).to_string();
+    for other in &d.ambiguous_with {
+        verdict.push_str(" or ");
+        verdict.push_str(name(other));
+    }
     let vc = d
         .fault()
         .map_or(Color32::from_rgb(120, 230, 120), fault_color);
@@ -960,6 +965,18 @@ pub fn diagnosis_figure(
             d.scores.inner, d.scores.outer, d.scores.ball, d.threshold_db
         ));
     });
+    if !d.ambiguous_with.is_empty() {
+        ui.label(
+            "Their lines lie within the slip tolerance of each other: the envelope spectrum \
+             cannot tell these faults apart.",
+        );
+    }
+    ui.label(
+        "Every bearing, healthy or not, vibrates at the ball pass frequency (BPF = BPFO when the \
+         outer race stands still): the stiffness varies as the balls pass. A spall adds impacts, \
+         which make the demodulation band impulsive (spectral kurtosis) and its envelope show \
+         the fault's lines; the verdict needs both.",
+    );
     ui.label(title);
     let f = &d.frequencies_hz;
     ui.label(format!(

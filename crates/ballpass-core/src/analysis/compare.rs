@@ -79,8 +79,9 @@ pub struct MeasuredInput<'a> {
     pub label: &'a str,
 }
 
-/// Compares `m` with `model`'s simulated sensor signal (`sensor`) at the same speed (settle
-/// 0.5 s, then as long as the record, at most `max_record_s`), fault frequencies `freqs`.
+/// Compares `m` with `model`'s simulated sensor signal (`sensor`, with the default noise floor
+/// where it adds none: [`Sensor::for_diagnosis`]) at the same speed (settle 0.5 s, then as long
+/// as the record, at most `max_record_s`), fault frequencies `freqs`.
 pub fn compare(
     m: MeasuredInput<'_>,
     model: &Arc<BearingModel>,
@@ -92,7 +93,9 @@ pub fn compare(
 ) -> Result<Comparison, AnalysisError> {
     let measured_diag = diagnose(m.samples, m.fs_hz, m.rpm, freqs, cfg)?;
     let duration = (m.samples.len() as f64 / m.fs_hz).min(max_record_s);
-    let sim: SensorSignal = sensor_signal(model, sensor, m.rpm, 0.5, duration, cancel)?;
+    // The simulated side is diagnosed too, so it goes through a chain with a noise floor.
+    let (sensor, note) = sensor.for_diagnosis();
+    let sim: SensorSignal = sensor_signal(model, &sensor, m.rpm, 0.5, duration, cancel)?;
     let scale = 1.0 / m.unit_m_s2;
     let sim_x: Vec<f64> = sim.samples_m_s2.iter().map(|v| v * scale).collect();
     let simulated_diag = diagnose(&sim_x, sim.fs_hz, m.rpm, freqs, cfg)?;
@@ -104,7 +107,10 @@ pub fn compare(
             diagnosis: measured_diag,
         },
         simulated: Side {
-            label: format!("simulated ({})", sim.describe()),
+            label: match note {
+                Some(n) => format!("simulated ({}); {n}", sim.describe()),
+                None => format!("simulated ({})", sim.describe()),
+            },
             spectrum: amplitude_spectrum(&sim_x, sim.fs_hz, fmax),
             diagnosis: simulated_diag,
         },

@@ -35,8 +35,11 @@
 //! The verdict is the fault (inner, outer, ball) of highest score when that score and the
 //! prominence of its fundamental both reach [`DiagnoseConfig::threshold_db`] (default 15 dB)
 //! and the band is impulsive, its spectral kurtosis at least [`DiagnoseConfig::min_kurtosis`]
-//! (default 0.5); "none" otherwise. Both defaults were set on the four shared CWRU records and
-//! the simulated 6205 (README, "Diagnosis"): the healthy record's best score is 13 dB, in a band
+//! (default 0.5); "none" otherwise. Where another fault passes too and its fundamental's search
+//! window overlaps the verdict's (the 6203's BPFI and 2·BSF are 2 % apart), the method cannot
+//! tell the two apart: the diagnosis names it in [`Diagnosis::ambiguous_with`] rather than
+//! letting a fraction of a dB decide. Both defaults were set on the four shared CWRU records and
+//! the simulated 6205 (docs/diagnosis.md): the healthy record's best score is 13 dB, in a band
 //! of kurtosis 0.24, against 29–34 dB and kurtosis 1.6–3.9 for the inner and outer race faults.
 //! A localised defect makes its band impulsive; lines in a nearly Gaussian band are reported,
 //! with their scores, but give no verdict.
@@ -192,6 +195,11 @@ pub struct Level {
 pub struct Diagnosis {
     /// "inner", "outer", "ball" or "none".
     pub verdict: &'static str,
+    /// The other faults that pass the verdict's rule too and whose lines the method cannot tell
+    /// from the verdict's: their fundamentals' search windows (± the slip tolerance) overlap, as
+    /// BPFI and 2·BSF do for the 6203 (174.6 and 178.1 Hz at 1800 rpm). Empty when the verdict
+    /// stands alone.
+    pub ambiguous_with: Vec<&'static str>,
     /// Per-fault scores, dB.
     pub scores: Scores,
     /// The demodulation band.
@@ -225,6 +233,8 @@ pub struct Diagnosis {
 #[derive(Deserialize)]
 struct DiagnosisRead {
     verdict: String,
+    #[serde(default)]
+    ambiguous_with: Vec<String>,
     scores: Scores,
     band: Band,
     band_from_kurtogram: bool,
@@ -254,12 +264,21 @@ impl TryFrom<DiagnosisRead> for Diagnosis {
     type Error = String;
 
     fn try_from(r: DiagnosisRead) -> Result<Self, String> {
-        let verdict = ["inner", "outer", "ball", "none"]
-            .into_iter()
-            .find(|v| *v == r.verdict)
-            .ok_or_else(|| format!("unknown verdict {:?}", r.verdict))?;
+        let name = |text: &str| {
+            ["inner", "outer", "ball", "none"]
+                .into_iter()
+                .find(|v| *v == text)
+                .ok_or_else(|| format!("unknown verdict {text:?}"))
+        };
+        let verdict = name(&r.verdict)?;
+        let ambiguous_with = r
+            .ambiguous_with
+            .iter()
+            .map(|a| name(a))
+            .collect::<Result<_, _>>()?;
         Ok(Self {
             verdict,
+            ambiguous_with,
             scores: r.scores,
             band: r.band,
             band_from_kurtogram: r.band_from_kurtogram,
@@ -495,15 +514,34 @@ pub fn diagnose(
         ("outer", scores.outer, fundamental_db.outer),
         ("ball", scores.ball, fundamental_db.ball),
     ];
+    let passes = |(_, s, p): &(&str, f64, f64)| {
+        *s >= cfg.threshold_db && *p >= cfg.threshold_db && band.kurtosis >= cfg.min_kurtosis
+    };
     let best = candidates
         .iter()
         .copied()
         .max_by(|a, b| a.1.total_cmp(&b.1))
-        .filter(|(_, s, p)| {
-            *s >= cfg.threshold_db && *p >= cfg.threshold_db && band.kurtosis >= cfg.min_kurtosis
-        });
+        .filter(passes);
+    // A rival that passes too, with a fundamental whose search window overlaps the verdict's:
+    // |f₁ − f₂| ≤ tol·(f₁ + f₂). Its lines may be the verdict's own, so the scores cannot tell
+    // the two apart, whatever their difference.
+    let rate = |name: &str| match name {
+        "inner" => freqs.bpfi_hz,
+        "outer" => freqs.bpfo_hz,
+        _ => 2.0 * freqs.bsf_hz,
+    };
+    let ambiguous_with = match best {
+        Some((v, _, _)) => candidates
+            .iter()
+            .filter(|c| c.0 != v && passes(c))
+            .filter(|c| (rate(c.0) - rate(v)).abs() <= cfg.slip_tolerance * (rate(c.0) + rate(v)))
+            .map(|c| c.0)
+            .collect(),
+        None => Vec::new(),
+    };
     Ok(Diagnosis {
         verdict: best.map_or("none", |b| b.0),
+        ambiguous_with,
         scores,
         band,
         band_from_kurtogram: from_kurtogram,

@@ -51,7 +51,7 @@ pub struct SensorSignal {
 }
 
 impl SensorSignal {
-    /// "housing 1.2 kHz, resonance 3 kHz, SNR 20 dB, slip 1 %, 12 kHz" or "shaft ẍ, 12 kHz".
+    /// "housing 1.2 kHz, resonance 3 kHz, SNR 20 dB, slip 1 %, 12 kHz" or "shaft acceleration, 12 kHz".
     pub fn describe(&self) -> String {
         let s = &self.sensor;
         let mut parts = Vec::new();
@@ -73,10 +73,25 @@ impl SensorSignal {
             parts.push(format!("slip ±{}%", self.slip_fraction * 100.0));
         }
         if parts.is_empty() {
-            parts.push("shaft ẍ".into());
+            parts.push("shaft acceleration".into());
         }
         parts.push(format!("{:.0} Hz sampling", self.fs_hz));
         parts.join(", ")
+    }
+}
+
+/// What a simulated record is: the scenario, the speed, the sensor chain, the note of a floor
+/// added for the diagnosis, and a suffix (the record's length).
+pub fn simulated_label(
+    name: &str,
+    rpm: f64,
+    chain: &str,
+    note: Option<&str>,
+    suffix: &str,
+) -> String {
+    match note {
+        Some(n) => format!("simulated {name} at {rpm} rpm ({chain}){suffix}; {n}"),
+        None => format!("simulated {name} at {rpm} rpm ({chain}){suffix}"),
     }
 }
 

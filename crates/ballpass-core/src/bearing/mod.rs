@@ -236,6 +236,40 @@ pub struct Sensor {
     pub seed: u64,
 }
 
+/// The background floor a diagnosis of a simulated signal adds where the scenario's sensor
+/// chain states no noise, RMS, m/s²: 0.005 g, the floor of the CWRU normal-baseline record 97
+/// above 2 kHz (4–6e-5 g in a 0.5 Hz line), the same value the 6205-2rs-steel preset models.
+/// Every measured signal has such a floor (the machine's other sources, the sensor, the
+/// amplifier); without one, a simulated healthy bearing's envelope is its varying-compliance
+/// lines over numerical noise alone, and every line looks prominent and the band impulsive.
+pub const DIAGNOSIS_NOISE_FLOOR_M_S2: f64 = 0.05;
+
+impl Sensor {
+    /// Whether the chain adds any measurement noise (relative or absolute).
+    pub fn has_noise(&self) -> bool {
+        self.noise_snr_db.is_some() || self.noise_rms_m_s2 > 0.0
+    }
+
+    /// The chain a diagnosis of a simulated signal goes through: this one where it adds noise,
+    /// else this one with the floor [`DIAGNOSIS_NOISE_FLOOR_M_S2`]; then also a note that says
+    /// so, for the output.
+    pub fn for_diagnosis(&self) -> (Sensor, Option<String>) {
+        if self.has_noise() {
+            (*self, None)
+        } else {
+            let s = Sensor {
+                noise_rms_m_s2: DIAGNOSIS_NOISE_FLOOR_M_S2,
+                ..*self
+            };
+            let note = format!(
+                "the scenario's [signal] adds no noise: a measurement floor of \
+                 {DIAGNOSIS_NOISE_FLOOR_M_S2} m/s² RMS (CWRU record 97's) is added for the diagnosis"
+            );
+            (s, Some(note))
+        }
+    }
+}
+
 impl Default for Sensor {
     fn default() -> Self {
         Self {
