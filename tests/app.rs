@@ -252,6 +252,11 @@ fn a_measured_record_opens_beside_the_simulation() {
         .map(|d| std::path::PathBuf::from(d).join("12k_Drive_End_IR007_0_105.mat"))
         .unwrap_or(rec);
     if !rec.is_file() {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI: {} is absent (set BALLPASS_CWRU_DIR)",
+            rec.display()
+        );
         eprintln!("{} is absent: nothing checked", rec.display());
         return;
     }

@@ -3,7 +3,8 @@
 //! the simulated fault lines lie where the measured ones are.
 //!
 //! The CWRU records are read from `../shared/data/cwru/` (or `$BALLPASS_CWRU_DIR`), never
-//! copied into the repository; where they are absent those tests say so and check nothing.
+//! copied into the repository; where they are absent those tests say so and check nothing, and
+//! fail under `CI=true`.
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -18,6 +19,11 @@ fn dir() -> Option<PathBuf> {
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data/cwru"));
     if d.join("normal_0_97.mat").is_file() {
         Some(d)
+    } else if std::env::var_os("CI").is_some() {
+        panic!(
+            "CI: the CWRU records are not at {} (set BALLPASS_CWRU_DIR)",
+            d.display()
+        );
     } else {
         eprintln!(
             "the CWRU records are not at {} (set BALLPASS_CWRU_DIR): nothing checked",

@@ -593,6 +593,11 @@ fn measured_window_shows_both_traces() {
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data/cwru"))
         .join("12k_Drive_End_IR007_0_105.mat");
     if !rec.is_file() {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI: {} is absent (set BALLPASS_CWRU_DIR)",
+            rec.display()
+        );
         eprintln!("{} is absent: nothing checked", rec.display());
         return;
     }
@@ -703,6 +708,10 @@ fn gif_has_its_frames_and_they_move() {
 #[test]
 fn mp4_through_ffmpeg_where_installed() {
     if !ballpass::export::anim::ffmpeg_available() {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI: ffmpeg is not installed (.ci/run installs it)"
+        );
         eprintln!("ffmpeg is not installed: the MP4 path is not checked here");
         return;
     }

@@ -234,6 +234,7 @@ try {
     } else {
       console.log(`${record} is absent: the measured record is not checked`);
       report.measured = { absent: record };
+      check('CI: the CWRU record for the browser test is there', !process.env.CI, report.measured);
     }
     // The same page through wgpu's surface texture, copied into the canvas at present (what
     // `present=copy` asks for): the frame rate of the two ways, measured alike (reported).

@@ -20,6 +20,11 @@ fn dir() -> Option<PathBuf> {
         });
     if d.join("normal_0_97.mat").is_file() {
         Some(d)
+    } else if std::env::var_os("CI").is_some() {
+        panic!(
+            "CI: the CWRU records are not at {} (set BALLPASS_CWRU_DIR)",
+            d.display()
+        );
     } else {
         eprintln!(
             "the CWRU records are not at {} (set BALLPASS_CWRU_DIR): nothing checked",

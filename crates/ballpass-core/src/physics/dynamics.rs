@@ -369,30 +369,25 @@ impl Simulation {
             defects: [defects],
         };
         let beyond = LawBeyond { m, law, betas };
+        macro_rules! kernel {
+            ($defects:literal) => {
+                rk4_lanes::<1, 1, $defects, false>(
+                    consts,
+                    &m.ball_cos,
+                    &m.ball_sin,
+                    dt,
+                    &y0,
+                    stages,
+                    lanes,
+                    &masks,
+                    &beyond,
+                )
+            };
+        }
         let y1 = if defects {
-            rk4_lanes::<1, 1, true, false>(
-                consts,
-                &m.ball_cos,
-                &m.ball_sin,
-                dt,
-                &y0,
-                stages,
-                lanes,
-                &masks,
-                &beyond,
-            )
+            kernel!(true)
         } else {
-            rk4_lanes::<1, 1, false, false>(
-                consts,
-                &m.ball_cos,
-                &m.ball_sin,
-                dt,
-                &y0,
-                stages,
-                lanes,
-                &masks,
-                &beyond,
-            )
+            kernel!(false)
         };
         y1.map(|v| v[0])
     }
