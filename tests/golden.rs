@@ -22,25 +22,31 @@ const ABS_TOL: f64 = 1e-300;
 /// comparison.
 const TIMING_KEYS: &[&str] = &["elapsed_s"];
 
-/// The answer without its timing keys, at any depth.
-fn without_timing(v: Value) -> Value {
+/// The answer without what depends on the run rather than the model: its timing keys, at any
+/// depth, and the folder of the CWRU records in any text (written as `$CWRU`).
+fn normalised(v: Value, cwru_dir: &str) -> Value {
     match v {
         Value::Object(m) => Value::Object(
             m.into_iter()
                 .filter(|(k, _)| !TIMING_KEYS.contains(&k.as_str()))
-                .map(|(k, v)| (k, without_timing(v)))
+                .map(|(k, v)| (k, normalised(v, cwru_dir)))
                 .collect(),
         ),
-        Value::Array(a) => Value::Array(a.into_iter().map(without_timing).collect()),
+        Value::Array(a) => Value::Array(a.into_iter().map(|v| normalised(v, cwru_dir)).collect()),
+        Value::String(t) => Value::String(t.replace(cwru_dir, "$CWRU")),
         v => v,
     }
 }
 
-fn cwru(name: &str) -> Option<PathBuf> {
-    let dir = std::env::var_os("BALLPASS_CWRU_DIR")
+/// The folder of the CWRU records: beside the repository, or `$BALLPASS_CWRU_DIR`.
+fn cwru_dir() -> PathBuf {
+    std::env::var_os("BALLPASS_CWRU_DIR")
         .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data/cwru"));
-    let p = dir.join(name);
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data/cwru"))
+}
+
+fn cwru(name: &str) -> Option<PathBuf> {
+    let p = cwru_dir().join(name);
     p.is_file().then_some(p)
 }
 
@@ -287,7 +293,7 @@ fn cli_json_answers_match_the_recorded_ones() {
             String::from_utf8_lossy(&out.stderr)
         );
         let got: Value = serde_json::from_slice(&out.stdout)
-            .map(without_timing)
+            .map(|v| normalised(v, &cwru_dir().display().to_string()))
             .unwrap_or_else(|e| panic!("{name}: not JSON ({e})"));
         let file = dir.join(format!("{name}.json"));
         if update {
