@@ -8,6 +8,9 @@ use ballpass::ui::{PlotCache, UiState};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 
+#[path = "support/cwru.rs"]
+mod cwru;
+
 type Ctx = (Controller, PlotCache);
 
 fn harness() -> Harness<'static, Ctx> {
@@ -246,20 +249,9 @@ fn drawing_the_slider_keeps_an_exact_speed() {
 /// inner race) beside the running 6205's healthy simulation ("none").
 #[test]
 fn a_measured_record_opens_beside_the_simulation() {
-    let rec = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/data/cwru/12k_Drive_End_IR007_0_105.mat");
-    let rec = std::env::var_os("BALLPASS_CWRU_DIR")
-        .map(|d| std::path::PathBuf::from(d).join("12k_Drive_End_IR007_0_105.mat"))
-        .unwrap_or(rec);
-    if !rec.is_file() {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI: {} is absent (set BALLPASS_CWRU_DIR)",
-            rec.display()
-        );
-        eprintln!("{} is absent: nothing checked", rec.display());
+    let Some(rec) = cwru::record("12k_Drive_End_IR007_0_105.mat") else {
         return;
-    }
+    };
     let state = UiState {
         scenario: ballpass::scenario::ScenarioFile::from_preset("6205-2rs-steel", &[]).unwrap(),
         preset: "6205-2rs-steel".into(),

@@ -13,24 +13,11 @@ use ballpass::analysis::diagnose::{DiagnoseConfig, Diagnosis, Fault, diagnose};
 use ballpass::physics::kinematics::Kinematics;
 use ballpass::scenario::Scenario;
 
+#[path = "support/cwru.rs"]
+mod cwru;
+
 fn dir() -> Option<PathBuf> {
-    let d = std::env::var_os("BALLPASS_CWRU_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data/cwru"));
-    if d.join("normal_0_97.mat").is_file() {
-        Some(d)
-    } else if std::env::var_os("CI").is_some() {
-        panic!(
-            "CI: the CWRU records are not at {} (set BALLPASS_CWRU_DIR)",
-            d.display()
-        );
-    } else {
-        eprintln!(
-            "the CWRU records are not at {} (set BALLPASS_CWRU_DIR): nothing checked",
-            d.display()
-        );
-        None
-    }
+    cwru::records()
 }
 
 /// The record's diagnosis with the `6205-2rs-steel` preset's kinematics at its RPM variable.

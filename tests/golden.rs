@@ -10,7 +10,7 @@
 //! `UPDATE_GOLDEN=1 cargo test --release --test golden` rewrites the files: do it only for a change
 //! that is meant to change the numbers, and say why in the commit.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use serde_json::Value;
@@ -38,17 +38,8 @@ fn normalised(v: Value, cwru_dir: &str) -> Value {
     }
 }
 
-/// The folder of the CWRU records: beside the repository, or `$BALLPASS_CWRU_DIR`.
-fn cwru_dir() -> PathBuf {
-    std::env::var_os("BALLPASS_CWRU_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data/cwru"))
-}
-
-fn cwru(name: &str) -> Option<PathBuf> {
-    let p = cwru_dir().join(name);
-    p.is_file().then_some(p)
-}
+#[path = "support/cwru.rs"]
+mod cwru;
 
 /// Every case: a name (the golden file's) and the arguments after `ballpass`.
 fn cases() -> Vec<(&'static str, Vec<String>)> {
@@ -218,7 +209,7 @@ fn cases() -> Vec<(&'static str, Vec<String>)> {
             ]),
         ),
     ];
-    if let Some(p) = cwru("12k_Drive_End_IR007_0_105.mat") {
+    if let Some(p) = cwru::record("12k_Drive_End_IR007_0_105.mat") {
         out.push((
             "diagnose_measured",
             vec![
@@ -230,10 +221,6 @@ fn cases() -> Vec<(&'static str, Vec<String>)> {
                 "--json".into(),
             ],
         ));
-    } else if std::env::var_os("CI").is_some() {
-        panic!("CI: the CWRU record 12k_Drive_End_IR007_0_105.mat is missing");
-    } else {
-        eprintln!("golden: CWRU record 105 not found, diagnose_measured not checked");
     }
     out
 }
@@ -293,7 +280,7 @@ fn cli_json_answers_match_the_recorded_ones() {
             String::from_utf8_lossy(&out.stderr)
         );
         let got: Value = serde_json::from_slice(&out.stdout)
-            .map(|v| normalised(v, &cwru_dir().display().to_string()))
+            .map(|v| normalised(v, &cwru::dir().display().to_string()))
             .unwrap_or_else(|e| panic!("{name}: not JSON ({e})"));
         let file = dir.join(format!("{name}.json"));
         if update {

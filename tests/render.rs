@@ -20,6 +20,9 @@ use ballpass::ui::{PanelData, UiState};
 use ballpass::view::BallColoring;
 use glam::Vec2;
 
+#[path = "support/cwru.rs"]
+mod cwru;
+
 type Rgba = [u8; 4];
 
 struct Frame {
@@ -588,19 +591,9 @@ fn scene_drawn_into_the_target_gives_the_copied_frames() {
 /// trace (green) are both in the centre, where the 3D view would otherwise be.
 #[test]
 fn measured_window_shows_both_traces() {
-    let rec = std::env::var_os("BALLPASS_CWRU_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data/cwru"))
-        .join("12k_Drive_End_IR007_0_105.mat");
-    if !rec.is_file() {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI: {} is absent (set BALLPASS_CWRU_DIR)",
-            rec.display()
-        );
-        eprintln!("{} is absent: nothing checked", rec.display());
+    let Some(rec) = cwru::record("12k_Drive_End_IR007_0_105.mat") else {
         return;
-    }
+    };
     let state = UiState {
         scenario: ScenarioFile::from_preset("6205-2rs-steel", &[]).unwrap(),
         preset: "6205-2rs-steel".into(),

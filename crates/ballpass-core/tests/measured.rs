@@ -12,26 +12,11 @@ use std::path::PathBuf;
 
 use ballpass_core::measured;
 
+#[path = "../../../tests/support/cwru.rs"]
+mod cwru;
+
 fn dir() -> Option<PathBuf> {
-    let d = std::env::var_os("BALLPASS_CWRU_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/cwru")
-        });
-    if d.join("normal_0_97.mat").is_file() {
-        Some(d)
-    } else if std::env::var_os("CI").is_some() {
-        panic!(
-            "CI: the CWRU records are not at {} (set BALLPASS_CWRU_DIR)",
-            d.display()
-        );
-    } else {
-        eprintln!(
-            "the CWRU records are not at {} (set BALLPASS_CWRU_DIR): nothing checked",
-            d.display()
-        );
-        None
-    }
+    cwru::records()
 }
 
 /// A record as published: (file, channel variable, samples, first, last, RMS, rpm, has a base

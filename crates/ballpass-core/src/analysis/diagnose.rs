@@ -525,10 +525,11 @@ pub fn diagnose(
     // A rival that passes too, with a fundamental whose search window overlaps the verdict's:
     // |f₁ − f₂| ≤ tol·(f₁ + f₂). Its lines may be the verdict's own, so the scores cannot tell
     // the two apart, whatever their difference.
-    let rate = |name: &str| match name {
-        "inner" => freqs.bpfi_hz,
-        "outer" => freqs.bpfo_hz,
-        _ => 2.0 * freqs.bsf_hz,
+    let rate = |name: &str| {
+        rates(freqs)
+            .into_iter()
+            .find(|r| r.0.name() == name)
+            .map_or(f64::NAN, |r| r.1)
     };
     let ambiguous_with = match best {
         Some((v, _, _)) => candidates

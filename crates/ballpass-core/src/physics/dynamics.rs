@@ -14,9 +14,10 @@
 //! during a run moves no ball. A step is the bookkeeping here ([`Simulation::prepare_step`]:
 //! ramp, slip, directions, unbalance, defect clearances; [`Simulation::finish_step`]: time,
 //! angles, the bound check) around the step kernel ([`super::kernel`]) at one lane — the kernel
-//! a batch of eight steps through too, so the force on the shaft is written once. The ball directions are handled in the cage frame: the shaft
-//! displacement is rotated into it once per force evaluation, so each ball costs a dot product
-//! with its fixed direction (cos φ_j, sin φ_j) and no trigonometry.
+//! a batch of eight steps through too, so the force on the shaft is written once. The ball
+//! directions are handled in the cage frame: the shaft displacement is rotated into it once per
+//! force evaluation, so each ball costs a dot product with its fixed direction
+//! (cos φ_j, sin φ_j) and no trigonometry.
 
 use std::f64::consts::TAU;
 use std::sync::Arc;
@@ -327,7 +328,7 @@ impl Simulation {
             ux: [plan.unbalance_n[k][0]],
             uy: [plan.unbalance_n[k][1]],
         });
-        let y1 = self.kernel_step(
+        self.state = self.kernel_step(
             law,
             consts,
             self.model.time_step_s,
@@ -335,7 +336,6 @@ impl Simulation {
             None,
             plan.defects,
         );
-        self.state = y1;
         self.finish_step(&plan)
     }
 

@@ -122,8 +122,9 @@ pub(crate) trait BeyondElastic {
 
 /// One RK4 step of `W` lanes from `y0` ((x, y, ẋ, ẏ), each a lane array) over `dt`: the stage
 /// inputs at t, t + dt/2 and t + dt in `stages`, the extra clearances (per ball, per lane) at the
-/// same times in `betas` (read only where `DEFECTS` and the lane's mask say so, but as long as
-/// the ball list either way).
+/// same times in `betas`: subtracted from every lane's deflections where `DEFECTS` (a lane
+/// without defects holds zeros), and as long as the ball list either way (the ball loop runs
+/// over both together).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub(crate) fn rk4_lanes<const W: usize, const N: usize, const DEFECTS: bool, const FAST: bool>(
