@@ -4,6 +4,7 @@
 //! simulated time advances only when the test ticks the controller.
 
 use ballpass::app::controller::Controller;
+use ballpass::scenario::params::Key;
 use ballpass::ui::{PlotCache, UiState};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -365,7 +366,7 @@ fn dynamics_section_shows_the_live_section_and_a_bifurcation_diagram() {
     h.state_mut()
         .0
         .handle(ballpass::ui::UiAction::StartBifurcation {
-            param: "operation.shaft_speed_rpm".into(),
+            param: Key::ShaftSpeedRpm,
             from: 2900.0,
             to: 3100.0,
             steps: 3,
@@ -401,14 +402,14 @@ fn dynamics_section_shows_the_live_section_and_a_bifurcation_diagram() {
 fn a_bifurcation_diagram_varies_any_editor_key() {
     let mut h = harness();
     h.step();
-    let key = "geometry.radial_clearance_m";
-    h.state_mut().0.state.bifurcation_param = key.into();
+    let key = Key::RadialClearanceM;
+    h.state_mut().0.state.bifurcation_param = key;
     h.step();
     let _ = h.get_by_label("against");
     h.state_mut()
         .0
         .handle(ballpass::ui::UiAction::StartBifurcation {
-            param: key.into(),
+            param: key,
             from: 0.0,
             to: 10e-6,
             steps: 2,
@@ -430,20 +431,21 @@ fn a_bifurcation_diagram_varies_any_editor_key() {
         .geometry
         .radial_clearance_m;
     assert_eq!(data.bifurcation_mark, Some(running));
-    // A key that is not one is refused with its name.
+    // Two equal values are refused naming the key and its unit (a key that is not one no
+    // longer compiles).
     h.state_mut()
         .0
         .handle(ballpass::ui::UiAction::StartBifurcation {
-            param: "shaft.nothing".into(),
-            from: 0.0,
-            to: 1.0,
+            param: Key::LoadXN,
+            from: 5.0,
+            to: 5.0,
             steps: 2,
         });
     let data = h.state_mut().0.panel_data(None);
     assert!(
         data.error
             .as_deref()
-            .is_some_and(|e| e.contains("shaft.nothing")),
+            .is_some_and(|e| e.contains("shaft.load_x_n from 5 to 5 N")),
         "{:?}",
         data.error
     );

@@ -16,6 +16,7 @@ use ballpass::analysis::lab::{BifurcationConfig, ParamSpace, run_bifurcation};
 use ballpass::analysis::poincare::{Periodicity, SectionConfig, default_transient_s, section};
 use ballpass::analysis::sweep::{Direction, SweepConfig, run_both_directions};
 use ballpass::physics::BearingModel;
+use ballpass::scenario::params::{DefectKey, Key, ParamKey};
 use ballpass::scenario::{Scenario, ScenarioFile};
 
 const LOOSE: [&str; 2] = [
@@ -125,7 +126,7 @@ fn up_and_down_continuation_differ_inside_the_hysteresis_band() {
     let space = ParamSpace::new(file, "test").expect("space");
     let m = model(&LOOSE);
     let cfg = BifurcationConfig {
-        param: "operation.shaft_speed_rpm".into(),
+        param: ParamKey::SPEED,
         values: vec![2300.0, 2400.0, 2500.0],
         section: SectionConfig {
             periods: 48,
@@ -538,11 +539,34 @@ fn map_command_finds_the_period_2_tongue() {
 fn integer_keys_take_whole_values() {
     let file = ScenarioFile::from_preset("6203-polymer-hybrid", &[]).expect("file");
     let space = ParamSpace::new(file, "test").expect("space");
-    let (m, rpm) = space.at(&[("geometry.ball_count", 9.0)]).expect("9 balls");
+    let z = ParamKey::Scenario(Key::BallCount);
+    let (m, rpm) = space.at(&[(z, 9.0)]).expect("9 balls");
     assert_eq!(m.ball_count, 9);
     assert_eq!(rpm, 3050.0);
+    let e = space.at(&[(z, 8.5)]).expect_err("8.5 balls");
+    assert!(
+        e.to_string()
+            .contains("geometry.ball_count = 8.5: must be a whole number"),
+        "{e}"
+    );
     let (m, _) = space
-        .at(&[("geometry.radial_clearance_m", 5e-6)])
+        .at(&[(ParamKey::Scenario(Key::RadialClearanceM), 5e-6)])
         .expect("clearance");
     assert_eq!(m.clearance_m, 5e-6);
+    // A value out of range is refused by the validator, naming the key.
+    let e = space
+        .at(&[(ParamKey::Scenario(Key::RadialClearanceM), 1.0)])
+        .expect_err("a metre of clearance");
+    assert!(e.to_string().contains("geometry.radial_clearance_m"), "{e}");
+    // A defect the scenario does not have is refused with the index to add.
+    let e = space
+        .at(&[(
+            ParamKey::Defect {
+                index: 0,
+                key: DefectKey::DepthM,
+            },
+            1e-5,
+        )])
+        .expect_err("no defect");
+    assert!(e.to_string().contains("defect.0.depth_m"), "{e}");
 }

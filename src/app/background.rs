@@ -15,6 +15,7 @@ use crate::analysis::lab::Branch;
 use crate::analysis::sweep::{SweepConfig, SweepResult};
 use crate::physics::BearingModel;
 use crate::scenario::Scenario;
+use crate::scenario::params::{Key, ParamKey};
 use crate::ui::SweepMode;
 
 /// A full sweep's runs with their labels ("each from rest", "continued up", …).
@@ -56,8 +57,8 @@ pub enum Job {
     /// A bifurcation diagram against `param` from `from` to `to` in `steps` values, both
     /// directions.
     Bifurcation {
-        /// The numeric scenario key varied ([`crate::analysis::lab::SPEED_KEY`]: the speed).
-        param: String,
+        /// The numeric scenario key varied ([`Key::ShaftSpeedRpm`]: the speed).
+        param: Key,
         /// Lowest value, in the key's unit.
         from: f64,
         /// Highest value.
@@ -262,7 +263,7 @@ pub fn run_job(
             let (lo, hi) = (*from, *to);
             let n = (*steps).max(2);
             let space = match file_toml {
-                Some(toml) if param != lab::SPEED_KEY => {
+                Some(toml) if *param != Key::ShaftSpeedRpm => {
                     let mut file = crate::scenario::ScenarioFile::from_toml_str(
                         toml,
                         "the running scenario",
@@ -275,7 +276,7 @@ pub fn run_job(
                 _ => lab::ParamSpace::speed_only(Arc::clone(model))?,
             };
             let cfg = lab::BifurcationConfig {
-                param: param.clone(),
+                param: ParamKey::Scenario(*param),
                 values: (0..n)
                     .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
                     .collect(),
@@ -526,7 +527,7 @@ mod tests {
             assert!(!c.measured.diagnosis.envelope_spectrum.amplitude.is_empty());
         }
         let b = run(&Job::Bifurcation {
-            param: crate::analysis::lab::SPEED_KEY.into(),
+            param: Key::ShaftSpeedRpm,
             from: 2000.0,
             to: 2100.0,
             steps: 2,
@@ -543,7 +544,7 @@ mod tests {
             .to_toml_string()
             .unwrap();
         let b = run(&Job::Bifurcation {
-            param: "geometry.radial_clearance_m".into(),
+            param: Key::RadialClearanceM,
             from: 0.0,
             to: 10e-6,
             steps: 2,

@@ -24,8 +24,8 @@ use crate::export::csv;
 use crate::export::write_atomic;
 use crate::physics::BearingModel;
 use crate::render::View;
-use crate::scenario::params::{self, Change};
-use crate::scenario::{Checked, DEFAULT_PRESET, Scenario, ScenarioFile};
+use crate::scenario::params::{self, Change, Key};
+use crate::scenario::{Checked, DEFAULT_PRESET, Scenario, ScenarioFile, sensor_rate_violation};
 use crate::sim::{LiveSettings, LiveSim, ModalSummary, Published, Waterfall};
 use crate::ui::{PanelData, UiAction, UiState};
 
@@ -137,12 +137,8 @@ pub fn compare_record(
     }
     crate::physics::feasibility::check_speed(model, rpm)
         .map_err(|e| format!("{path} at {rpm} rpm: {e} (solver.time_step_s)"))?;
-    if sensor.sample_rate_hz * 2.0 * model.time_step_s > 1.0 + 1e-9 {
-        return Err(format!(
-            "signal.sensor_rate_hz = {}: must be at most 1/(2 dt) = {} Hz",
-            sensor.sample_rate_hz,
-            0.5 / model.time_step_s
-        ));
+    if let Some(v) = sensor_rate_violation(sensor.sample_rate_hz, model.time_step_s) {
+        return Err(v.to_string());
     }
     let freqs = model.kinematics.frequencies(rpm, model.outer_rpm());
     let label = format!("{path}, {}", r.channel);
@@ -177,12 +173,8 @@ pub fn diagnose_simulation(
     cancel: Option<&AtomicBool>,
 ) -> Result<crate::ui::SimulatedDiagnosis, String> {
     let sensor = &scenario.sensor;
-    if sensor.sample_rate_hz * 2.0 * model.time_step_s > 1.0 + 1e-9 {
-        return Err(format!(
-            "signal.sensor_rate_hz = {}: must be at most 1/(2 dt) = {} Hz",
-            sensor.sample_rate_hz,
-            0.5 / model.time_step_s
-        ));
+    if let Some(v) = sensor_rate_violation(sensor.sample_rate_hz, model.time_step_s) {
+        return Err(v.to_string());
     }
     let (sensor, note) = sensor.for_diagnosis();
     let sig = crate::analysis::sensor::sensor_signal(
@@ -240,7 +232,7 @@ pub struct Controller {
     sweep_run_shown: usize,
     bifurcation: Option<Arc<Vec<crate::analysis::lab::Branch>>>,
     /// The key the bifurcation diagram (running or last) varies.
-    bifurcation_param: String,
+    bifurcation_param: Key,
     measured_job: Option<Background>,
     measured: Option<Arc<Comparison>>,
     diagnosis_job: Option<Background>,
@@ -333,7 +325,7 @@ impl Controller {
             sweep_curves: None,
             sweep_run_shown: 0,
             bifurcation: None,
-            bifurcation_param: crate::analysis::lab::SPEED_KEY.to_string(),
+            bifurcation_param: Key::ShaftSpeedRpm,
             measured_job: None,
             measured: None,
             diagnosis_job: None,
@@ -697,17 +689,11 @@ impl Controller {
 
     /// Starts a bifurcation diagram of the running model against the speed, both directions,
     /// 48 section points per speed after the default transient.
-    fn start_bifurcation(&mut self, param: String, from: f64, to: f64, steps: usize) {
-        use crate::analysis::lab::SPEED_KEY;
+    fn start_bifurcation(&mut self, param: Key, from: f64, to: f64, steps: usize) {
         if self.bifurcation_job.is_some() {
             return;
         }
-        let Some(spec) = crate::scenario::params::scenario_param(&param) else {
-            self.error = Some(format!(
-                "bifurcation diagram: {param} is not a numeric scenario key"
-            ));
-            return;
-        };
+        let spec = param.param();
         let (lo, hi) = (from.min(to), from.max(to));
         if !(lo.is_finite() && hi.is_finite()) || hi <= lo {
             self.error = Some(format!(
@@ -717,7 +703,7 @@ impl Controller {
             return;
         }
         let steps = steps.clamp(2, 400);
-        let speed = param == SPEED_KEY;
+        let speed = param == Key::ShaftSpeedRpm;
         let file_toml = if speed {
             None
         } else {
@@ -730,7 +716,7 @@ impl Controller {
             }
         };
         let job = Job::Bifurcation {
-            param: param.clone(),
+            param,
             from: lo,
             to: hi,
             steps,
@@ -1209,12 +1195,11 @@ impl Controller {
         data.measured_busy = self.measured_job.is_some();
         data.simulated_diagnosis = self.simulated_diagnosis.clone();
         data.bifurcation = self.bifurcation.clone();
-        data.bifurcation_param = self.bifurcation_param.clone();
-        data.bifurcation_mark = if self.bifurcation_param == crate::analysis::lab::SPEED_KEY {
+        data.bifurcation_param = self.bifurcation_param;
+        data.bifurcation_mark = if self.bifurcation_param == Key::ShaftSpeedRpm {
             Some(data.rpm_now)
         } else {
-            crate::scenario::params::scenario_param(&self.bifurcation_param)
-                .and_then(|p| (p.get)(&self.running.file))
+            (self.bifurcation_param.param().get)(&self.running.file)
         };
         data.sweep_curves = self.sweep_curves.clone();
         data.sweep_run_shown = self.sweep_run_shown;

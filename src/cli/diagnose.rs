@@ -109,14 +109,10 @@ pub(super) fn scenario_for_measured(sargs: &ScenarioArgs) -> Result<Scenario> {
 
 /// The sensor rate must be at most half the integration rate.
 pub(super) fn check_sensor_rate(s: &Scenario) -> Result<()> {
-    let dt = s.assembly.time_step_s;
-    if s.sensor.sample_rate_hz * 2.0 * dt > 1.0 + 1e-9 {
-        return usage(format!(
-            "signal.sensor_rate_hz = {}: must be at most half the integration rate, 1/(2 dt) = \
-             {} Hz; use a finer solver.time_step_s or a lower signal.sensor_rate_hz",
-            s.sensor.sample_rate_hz,
-            0.5 / dt
-        ));
+    if let Some(v) =
+        crate::scenario::sensor_rate_violation(s.sensor.sample_rate_hz, s.assembly.time_step_s)
+    {
+        return usage(v.to_string());
     }
     Ok(())
 }

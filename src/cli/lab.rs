@@ -12,14 +12,14 @@ use super::cost::{self, Cost};
 use super::render::figure_png;
 use super::{Progress, ScenarioArgs, check_out, check_range, check_rpm, print_json, usage};
 use crate::analysis::lab::{
-    BifurcationConfig, MAX_GRID, MAX_VALUES, MapConfig, ParamSpace, SPEED_KEY, run_bifurcation,
-    run_map,
+    BifurcationConfig, MAX_GRID, MAX_VALUES, MapConfig, ParamSpace, run_bifurcation, run_map,
 };
 use crate::analysis::poincare::{SectionConfig, Strobe, section};
 use crate::analysis::sweep::{Direction, default_threads};
 use crate::export::write_atomic_with;
 use crate::physics::BearingModel;
 use crate::scenario::Scenario;
+use crate::scenario::params::ParamKey;
 
 fn strobe(s: StrobeArg) -> Strobe {
     match s {
@@ -38,23 +38,10 @@ fn values(from: f64, to: f64, n: usize) -> Vec<f64> {
         .collect()
 }
 
-/// Whether `key` is a numeric scenario key.
-fn check_key(flag: &str, key: &str) -> Result<()> {
-    use crate::scenario::params;
-    let defect = key
-        .strip_prefix("defect.")
-        .and_then(|r| r.split_once('.'))
-        .is_some_and(|(n, k)| {
-            n.parse::<usize>().is_ok() && params::DEFECT.iter().any(|p| p.key == k)
-        });
-    let known = params::scenario_param(key).is_some() || defect;
-    if !known {
-        return usage(format!(
-            "{flag} = {key}: not a numeric scenario key (`ballpass keys` lists them; e.g. \
-             {SPEED_KEY}, geometry.radial_clearance_m, shaft.load_x_n)"
-        ));
-    }
-    Ok(())
+/// The numeric scenario key `key` names (`--param`, `--x`, `--y`).
+fn check_key(flag: &str, key: &str) -> Result<ParamKey> {
+    key.parse::<ParamKey>()
+        .or_else(|e| usage(format!("{flag} = {e}")))
 }
 
 pub(super) fn poincare(s: &Scenario, a: &PoincareArgs, allow_large: bool) -> Result<ExitCode> {
@@ -188,7 +175,7 @@ pub(super) fn bifurcation(
             check_out(flag, p)?;
         }
     }
-    check_key("--param", &a.param)?;
+    let param = check_key("--param", &a.param)?;
     if !(a.from.is_finite() && a.to.is_finite()) {
         return usage("--from and --to must be finite numbers");
     }
@@ -206,8 +193,8 @@ pub(super) fn bifurcation(
     let (lo, hi) = (a.from.min(a.to), a.from.max(a.to));
     let vals = values(lo, hi, a.steps);
     // Both ends validated before any work (the messages name the key).
-    let (m_lo, rpm_lo) = space.at(&[(a.param.as_str(), lo)])?;
-    let (m_hi, rpm_hi) = space.at(&[(a.param.as_str(), hi)])?;
+    let (m_lo, rpm_lo) = space.at(&[(param, lo)])?;
+    let (m_hi, rpm_hi) = space.at(&[(param, hi)])?;
     let transient = a.transient.unwrap_or_else(|| {
         crate::analysis::poincare::default_transient_s(&m_lo)
             .max(crate::analysis::poincare::default_transient_s(&m_hi))
@@ -235,7 +222,7 @@ pub(super) fn bifurcation(
         "take fewer --steps or --periods, or a shorter --transient",
     )?;
     let cfg = BifurcationConfig {
-        param: a.param.clone(),
+        param,
         values: vals,
         section: SectionConfig {
             periods: a.periods,
@@ -329,9 +316,9 @@ pub(super) fn map(sargs: &ScenarioArgs, a: &MapArgs, allow_large: bool) -> Resul
             check_out(flag, p)?;
         }
     }
-    check_key("--x", &a.x_key)?;
-    check_key("--y", &a.y_key)?;
-    if a.x_key == a.y_key {
+    let x_key = check_key("--x", &a.x_key)?;
+    let y_key = check_key("--y", &a.y_key)?;
+    if x_key == y_key {
         return usage("--x and --y must be different keys");
     }
     let ([x0, y0], [x1, y1]) = match (a.from.as_slice(), a.to.as_slice()) {
@@ -360,7 +347,7 @@ pub(super) fn map(sargs: &ScenarioArgs, a: &MapArgs, allow_large: bool) -> Resul
     }
     let (file, origin) = sargs.load_file()?;
     let space = ParamSpace::new(file, &origin)?;
-    let (m, _) = space.at(&[(a.x_key.as_str(), x0), (a.y_key.as_str(), y0)])?;
+    let (m, _) = space.at(&[(x_key, x0), (y_key, y0)])?;
     cost::check(
         "--nx/--ny, --settle/--record",
         Cost {
@@ -375,9 +362,9 @@ pub(super) fn map(sargs: &ScenarioArgs, a: &MapArgs, allow_large: bool) -> Resul
         "take fewer --nx/--ny points or a shorter --settle/--record",
     )?;
     let cfg = MapConfig {
-        x_key: a.x_key.clone(),
+        x_key,
         x_values: values(x0, x1, a.nx),
-        y_key: a.y_key.clone(),
+        y_key,
         y_values: values(y0, y1, a.ny),
         settle_s: a.settle,
         record_s: a.record,

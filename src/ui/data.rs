@@ -8,6 +8,7 @@ use crate::analysis::spectrum::SpeedSpectrum;
 use crate::physics::BallContact;
 use crate::physics::kinematics::CharacteristicFrequencies;
 use crate::render::SceneSnapshot;
+use crate::scenario::params::Key;
 use crate::sim::{LiveSim, ModalSummary, Published, Waterfall};
 
 /// What the simulation shows this frame.
@@ -75,7 +76,7 @@ pub struct PanelData {
     /// The last bifurcation diagram against the speed (up and down branches).
     pub bifurcation: Option<Arc<Vec<crate::analysis::lab::Branch>>>,
     /// The key that diagram varies.
-    pub bifurcation_param: String,
+    pub bifurcation_param: Key,
     /// The running value of that key (the speed now, or the scenario's value), marked on it.
     pub bifurcation_mark: Option<f64>,
     /// A bifurcation diagram is being computed (done, total).
@@ -182,7 +183,7 @@ impl PanelData {
             bifurcation: None,
             bifurcation_progress: None,
             sweep_curves: None,
-            bifurcation_param: crate::analysis::lab::SPEED_KEY.to_string(),
+            bifurcation_param: Key::ShaftSpeedRpm,
             bifurcation_mark: None,
             sweep_run_shown: 0,
         }

@@ -7,6 +7,7 @@
 
 use crate::render::View;
 use crate::scenario::ScenarioFile;
+use crate::scenario::params::Key;
 
 /// What a link asks for.
 #[derive(Debug, Clone, Default)]
@@ -221,7 +222,7 @@ pub fn state_query(preset: &str, file: &ScenarioFile, rpm: f64, view: View) -> S
         leaves("", &table_of(&base), &mut a);
         leaves("", &table_of(file), &mut b);
         for (k, v) in b {
-            if k == "operation.shaft_speed_rpm" {
+            if k == Key::ShaftSpeedRpm.name() {
                 continue;
             }
             if a.iter().find(|(ka, _)| *ka == k).map(|(_, va)| va) != Some(&v) {

@@ -57,7 +57,7 @@ pub enum UiAction {
     /// scenario key (`operation.shaft_speed_rpm`: the speed).
     StartBifurcation {
         /// The key.
-        param: String,
+        param: crate::scenario::params::Key,
         /// From, in the key's unit (rpm for the speed, m for a clearance, …).
         from: f64,
         /// To, in the key's unit.

@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::render::{Camera, View};
 use crate::scenario::ScenarioFile;
+use crate::scenario::params::Key;
 use crate::view::ViewOptions;
 
 /// Which axis a waterfall shows.
@@ -82,7 +83,7 @@ pub struct UiState {
     /// Number of speeds.
     pub bifurcation_steps: usize,
     /// The key the bifurcation diagram varies (default the speed; any key with an editor).
-    pub bifurcation_param: String,
+    pub bifurcation_param: Key,
     /// Its range when it is not the speed, in the editor's display unit (µm for a
     /// clearance); set to the editor's range when the key is picked.
     pub bifurcation_from_value: f64,
@@ -169,7 +170,7 @@ impl Default for UiState {
             bifurcation_from_rpm: 1500.0,
             bifurcation_to_rpm: 3500.0,
             bifurcation_steps: 41,
-            bifurcation_param: crate::analysis::lab::SPEED_KEY.to_string(),
+            bifurcation_param: Key::ShaftSpeedRpm,
             bifurcation_from_value: 0.0,
             bifurcation_to_value: 0.0,
             sweep_to_rpm: 5000.0,

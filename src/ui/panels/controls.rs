@@ -7,7 +7,7 @@ use egui::{Color32, RichText};
 use super::super::{PanelData, UiAction, UiState};
 use crate::bearing::{ContactModelKind, MaterialTable};
 use crate::render::View;
-use crate::scenario::params;
+use crate::scenario::params::{self, Key};
 use crate::scenario::{MaterialSpec, PRESETS, ScenarioFile};
 use crate::view::BallColoring;
 
@@ -129,9 +129,8 @@ pub fn controls(
 }
 
 fn speed(ui: &mut egui::Ui, state: &mut UiState, actions: &mut Vec<UiAction>) {
-    if let Some(p) = params::scenario_param("operation.shaft_speed_rpm")
-        && let Some(e) = p.editor
-    {
+    let p = Key::ShaftSpeedRpm.param();
+    if let Some(e) = p.editor {
         let widest = format!("{:.0} {}", e.hi, e.unit);
         let speed = fitted_slider(
             ui,
@@ -244,11 +243,18 @@ fn material_combo(
     changed
 }
 
+/// The keys the bearing section edits, in its order (each has an editor: a test checks).
+const BEARING_ROWS: [Key; 5] = [
+    Key::RadialClearanceM,
+    Key::LoadXN,
+    Key::LoadYN,
+    Key::ShaftMassKg,
+    Key::ShaftDampingNSPerM,
+];
+
 /// A drag value for the scenario key `key`, as its table entry describes it; one grid row.
-fn param_row(ui: &mut egui::Ui, file: &mut ScenarioFile, key: &str) -> bool {
-    let Some(p) = params::scenario_param(key) else {
-        return false;
-    };
+fn param_row(ui: &mut egui::Ui, file: &mut ScenarioFile, key: Key) -> bool {
+    let p = key.param();
     let Some(e) = p.editor else { return false };
     let (lo, hi) = e.range(file.geometry.ball_diameter_m);
     let mut v = (p.get)(file).unwrap_or(0.0) * e.scale;
@@ -311,13 +317,7 @@ fn bearing(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &m
         ui.label("outer race");
         apply |= material_combo(ui, "outer", &mut sc.materials.outer_race, "Outer race material.", combo_w);
         ui.end_row();
-        for key in [
-            "geometry.radial_clearance_m",
-            "shaft.load_x_n",
-            "shaft.load_y_n",
-            "shaft.mass_kg",
-            "shaft.damping_n_s_per_m",
-        ] {
+        for key in BEARING_ROWS {
             apply |= param_row(ui, sc, key);
         }
         ui.label("contact law");
@@ -748,24 +748,24 @@ fn dynamics(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &
         &class,
         (0.75 * w).clamp(90.0, 220.0),
     );
-    let speed_key = crate::analysis::lab::SPEED_KEY;
+    let speed_key = Key::ShaftSpeedRpm;
     let d_m = state.scenario.geometry.ball_diameter_m;
-    let editor = |key: &str| params::scenario_param(key).and_then(|p| p.editor);
+    let editor = |key: Key| key.param().editor;
     ui.horizontal_wrapped(|ui| {
         let l = ui.label("against");
-        let current = editor(&state.bifurcation_param).map_or("shaft speed", |e| e.label);
+        let current = editor(state.bifurcation_param).map_or("shaft speed", |e| e.label);
         egui::ComboBox::from_id_salt("bifurcation-param")
             .selected_text(current)
             .show_ui(ui, |ui| {
-                for p in params::SCENARIO {
-                    let Some(e) = p.editor else { continue };
+                for &key in Key::ALL {
+                    let Some(e) = editor(key) else { continue };
                     if ui
-                        .selectable_label(state.bifurcation_param == p.key, e.label)
-                        .on_hover_text(p.key)
+                        .selectable_label(state.bifurcation_param == key, e.label)
+                        .on_hover_text(key.name())
                         .clicked()
-                        && state.bifurcation_param != p.key
+                        && state.bifurcation_param != key
                     {
-                        state.bifurcation_param = p.key.to_string();
+                        state.bifurcation_param = key;
                         let (lo, hi) = e.range(d_m);
                         state.bifurcation_from_value = lo;
                         state.bifurcation_to_value = hi;
@@ -796,7 +796,7 @@ fn dynamics(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &
                 )
                 .labelled_by(l.id);
             }
-        } else if let Some(e) = editor(&state.bifurcation_param) {
+        } else if let Some(e) = editor(state.bifurcation_param) {
             let (lo, hi) = e.range(d_m);
             for (name, v) in [
                 ("from", &mut state.bifurcation_from_value),
@@ -841,7 +841,7 @@ fn dynamics(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &
                 )
                 .clicked()
             {
-                let (from, to) = match editor(&state.bifurcation_param) {
+                let (from, to) = match editor(state.bifurcation_param) {
                     Some(e) if !speed => (
                         state.bifurcation_from_value / e.scale,
                         state.bifurcation_to_value / e.scale,
@@ -849,7 +849,7 @@ fn dynamics(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &
                     _ => (state.bifurcation_from_rpm, state.bifurcation_to_rpm),
                 };
                 actions.push(UiAction::StartBifurcation {
-                    param: state.bifurcation_param.clone(),
+                    param: state.bifurcation_param,
                     from,
                     to,
                     steps: state.bifurcation_steps,
@@ -858,7 +858,7 @@ fn dynamics(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &
         }
     });
     if let Some(b) = &data.bifurcation {
-        let (label, scale) = match editor(&data.bifurcation_param) {
+        let (label, scale) = match editor(data.bifurcation_param) {
             Some(e) if data.bifurcation_param != speed_key => {
                 (format!("{} ({})", e.label, e.unit), e.scale)
             }
@@ -874,5 +874,19 @@ fn dynamics(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &
             scale,
             (0.8 * w).clamp(100.0, 240.0),
         );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every key the bearing section lists has an editor: without one its row would be left
+    /// out silently.
+    #[test]
+    fn every_bearing_row_has_an_editor() {
+        for key in BEARING_ROWS {
+            assert!(key.param().editor.is_some(), "{key} has no editor");
+        }
     }
 }

@@ -32,10 +32,11 @@ use super::sweep::Direction;
 use super::{AnalysisError, check_cancel, steps_for};
 use crate::physics::batch::{Batch, MAX_LANES};
 use crate::physics::{BearingModel, Simulation};
+use crate::scenario::params::ParamKey;
 use crate::scenario::{Scenario, ScenarioFile};
 
 /// The speed key: a speed changes no model.
-pub const SPEED_KEY: &str = "operation.shaft_speed_rpm";
+pub const SPEED_KEY: ParamKey = ParamKey::SPEED;
 
 /// The most values a bifurcation diagram takes, and the most grid points a map has.
 pub const MAX_VALUES: usize = 10_000;
@@ -43,7 +44,7 @@ pub const MAX_VALUES: usize = 10_000;
 pub const MAX_GRID: usize = 250_000;
 
 /// Keys and the bits of their values (the speed left out).
-type Assignment = Vec<(String, u64)>;
+type Assignment = Vec<(ParamKey, u64)>;
 
 /// A scenario's models at parameter values, built once per distinct value.
 pub struct ParamSpace {
@@ -80,7 +81,10 @@ impl ParamSpace {
     }
 
     /// The model and shaft speed (rpm) with these keys set, validated.
-    pub fn at(&self, assign: &[(&str, f64)]) -> Result<(Arc<BearingModel>, f64), AnalysisError> {
+    pub fn at(
+        &self,
+        assign: &[(ParamKey, f64)],
+    ) -> Result<(Arc<BearingModel>, f64), AnalysisError> {
         if let Some(m) = &self.fixed {
             let mut rpm = None;
             for (k, v) in assign {
@@ -99,7 +103,7 @@ impl ParamSpace {
         let key: Assignment = assign
             .iter()
             .filter(|(k, _)| *k != SPEED_KEY)
-            .map(|(k, v)| (k.to_string(), v.to_bits()))
+            .map(|(k, v)| (*k, v.to_bits()))
             .collect();
         let speed = assign
             .iter()
@@ -109,22 +113,10 @@ impl ParamSpace {
         let (model, base_rpm) = match cached {
             Some(m) => (m, None),
             None => {
-                let mut table: toml::Table = toml::to_string(&self.file)
-                    .map_err(|e| AnalysisError::Invalid(e.to_string()))?
-                    .parse()
-                    .map_err(|e: toml::de::Error| AnalysisError::Invalid(e.to_string()))?;
+                let mut f = self.file.clone();
                 for (k, v) in assign {
-                    // A whole number as an integer (integer keys refuse 8e0), else exactly.
-                    let spec = if v.fract() == 0.0 && v.abs() < 1e15 {
-                        format!("{k}={}", *v as i64)
-                    } else {
-                        format!("{k}={v:e}")
-                    };
-                    crate::scenario::overrides::apply_override(&mut table, &spec)
-                        .map_err(|e| AnalysisError::Invalid(e.to_string()))?;
+                    k.set(&mut f, *v).map_err(AnalysisError::Invalid)?;
                 }
-                let f = ScenarioFile::from_table(table, &self.origin)
-                    .map_err(|e| AnalysisError::Invalid(e.to_string()))?;
                 let checked = Scenario::check(&f, &self.origin)
                     .map_err(|e| AnalysisError::Invalid(e.to_string()))?;
                 let m = Arc::new(checked.model);
@@ -149,7 +141,7 @@ impl ParamSpace {
 #[derive(Debug, Clone, PartialEq)]
 pub struct BifurcationConfig {
     /// The key swept.
-    pub param: String,
+    pub param: ParamKey,
     /// Its values, in the up direction.
     pub values: Vec<f64>,
     /// Section points per value, transient per value (the first value also starts from the
@@ -214,7 +206,7 @@ pub fn run_bifurcation(
         let mut points = Vec::with_capacity(order.len());
         for &v in &order {
             check_cancel(Some(cancel))?;
-            let (model, rpm) = space.at(&[(cfg.param.as_str(), v)])?;
+            let (model, rpm) = space.at(&[(cfg.param, v)])?;
             let s = match sim.take() {
                 None => super::start_at_equilibrium(&model, rpm)?,
                 Some(mut s) => {
@@ -274,11 +266,11 @@ pub fn run_bifurcation(
 #[derive(Debug, Clone, PartialEq)]
 pub struct MapConfig {
     /// The key along x and its values (the continuation runs along x).
-    pub x_key: String,
+    pub x_key: ParamKey,
     /// x values.
     pub x_values: Vec<f64>,
     /// The key along y and its values.
-    pub y_key: String,
+    pub y_key: ParamKey,
     /// y values.
     pub y_values: Vec<f64>,
     /// Transient per point, s (the first point of a row also starts from the static
@@ -365,7 +357,7 @@ pub fn run_map(
         let mut row = Vec::with_capacity(nx);
         for &x in &cfg.x_values {
             check_cancel(Some(cancel))?;
-            row.push(space.at(&[(cfg.x_key.as_str(), x), (cfg.y_key.as_str(), y)])?);
+            row.push(space.at(&[(cfg.x_key, x), (cfg.y_key, y)])?);
         }
         models.push(row);
     }
@@ -438,8 +430,8 @@ pub fn run_map(
         .map(|p| p.ok_or(AnalysisError::Cancelled))
         .collect::<Result<Vec<_>, _>>()?;
     Ok(MapResult {
-        x_key: cfg.x_key.clone(),
-        y_key: cfg.y_key.clone(),
+        x_key: cfg.x_key.to_string(),
+        y_key: cfg.y_key.to_string(),
         x_values: cfg.x_values.clone(),
         y_values: cfg.y_values.clone(),
         points,

@@ -30,7 +30,7 @@ pub use file::{
 };
 pub use overrides::apply_override;
 pub use presets::{DEFAULT_PRESET, PRESETS, preset_text};
-pub use validate::{Violation, fmt_num};
+pub use validate::{Violation, fmt_num, sensor_rate_violation};
 
 use crate::bearing::{Assembly, MaterialTable};
 use crate::physics::BearingModel;

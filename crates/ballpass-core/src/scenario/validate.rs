@@ -9,7 +9,7 @@ use std::fmt;
 
 use super::Scenario;
 use super::file::{GeometryFile, MaterialSpec, ScenarioFile};
-use super::params::{self, Param};
+use super::params::{self, Key, Param};
 use crate::bearing::{
     Assembly, Defect, DefectKind, Geometry, Material, MaterialSet, MaterialTable, Shaft,
 };
@@ -62,7 +62,7 @@ fn check_signal(c: &mut Checker, file: &ScenarioFile) {
     let dt = file.solver.time_step_s;
     if sg.housing_mass_kg > 0.0 && !(sg.housing_stiffness_n_per_m > 0.0) {
         c.push(
-            "signal.housing_stiffness_n_per_m",
+            Key::HousingStiffnessNPerM,
             fmt_num(sg.housing_stiffness_n_per_m),
             "must be positive when signal.housing_mass_kg > 0 (a housing needs a support)",
         );
@@ -71,7 +71,7 @@ fn check_signal(c: &mut Checker, file: &ScenarioFile) {
         let f = (sg.housing_stiffness_n_per_m / sg.housing_mass_kg).sqrt() / std::f64::consts::TAU;
         if f * 20.0 * dt > 1.0 {
             c.push(
-                "signal.housing_stiffness_n_per_m",
+                Key::HousingStiffnessNPerM,
                 fmt_num(sg.housing_stiffness_n_per_m),
                 format!(
                     "puts the housing's natural frequency at {} Hz, which the step {} s does not \
@@ -87,23 +87,14 @@ fn check_signal(c: &mut Checker, file: &ScenarioFile) {
     // A scenario that leaves `[signal]` as it is (the paper's presets at a coarse step) is not
     // refused for a sensor it does not use; `diagnose` checks the rate when it simulates one.
     if !sg.is_default()
-        && sg.sensor_rate_hz.is_finite()
-        && dt > 0.0
-        && sg.sensor_rate_hz * 2.0 * dt > 1.0 + 1e-9
+        && let Some(v) = sensor_rate_violation(sg.sensor_rate_hz, dt)
     {
-        c.push(
-            "signal.sensor_rate_hz",
-            fmt_num(sg.sensor_rate_hz),
-            format!(
-                "must be at most half the integration rate, 1/(2 dt) = {} Hz",
-                fmt_num(0.5 / dt)
-            ),
-        );
+        c.out.push(v);
     }
     if sg.resonance_hz > 0.0 && sg.resonance_hz.is_finite() {
         if sg.resonance_hz > 0.4 * sg.sensor_rate_hz {
             c.push(
-                "signal.resonance_hz",
+                Key::ResonanceHz,
                 fmt_num(sg.resonance_hz),
                 format!(
                     "must be below 0.4 × signal.sensor_rate_hz = {} Hz, or the sensor would \
@@ -114,7 +105,7 @@ fn check_signal(c: &mut Checker, file: &ScenarioFile) {
         }
         if dt > 0.0 && sg.resonance_hz * 20.0 * dt > 1.0 {
             c.push(
-                "signal.resonance_hz",
+                Key::ResonanceHz,
                 fmt_num(sg.resonance_hz),
                 format!(
                     "is not resolved by the step {} s (20 steps a period: at most {} Hz); use a \
@@ -127,13 +118,39 @@ fn check_signal(c: &mut Checker, file: &ScenarioFile) {
     }
 }
 
+/// The sensor-rate rule, the one place it is written: the sensor samples the integrated
+/// signal, so its rate `rate_hz` may be at most half the integration rate 1/`time_step_s`
+/// (a finite rate over a positive step; anything else is the range checks' business).
+pub fn sensor_rate_violation(rate_hz: f64, time_step_s: f64) -> Option<Violation> {
+    (rate_hz.is_finite() && time_step_s > 0.0 && rate_hz * 2.0 * time_step_s > 1.0 + 1e-9).then(
+        || {
+            Violation::new(
+                Key::SensorRateHz,
+                fmt_num(rate_hz),
+                format!(
+                    "must be at most half the integration rate, 1/(2 dt) = {} Hz; use a finer \
+                     {} or a lower {}",
+                    fmt_num(0.5 / time_step_s),
+                    Key::TimeStepS,
+                    Key::SensorRateHz
+                ),
+            )
+        },
+    )
+}
+
 #[derive(Default)]
 struct Checker {
     out: Vec<Violation>,
 }
 
 impl Checker {
-    fn push(&mut self, key: &str, value: impl fmt::Display, message: impl Into<String>) {
+    fn push(
+        &mut self,
+        key: impl Into<String>,
+        value: impl fmt::Display,
+        message: impl Into<String>,
+    ) {
         self.out
             .push(Violation::new(key, value.to_string(), message.into()));
     }
@@ -167,11 +184,8 @@ impl Checker {
     }
 
     /// Checks the table parameter `key` of the scenario.
-    fn key(&mut self, file: &ScenarioFile, key: &str, d_m: Option<f64>) -> bool {
-        match params::scenario_param(key) {
-            Some(p) => self.param("", p, file, d_m),
-            None => true,
-        }
+    fn key(&mut self, file: &ScenarioFile, key: Key, d_m: Option<f64>) -> bool {
+        self.param("", key.param(), file, d_m)
     }
 }
 
@@ -252,15 +266,15 @@ pub(super) fn validate_fields(
     let g = &file.geometry;
 
     // --- geometry ---
-    let d_ok = c.key(file, "geometry.ball_diameter_m", None);
+    let d_ok = c.key(file, Key::BallDiameterM, None);
     let d = d_ok.then_some(g.ball_diameter_m);
-    let dm_ok = c.key(file, "geometry.pitch_diameter_m", d);
-    let cr_ok = c.key(file, "geometry.radial_clearance_m", d);
+    let dm_ok = c.key(file, Key::PitchDiameterM, d);
+    let cr_ok = c.key(file, Key::RadialClearanceM, d);
     if d_ok && dm_ok && cr_ok {
         let min_dm = g.ball_diameter_m + g.radial_clearance_m;
         if g.pitch_diameter_m <= min_dm {
             c.push(
-                "geometry.pitch_diameter_m",
+                Key::PitchDiameterM,
                 fmt_num(g.pitch_diameter_m),
                 format!(
                     "must exceed ball_diameter_m + radial_clearance_m = {} m so that the inner \
@@ -270,17 +284,17 @@ pub(super) fn validate_fields(
             );
         }
     }
-    c.key(file, "geometry.inner_groove_radius_m", d);
-    c.key(file, "geometry.outer_groove_radius_m", d);
+    c.key(file, Key::InnerGrooveRadiusM, d);
+    c.key(file, Key::OuterGrooveRadiusM, d);
     let z_ok = if g.ball_count < 3 {
         c.push(
-            "geometry.ball_count",
+            Key::BallCount,
             g.ball_count,
             "must be at least 3 (fewer balls cannot centre the shaft)",
         );
         false
     } else if g.ball_count > 100 {
-        c.push("geometry.ball_count", g.ball_count, "must be at most 100");
+        c.push(Key::BallCount, g.ball_count, "must be at most 100");
         false
     } else {
         true
@@ -294,7 +308,7 @@ pub(super) fn validate_fields(
             .ceil() as i64
                 - 1;
             c.push(
-                "geometry.ball_count",
+                Key::BallCount,
                 g.ball_count,
                 format!(
                     "{} balls of {} m overlap on a pitch circle of {} m (centre spacing {} m); \
@@ -308,12 +322,12 @@ pub(super) fn validate_fields(
             );
         }
     }
-    c.key(file, "geometry.contact_angle_deg", d);
-    let bore_ok = c.key(file, "geometry.bore_diameter_m", d);
-    let od_ok = c.key(file, "geometry.outside_diameter_m", d);
-    c.key(file, "geometry.width_m", d);
-    c.key(file, "geometry.inner_raceway_diameter_m", d);
-    c.key(file, "geometry.outer_raceway_diameter_m", d);
+    c.key(file, Key::ContactAngleDeg, d);
+    let bore_ok = c.key(file, Key::BoreDiameterM, d);
+    let od_ok = c.key(file, Key::OutsideDiameterM, d);
+    c.key(file, Key::WidthM, d);
+    c.key(file, Key::InnerRacewayDiameterM, d);
+    c.key(file, Key::OuterRacewayDiameterM, d);
     let geometry_ok = c.out.is_empty();
     if geometry_ok {
         let di = g.pitch_diameter_m - g.ball_diameter_m - g.radial_clearance_m;
@@ -322,7 +336,7 @@ pub(super) fn validate_fields(
             && bore >= di
         {
             c.push(
-                "geometry.bore_diameter_m",
+                Key::BoreDiameterM,
                 fmt_num(bore),
                 format!(
                     "must be smaller than the inner raceway diameter d_m − D − c_r = {} m",
@@ -334,7 +348,7 @@ pub(super) fn validate_fields(
             && od <= do_
         {
             c.push(
-                "geometry.outside_diameter_m",
+                Key::OutsideDiameterM,
                 fmt_num(od),
                 format!(
                     "must be larger than the outer raceway diameter d_m + D + c_r = {} m",
@@ -361,30 +375,10 @@ pub(super) fn validate_fields(
     let ball = resolve_material(&mut c, "materials.ball", &file.materials.ball, table);
 
     // --- shaft, operation, solver ---
-    for key in [
-        "shaft.mass_kg",
-        "shaft.damping_n_s_per_m",
-        "shaft.load_x_n",
-        "shaft.load_y_n",
-        "shaft.gravity_m_s2",
-        "shaft.support_stiffness_n_per_m",
-        "shaft.support_damping_n_s_per_m",
-        "shaft.unbalance_kg_m",
-        "shaft.unbalance_phase_deg",
-        "operation.shaft_speed_rpm",
-        "operation.outer_race_speed_rpm",
-        "solver.time_step_s",
-        "signal.slip_fraction",
-        "signal.seed",
-        "signal.housing_mass_kg",
-        "signal.housing_stiffness_n_per_m",
-        "signal.housing_damping_ratio",
-        "signal.resonance_hz",
-        "signal.resonance_damping_ratio",
-        "signal.noise_snr_db",
-        "signal.noise_rms_m_s2",
-        "signal.sensor_rate_hz",
-    ] {
+    for &key in Key::ALL
+        .iter()
+        .filter(|k| !k.name().starts_with("geometry."))
+    {
         c.key(file, key, d);
     }
     check_signal(&mut c, file);
@@ -401,7 +395,7 @@ pub(super) fn validate_fields(
             (DefectKind::Ball, Some(b)) => {
                 if b < 0 || (z_ok && b >= g.ball_count) {
                     c.push(
-                        &format!("{prefix}ball"),
+                        format!("{prefix}ball"),
                         b,
                         format!("must be a ball index in [0, {}]", g.ball_count.max(1) - 1),
                     );
@@ -414,7 +408,7 @@ pub(super) fn validate_fields(
             (DefectKind::Ball, None) => 0,
             (_, Some(b)) => {
                 c.push(
-                    &format!("{prefix}ball"),
+                    format!("{prefix}ball"),
                     b,
                     "applies only to kind = \"ball\"; remove it for a race defect",
                 );
@@ -516,7 +510,7 @@ fn check_raceways(c: &mut Checker, g: &GeometryFile) {
         let need = 2.0 * g.ball_diameter_m + 2.0 * g.radial_clearance_m;
         if (gap - need).abs() > RACEWAY_TOLERANCE_M {
             c.push(
-                "geometry.outer_raceway_diameter_m",
+                Key::OuterRacewayDiameterM,
                 fmt_num(do_),
                 format!(
                     "inconsistent with geometry.inner_raceway_diameter_m = {}: d_o − d_i = {:.3} mm \
@@ -537,7 +531,7 @@ fn check_raceways(c: &mut Checker, g: &GeometryFile) {
         && (di - di_expected).abs() > RACEWAY_TOLERANCE_M
     {
         c.push(
-            "geometry.inner_raceway_diameter_m",
+            Key::InnerRacewayDiameterM,
             fmt_num(di),
             format!(
                 "must equal pitch_diameter_m − ball_diameter_m − radial_clearance_m = {} m \
@@ -550,7 +544,7 @@ fn check_raceways(c: &mut Checker, g: &GeometryFile) {
         && (do_ - do_expected).abs() > RACEWAY_TOLERANCE_M
     {
         c.push(
-            "geometry.outer_raceway_diameter_m",
+            Key::OuterRacewayDiameterM,
             fmt_num(do_),
             format!(
                 "must equal pitch_diameter_m + ball_diameter_m + radial_clearance_m = {} m \
@@ -567,9 +561,9 @@ pub(super) fn feasibility_violations(e: &PhysicsError, s: &Scenario) -> Vec<Viol
     match e {
         PhysicsError::Overload { .. } => {
             let (key, v) = if shaft.load_y_n.abs() > shaft.force_x_n().abs() {
-                ("shaft.load_y_n", shaft.load_y_n)
+                (Key::LoadYN, shaft.load_y_n)
             } else {
-                ("shaft.load_x_n", shaft.load_x_n)
+                (Key::LoadXN, shaft.load_x_n)
             };
             let text = e.to_string();
             let detail = text.strip_prefix("overload: ").unwrap_or(&text);
@@ -591,7 +585,7 @@ pub(super) fn feasibility_violations(e: &PhysicsError, s: &Scenario) -> Vec<Viol
             steps_per_period,
             damping_limited: false,
         } => vec![Violation::new(
-            "solver.time_step_s",
+            Key::TimeStepS,
             fmt_num(*time_step_s),
             format!(
                 "too coarse: {} is {} s ({natural_frequency_hz:.1} Hz); RK4 needs at least \
@@ -614,7 +608,7 @@ pub(super) fn feasibility_violations(e: &PhysicsError, s: &Scenario) -> Vec<Viol
             damping_limited: true,
             ..
         } => vec![Violation::new(
-            "solver.time_step_s",
+            Key::TimeStepS,
             fmt_num(*time_step_s),
             format!(
                 "too coarse for the damping: with c + c_s = {} N·s/m on M = {} kg the fastest \
@@ -660,7 +654,7 @@ pub(super) fn feasibility_violations(e: &PhysicsError, s: &Scenario) -> Vec<Viol
             )]
         }
         PhysicsError::StepTooCoarseForSpeed { max_s, .. } => vec![Violation::new(
-            "solver.time_step_s",
+            Key::TimeStepS,
             fmt_num(s.assembly.time_step_s),
             format!(
                 "{e}; use solver.time_step_s ≤ {} s or a lower operation.shaft_speed_rpm",
@@ -668,7 +662,7 @@ pub(super) fn feasibility_violations(e: &PhysicsError, s: &Scenario) -> Vec<Viol
             ),
         )],
         PhysicsError::UnbalanceOverload { .. } => vec![Violation::new(
-            "shaft.unbalance_kg_m",
+            Key::UnbalanceKgM,
             fmt_num(shaft.unbalance_kg_m),
             format!(
                 "{e}: lower shaft.unbalance_kg_m or operation.shaft_speed_rpm, or carry less \
@@ -676,19 +670,19 @@ pub(super) fn feasibility_violations(e: &PhysicsError, s: &Scenario) -> Vec<Viol
             ),
         )],
         PhysicsError::Model(msg) => vec![Violation::new(
-            "shaft.mass_kg",
+            Key::ShaftMassKg,
             fmt_num(s.assembly.shaft.mass_kg),
             format!("{msg}; choose a mass and stiffness whose natural frequencies are finite"),
         )],
         PhysicsError::NoEquilibrium(msg) => vec![Violation::new(
-            "shaft.load_x_n",
+            Key::LoadXN,
             fmt_num(shaft.load_x_n),
             format!(
                 "{msg}: the static load (shaft.mass_kg, shaft.gravity_m_s2, shaft.load_x_n, \
                  shaft.load_y_n) cannot be balanced by this bearing (materials.*, geometry)"
             ),
         )],
-        other => vec![Violation::new("shaft.mass_kg", "", other.to_string())],
+        other => vec![Violation::new(Key::ShaftMassKg, "", other.to_string())],
     }
 }
 

@@ -1,219 +1,13 @@
-//! The one table of a scenario's numeric keys: key, unit, default, validation range, the app's
-//! editor range and step, and the tooltip. Validation ([`super::validate`]), the app's editors
-//! and the README's validation table (a test compares them) all read it, so a limit is written
-//! once.
-//!
-//! Ranges may depend on the ball diameter D (a clearance of at most D/10): such a bound is
-//! written as a multiple of D and resolved against the scenario's own D when it is valid.
+//! The parameter tables themselves: one entry a key, in the order of its key enum (checked
+//! when the crate compiles), so [`Key::param`] is an index.
 
-use super::file::{DefectFile, ScenarioFile};
+use super::keys::{DefectKey, Key, MaterialKey};
+use super::{
+    Bound, Change, DEFAULT_DAMPING_N_S_PER_M, DEFAULT_DEFECT_DEPTH_M, DEFAULT_DEFECT_WIDTH_DEG,
+    DEFAULT_GRAVITY_M_S2, DEFAULT_SHAFT_SPEED_RPM, DEFAULT_TIME_STEP_S, Editor, Param,
+};
 use crate::bearing::MaterialProps;
-
-/// Default viscous damping, N·s/m (the paper states none; ζ ≈ 1.8 % at 212 Hz on the seed's
-/// shaft).
-pub const DEFAULT_DAMPING_N_S_PER_M: f64 = 30.0;
-/// Default gravitational acceleration, m/s².
-pub const DEFAULT_GRAVITY_M_S2: f64 = 9.81;
-/// Default shaft speed, rpm (the paper's x resonance).
-pub const DEFAULT_SHAFT_SPEED_RPM: f64 = 3050.0;
-/// Default RK4 step, s.
-pub const DEFAULT_TIME_STEP_S: f64 = 1e-5;
-/// Default angular width of a defect, degrees.
-pub const DEFAULT_DEFECT_WIDTH_DEG: f64 = 2.0;
-/// Default defect depth, m.
-pub const DEFAULT_DEFECT_DEPTH_M: f64 = 20e-6;
-
-/// One end of an allowed interval.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Bound {
-    /// Excluded value.
-    Open(f64),
-    /// Included value.
-    Closed(f64),
-    /// Excluded multiple of the ball diameter D.
-    OpenD(f64),
-    /// Included multiple of the ball diameter D.
-    ClosedD(f64),
-    /// No limit.
-    Unbounded,
-}
-
-impl Bound {
-    /// The bound for ball diameter `d_m`; a D-relative bound without a valid D is unbounded
-    /// on the high side and 0 (open) on the low side.
-    pub fn resolve(self, d_m: Option<f64>, low: bool) -> Bound {
-        match (self, d_m) {
-            (Bound::OpenD(f), Some(d)) => Bound::Open(f * d),
-            (Bound::ClosedD(f), Some(d)) => Bound::Closed(f * d),
-            (Bound::OpenD(_) | Bound::ClosedD(_), None) => {
-                if low {
-                    Bound::Open(0.0)
-                } else {
-                    Bound::Unbounded
-                }
-            }
-            (b, _) => b,
-        }
-    }
-
-    /// Whether `v` satisfies this bound as the low (`low`) or high end (`v` finite).
-    pub fn admits(self, v: f64, low: bool) -> bool {
-        match (self, low) {
-            (Bound::Open(x), true) => v > x,
-            (Bound::Closed(x), true) => v >= x,
-            (Bound::Open(x), false) => v < x,
-            (Bound::Closed(x), false) => v <= x,
-            _ => true,
-        }
-    }
-
-    /// The value of a resolved bound (None when unbounded or D-relative).
-    pub fn value(self) -> Option<f64> {
-        match self {
-            Bound::Open(x) | Bound::Closed(x) => Some(x),
-            _ => None,
-        }
-    }
-}
-
-/// What a change of a key requires of the running app (the change flags of the controller).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Change {
-    /// Only the running simulation's target speed.
-    Speed,
-    /// The shaft's values: patch the model and redo the equilibrium.
-    Shaft,
-    /// Geometry, materials, contact law, defects, step: rebuild the model.
-    Model,
-}
-
-/// How the app edits a key: a drag value over a comfortable range (inside the validation
-/// range), shown in a display unit.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Editor {
-    /// Label in the panel.
-    pub label: &'static str,
-    /// Lowest value the editor offers, in the display unit.
-    pub lo: f64,
-    /// Highest value, in the display unit; a negative value means "this multiple of D" (the
-    /// clearance's D/10), resolved by [`Editor::range`].
-    pub hi: f64,
-    /// Drag speed (display units per pixel).
-    pub speed: f64,
-    /// Display value = SI value × scale (1e6 for µm).
-    pub scale: f64,
-    /// Display unit.
-    pub unit: &'static str,
-}
-
-impl Editor {
-    /// The editor's range in display units for ball diameter `d_m`.
-    pub fn range(&self, d_m: f64) -> (f64, f64) {
-        let hi = if self.hi < 0.0 {
-            -self.hi * d_m * self.scale
-        } else {
-            self.hi
-        };
-        (self.lo, hi.max(self.lo))
-    }
-}
-
-/// One numeric key of a table `T` (the scenario, a defect, an inline material).
-pub struct Param<T: 'static> {
-    /// Dotted key (for defects and materials: relative to the entry, e.g. `depth_m`).
-    pub key: &'static str,
-    /// SI unit, as messages print it.
-    pub unit: &'static str,
-    /// Default, when the key may be left out (None: required).
-    pub default: Option<f64>,
-    /// Low end of the allowed range.
-    pub lo: Bound,
-    /// High end.
-    pub hi: Bound,
-    /// Appended to the range in messages, e.g. "(at most a tenth of the ball diameter)".
-    pub note: &'static str,
-    /// Message when the value is finite but below `lo`, with `{bound}` for the bound (empty: the
-    /// range message).
-    pub below: &'static str,
-    /// Conditions that involve other keys, as the README lists them (checked in
-    /// [`super::validate`]).
-    pub rule: &'static str,
-    /// Whole numbers only.
-    pub integer: bool,
-    /// What changing it requires of the app.
-    pub change: Change,
-    /// The app's editor, if it has one.
-    pub editor: Option<Editor>,
-    /// What it means (tooltips, `ballpass keys`).
-    pub tip: &'static str,
-    /// The value in `T` (None when an optional key is absent).
-    pub get: fn(&T) -> Option<f64>,
-    /// Sets the value in `T`.
-    pub set: fn(&mut T, f64),
-}
-
-impl<T> Param<T> {
-    /// "[1e-6, 10000] kg"-style text of the range for ball diameter `d_m` (None: unknown or
-    /// invalid), with the unit and note.
-    pub fn range_text(&self, d_m: Option<f64>) -> String {
-        let lo = self.lo.resolve(d_m, true);
-        let hi = self.hi.resolve(d_m, false);
-        let l = match lo {
-            Bound::Open(x) => format!("({}", super::validate::fmt_num(x)),
-            Bound::Closed(x) => format!("[{}", super::validate::fmt_num(x)),
-            _ => "(-inf".to_string(),
-        };
-        let h = match hi {
-            Bound::Open(x) => format!("{})", super::validate::fmt_num(x)),
-            Bound::Closed(x) => format!("{}]", super::validate::fmt_num(x)),
-            _ => "inf)".to_string(),
-        };
-        let mut unit = String::new();
-        if !self.unit.is_empty() {
-            unit.push(' ');
-            unit.push_str(self.unit);
-        }
-        // The note explains a D-relative bound: only when that bound is in force.
-        let d_relative = matches!(self.lo, Bound::OpenD(_) | Bound::ClosedD(_))
-            || matches!(self.hi, Bound::OpenD(_) | Bound::ClosedD(_));
-        if !self.note.is_empty() && (!d_relative || d_m.is_some()) {
-            unit.push(' ');
-            unit.push_str(self.note);
-        }
-        format!("{l}, {h}{unit}")
-    }
-
-    /// The range as the README writes it, D-relative bounds symbolically.
-    pub fn range_doc(&self) -> String {
-        let sym = |b: Bound| match b {
-            Bound::Open(x) | Bound::Closed(x) => super::validate::fmt_num(x),
-            Bound::OpenD(f) | Bound::ClosedD(f) => d_multiple(f),
-            Bound::Unbounded => "inf".into(),
-        };
-        let l = match self.lo {
-            Bound::Open(_) | Bound::OpenD(_) => format!("({}", sym(self.lo)),
-            Bound::Closed(_) | Bound::ClosedD(_) => format!("[{}", sym(self.lo)),
-            Bound::Unbounded => "(-inf".into(),
-        };
-        let h = match self.hi {
-            Bound::Open(_) | Bound::OpenD(_) => format!("{})", sym(self.hi)),
-            Bound::Closed(_) | Bound::ClosedD(_) => format!("{}]", sym(self.hi)),
-            Bound::Unbounded => "inf)".into(),
-        };
-        format!("{l}, {h}")
-    }
-}
-
-/// "D/10", "D/2", "D", "10 D".
-fn d_multiple(f: f64) -> String {
-    if f == 1.0 {
-        "D".into()
-    } else if f < 1.0 && (1.0 / f - (1.0 / f).round()).abs() < 1e-9 {
-        format!("D/{}", (1.0 / f).round())
-    } else {
-        format!("{} D", super::validate::fmt_num(f))
-    }
-}
+use crate::scenario::file::{DefectFile, ScenarioFile};
 
 macro_rules! field {
     ($($path:ident).+) => {
@@ -272,9 +66,9 @@ const GROOVE_BELOW: &str = "the groove radius must be larger than the ball radiu
      groove tighter than the ball cannot hold it; typical: 0.52 × ball diameter)";
 
 /// Every numeric key of a scenario file, in file order.
-pub static SCENARIO: &[Param<ScenarioFile>] = &[
+const SCENARIO_TABLE: [Param<ScenarioFile>; Key::COUNT] = [
     p(
-        "geometry.ball_diameter_m",
+        Key::BallDiameterM.name(),
         "m",
         None,
         Closed(1e-4),
@@ -286,7 +80,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
     Param {
         rule: "> D + c_r; balls must not overlap: d_m sin(π/Z) > D",
         ..p(
-            "geometry.pitch_diameter_m",
+            Key::PitchDiameterM.name(),
             "m",
             None,
             Open(0.0),
@@ -300,7 +94,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
     Param {
         below: GROOVE_BELOW,
         ..p(
-            "geometry.inner_groove_radius_m",
+            Key::InnerGrooveRadiusM.name(),
             "m",
             None,
             OpenD(0.5),
@@ -313,7 +107,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
     Param {
         below: GROOVE_BELOW,
         ..p(
-            "geometry.outer_groove_radius_m",
+            Key::OuterGrooveRadiusM.name(),
             "m",
             None,
             OpenD(0.5),
@@ -327,7 +121,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
         integer: true,
         rule: "as many as fit on the pitch circle",
         ..p(
-            "geometry.ball_count",
+            Key::BallCount.name(),
             "",
             None,
             Closed(3.0),
@@ -338,7 +132,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
         )
     },
     p(
-        "geometry.contact_angle_deg",
+        Key::ContactAngleDeg.name(),
         "degrees",
         Some(0.0),
         Closed(0.0),
@@ -358,7 +152,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
             unit: "µm",
         }),
         ..p(
-            "geometry.radial_clearance_m",
+            Key::RadialClearanceM.name(),
             "m",
             Some(0.0),
             Closed(0.0),
@@ -372,7 +166,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
     Param {
         rule: "optional, default d_i − D; < d_i = d_m − D − c_r",
         ..p(
-            "geometry.bore_diameter_m",
+            Key::BoreDiameterM.name(),
             "m",
             None,
             Open(0.0),
@@ -386,7 +180,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
     Param {
         rule: "optional, default d_o + 1.5 D; > d_o = d_m + D + c_r",
         ..p(
-            "geometry.outside_diameter_m",
+            Key::OutsideDiameterM.name(),
             "m",
             None,
             Open(0.0),
@@ -400,7 +194,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
         note: "(at least the ball diameter)",
         rule: "optional, default 2.5 D",
         ..p(
-            "geometry.width_m",
+            Key::WidthM.name(),
             "m",
             None,
             ClosedD(1.0),
@@ -413,7 +207,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
     Param {
         rule: "optional; d_m − D − c_r within 1 µm, and d_o − d_i = 2D + 2c_r",
         ..p(
-            "geometry.inner_raceway_diameter_m",
+            Key::InnerRacewayDiameterM.name(),
             "m",
             None,
             Open(0.0),
@@ -427,7 +221,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
     Param {
         rule: "optional; d_m + D + c_r within 1 µm",
         ..p(
-            "geometry.outer_raceway_diameter_m",
+            Key::OuterRacewayDiameterM.name(),
             "m",
             None,
             Open(0.0),
@@ -447,7 +241,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
             unit: "kg",
         }),
         ..p(
-            "shaft.mass_kg",
+            Key::ShaftMassKg.name(),
             "kg",
             None,
             Closed(1e-6),
@@ -468,7 +262,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
             unit: "N·s/m",
         }),
         ..p(
-            "shaft.damping_n_s_per_m",
+            Key::ShaftDampingNSPerM.name(),
             "N·s/m",
             Some(DEFAULT_DAMPING_N_S_PER_M),
             Closed(0.0),
@@ -489,7 +283,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
             unit: "N",
         }),
         ..p(
-            "shaft.load_x_n",
+            Key::LoadXN.name(),
             "N",
             Some(0.0),
             Closed(-1e6),
@@ -510,7 +304,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
             unit: "N",
         }),
         ..p(
-            "shaft.load_y_n",
+            Key::LoadYN.name(),
             "N",
             Some(0.0),
             Closed(-1e6),
@@ -521,7 +315,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
         )
     },
     p(
-        "shaft.gravity_m_s2",
+        Key::GravityMS2.name(),
         "m/s²",
         Some(DEFAULT_GRAVITY_M_S2),
         Closed(0.0),
@@ -531,7 +325,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
         field!(shaft.gravity_m_s2),
     ),
     p(
-        "shaft.support_stiffness_n_per_m",
+        Key::SupportStiffnessNPerM.name(),
         "N/m",
         Some(0.0),
         Closed(0.0),
@@ -542,7 +336,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
         field!(shaft.support_stiffness_n_per_m),
     ),
     p(
-        "shaft.support_damping_n_s_per_m",
+        Key::SupportDampingNSPerM.name(),
         "N·s/m",
         Some(0.0),
         Closed(0.0),
@@ -562,7 +356,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
             unit: "g·mm",
         }),
         ..p(
-            "shaft.unbalance_kg_m",
+            Key::UnbalanceKgM.name(),
             "kg·m",
             Some(0.0),
             Closed(0.0),
@@ -573,7 +367,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
         )
     },
     p(
-        "shaft.unbalance_phase_deg",
+        Key::UnbalancePhaseDeg.name(),
         "°",
         Some(0.0),
         Closed(-360.0),
@@ -592,7 +386,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
             unit: "rpm",
         }),
         ..p(
-            "operation.shaft_speed_rpm",
+            Key::ShaftSpeedRpm.name(),
             "rpm",
             Some(DEFAULT_SHAFT_SPEED_RPM),
             Closed(0.0),
@@ -605,7 +399,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
         )
     },
     p(
-        "operation.outer_race_speed_rpm",
+        Key::OuterRaceSpeedRpm.name(),
         "rpm",
         Some(0.0),
         Closed(-100_000.0),
@@ -617,7 +411,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
     Param {
         rule: "resolves the fastest linearised mode (20 steps a period, damping c·dt/M included), the stiffest contact state (10 steps) and, at the speed, the BPF and each defect (see below)",
         ..p(
-            "solver.time_step_s",
+            Key::TimeStepS.name(),
             "s",
             Some(DEFAULT_TIME_STEP_S),
             Closed(1e-8),
@@ -628,7 +422,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
         )
     },
     p(
-        "signal.slip_fraction",
+        Key::SlipFraction.name(),
         "",
         Some(0.0),
         Closed(0.0),
@@ -641,7 +435,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
     Param {
         integer: true,
         ..p(
-            "signal.seed",
+            Key::Seed.name(),
             "",
             Some(1.0),
             Closed(0.0),
@@ -652,7 +446,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
         )
     },
     p(
-        "signal.housing_mass_kg",
+        Key::HousingMassKg.name(),
         "kg",
         Some(0.0),
         Closed(0.0),
@@ -665,7 +459,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
     Param {
         rule: "> 0 when signal.housing_mass_kg > 0",
         ..p(
-            "signal.housing_stiffness_n_per_m",
+            Key::HousingStiffnessNPerM.name(),
             "N/m",
             Some(0.0),
             Closed(0.0),
@@ -676,7 +470,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
         )
     },
     p(
-        "signal.housing_damping_ratio",
+        Key::HousingDampingRatio.name(),
         "",
         Some(0.05),
         Closed(0.0),
@@ -688,7 +482,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
     Param {
         rule: "below 0.4 × signal.sensor_rate_hz and 1/(20 dt)",
         ..p(
-            "signal.resonance_hz",
+            Key::ResonanceHz.name(),
             "Hz",
             Some(0.0),
             Closed(0.0),
@@ -700,7 +494,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
         )
     },
     p(
-        "signal.resonance_damping_ratio",
+        Key::ResonanceDampingRatio.name(),
         "",
         Some(0.02),
         Open(0.0),
@@ -712,7 +506,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
     Param {
         rule: "optional; absent: no noise",
         ..p(
-            "signal.noise_snr_db",
+            Key::NoiseSnrDb.name(),
             "dB",
             None,
             Closed(-20.0),
@@ -724,7 +518,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
         )
     },
     p(
-        "signal.noise_rms_m_s2",
+        Key::NoiseRmsMS2.name(),
         "m/s²",
         Some(0.0),
         Closed(0.0),
@@ -738,7 +532,7 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
     Param {
         rule: "at most 1/(2 dt); the sensor rate used is 1/(r dt) for the whole r nearest",
         ..p(
-            "signal.sensor_rate_hz",
+            Key::SensorRateHz.name(),
             "Hz",
             Some(12_000.0),
             Closed(1000.0),
@@ -750,10 +544,14 @@ pub static SCENARIO: &[Param<ScenarioFile>] = &[
     },
 ];
 
+/// Every numeric key of a scenario file, in file order: entry `i` is [`Key::ALL`]`[i]`.
+pub static SCENARIO: &[Param<ScenarioFile>] = &SCENARIO_TABLE;
+const _: () = assert!(in_key_order(&SCENARIO_TABLE, Key::ALL_NAMES));
+
 /// The numeric keys of a `[[defect]]` table (`defect.N.` + key).
-pub static DEFECT: &[Param<DefectFile>] = &[
+const DEFECT_TABLE: [Param<DefectFile>; DefectKey::COUNT] = [
     p(
-        "angle_deg",
+        DefectKey::AngleDeg.name(),
         "degrees",
         Some(0.0),
         Closed(-360.0),
@@ -764,7 +562,7 @@ pub static DEFECT: &[Param<DefectFile>] = &[
         field!(angle_deg),
     ),
     p(
-        "width_deg",
+        DefectKey::WidthDeg.name(),
         "degrees",
         Some(DEFAULT_DEFECT_WIDTH_DEG),
         Open(0.0),
@@ -776,7 +574,7 @@ pub static DEFECT: &[Param<DefectFile>] = &[
     Param {
         note: "(at most a tenth of the ball diameter)",
         ..p(
-            "depth_m",
+            DefectKey::DepthM.name(),
             "m",
             Some(DEFAULT_DEFECT_DEPTH_M),
             Open(0.0),
@@ -789,10 +587,14 @@ pub static DEFECT: &[Param<DefectFile>] = &[
     },
 ];
 
+/// The numeric keys of a `[[defect]]` table (`defect.N.` + key), in [`DefectKey`] order.
+pub static DEFECT: &[Param<DefectFile>] = &DEFECT_TABLE;
+const _: () = assert!(in_key_order(&DEFECT_TABLE, DefectKey::ALL_NAMES));
+
 /// The keys of an inline material (`materials.ball.` + key).
-pub static MATERIAL: &[Param<MaterialProps>] = &[
+const MATERIAL_TABLE: [Param<MaterialProps>; MaterialKey::COUNT] = [
     p(
-        "youngs_modulus_pa",
+        MaterialKey::YoungsModulusPa.name(),
         "Pa",
         None,
         Closed(1e6),
@@ -802,7 +604,7 @@ pub static MATERIAL: &[Param<MaterialProps>] = &[
         field!(youngs_modulus_pa),
     ),
     p(
-        "poisson_ratio",
+        MaterialKey::PoissonRatio.name(),
         "",
         None,
         Open(-1.0),
@@ -812,7 +614,7 @@ pub static MATERIAL: &[Param<MaterialProps>] = &[
         field!(poisson_ratio),
     ),
     p(
-        "yield_strength_pa",
+        MaterialKey::YieldStrengthPa.name(),
         "Pa",
         None,
         Closed(1e4),
@@ -822,7 +624,7 @@ pub static MATERIAL: &[Param<MaterialProps>] = &[
         field!(yield_strength_pa),
     ),
     p(
-        "density_kg_m3",
+        MaterialKey::DensityKgM3.name(),
         "kg/m³",
         None,
         Open(0.0),
@@ -833,156 +635,51 @@ pub static MATERIAL: &[Param<MaterialProps>] = &[
     ),
 ];
 
-/// The scenario key `key`.
-pub fn scenario_param(key: &str) -> Option<&'static Param<ScenarioFile>> {
-    SCENARIO.iter().find(|p| p.key == key)
-}
+/// The keys of an inline material (`materials.ball.` + key), in [`MaterialKey`] order.
+pub static MATERIAL: &[Param<MaterialProps>] = &MATERIAL_TABLE;
+const _: () = assert!(in_key_order(&MATERIAL_TABLE, MaterialKey::ALL_NAMES));
 
-/// The app's editor range of the shaft speed, rpm (the slider, the sweep bounds, `app --rpm`).
-pub fn speed_editor_range_rpm() -> (f64, f64) {
-    scenario_param("operation.shaft_speed_rpm")
-        .and_then(|p| p.editor)
-        .map(|e| (e.lo, e.hi))
-        .unwrap_or((0.0, 6000.0))
-}
-
-/// The validation range of shaft speeds, rpm (every `--rpm`, `--from`, `--to`).
-pub fn speed_range_rpm() -> (f64, f64) {
-    scenario_param("operation.shaft_speed_rpm")
-        .map(|p| {
-            (
-                p.lo.value().unwrap_or(0.0),
-                p.hi.value().unwrap_or(100_000.0),
-            )
-        })
-        .unwrap_or((0.0, 100_000.0))
-}
-
-/// The validation range of the shaft mass, kg.
-pub fn mass_range_kg() -> (f64, f64) {
-    scenario_param("shaft.mass_kg")
-        .map(|p| (p.lo.value().unwrap_or(1e-6), p.hi.value().unwrap_or(1e4)))
-        .unwrap_or((1e-6, 1e4))
-}
-
-/// The README's validation table (Markdown), generated from the tables above. A test checks
-/// that the README holds exactly this between its `params` markers.
-pub fn markdown_table() -> String {
-    let mut out =
-        String::from("| key | unit | default | allowed | also |\n|---|---|---|---|---|\n");
-    let mut row = |key: String, unit: &str, default: String, range: String, rule: &str| {
-        out.push_str(&format!(
-            "| `{key}` | {unit} | {default} | {range} | {rule} |\n"
-        ));
-    };
-    let default = |p: Option<f64>, optional: bool| match (p, optional) {
-        (_, true) => "optional".to_string(),
-        (Some(v), _) => super::validate::fmt_num(v),
-        (None, _) => "required".to_string(),
-    };
-    for p in SCENARIO {
-        let optional = p.rule.starts_with("optional");
-        row(
-            p.key.to_string(),
-            p.unit,
-            default(p.default, optional),
-            p.range_doc(),
-            p.rule,
-        );
+/// Whether entry `i` of `table` is the key named `names[i]`, for every `i` (a `const fn`, so a
+/// table out of its enum's order does not compile).
+const fn in_key_order<T>(table: &[Param<T>], names: &[&str]) -> bool {
+    if table.len() != names.len() {
+        return false;
     }
-    for p in DEFECT {
-        row(
-            format!("defect.N.{}", p.key),
-            p.unit,
-            default(p.default, false),
-            p.range_doc(),
-            p.rule,
-        );
-    }
-    row(
-        "defect.N.ball".into(),
-        "",
-        "0".into(),
-        "[0, Z − 1]".into(),
-        "ball defects only",
-    );
-    for p in MATERIAL {
-        row(
-            format!("materials.*.{}", p.key),
-            p.unit,
-            default(p.default, false),
-            p.range_doc(),
-            "inline materials; or a name from `ballpass materials`",
-        );
-    }
-    out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Every editor's range lies inside its key's validation range, so the app never offers a
-    /// value that validation refuses.
-    #[test]
-    fn editor_ranges_are_inside_the_validation_ranges() {
-        let d = 0.00426;
-        for p in SCENARIO {
-            let Some(e) = p.editor else { continue };
-            let (lo, hi) = e.range(d);
-            let (lo, hi) = (lo / e.scale, hi / e.scale);
-            let l = p.lo.resolve(Some(d), true);
-            let h = p.hi.resolve(Some(d), false);
-            // A closed editor end may touch an open bound only if it is strictly inside.
-            assert!(
-                l.admits(lo, true) || lo > l.value().unwrap_or(f64::NEG_INFINITY),
-                "{}: editor low {lo} outside {l:?}",
-                p.key
-            );
-            assert!(
-                h.admits(hi, false),
-                "{}: editor high {hi} outside {h:?}",
-                p.key
-            );
+    let mut i = 0;
+    while i < table.len() {
+        let (a, b) = (table[i].key.as_bytes(), names[i].as_bytes());
+        if a.len() != b.len() {
+            return false;
         }
-    }
-
-    /// The getters and setters address the key they are listed under: setting a distinct value
-    /// through each reads back through it and changes only that key.
-    #[test]
-    fn accessors_match_their_keys() {
-        let base = super::super::ScenarioFile::default_preset().expect("preset");
-        for (i, p) in SCENARIO.iter().enumerate() {
-            let mut f = base.clone();
-            (p.set)(&mut f, 123.0);
-            assert_eq!((p.get)(&f), Some(123.0), "{}", p.key);
-            for (j, q) in SCENARIO.iter().enumerate() {
-                if i != j {
-                    assert_eq!((q.get)(&f), (q.get)(&base), "{} changed {}", p.key, q.key);
-                }
+        let mut j = 0;
+        while j < a.len() {
+            if a[j] != b[j] {
+                return false;
             }
-            // The TOML key path names the same field.
-            let text = toml::to_string(&f).expect("toml");
-            let table: toml::Table = text.parse().expect("parse");
-            let (section, name) = p.key.split_once('.').expect("dotted");
-            let v = &table[section][name];
-            assert_eq!(
-                v.as_float().or(v.as_integer().map(|i| i as f64)),
-                Some(123.0)
-            );
+            j += 1;
         }
+        i += 1;
     }
+    true
+}
 
-    #[test]
-    fn range_texts() {
-        let mass = scenario_param("shaft.mass_kg").expect("mass");
-        assert_eq!(mass.range_text(None), "[1e-6, 10000] kg");
-        let c = scenario_param("geometry.radial_clearance_m").expect("clearance");
-        assert_eq!(
-            c.range_text(Some(0.00426)),
-            "[0, 4.26e-4] m (at most a tenth of the ball diameter)"
-        );
-        assert_eq!(c.range_text(None), "[0, inf) m");
-        assert_eq!(c.range_doc(), "[0, D/10]");
+impl Key {
+    /// This key's entry of [`SCENARIO`].
+    pub fn param(self) -> &'static Param<ScenarioFile> {
+        &SCENARIO_TABLE[self as usize]
+    }
+}
+
+impl DefectKey {
+    /// This key's entry of [`DEFECT`].
+    pub fn param(self) -> &'static Param<DefectFile> {
+        &DEFECT_TABLE[self as usize]
+    }
+}
+
+impl MaterialKey {
+    /// This key's entry of [`MATERIAL`].
+    pub fn param(self) -> &'static Param<MaterialProps> {
+        &MATERIAL_TABLE[self as usize]
     }
 }
