@@ -8,7 +8,8 @@
 
 use std::sync::Arc;
 
-use ballpass::app::controller::{Controller, diagnose_simulation};
+use ballpass::analysis::jobs::diagnose_simulation;
+use ballpass::app::controller::Controller;
 use ballpass::frame::Headless;
 use ballpass::render::renderer::Msaa;
 use ballpass::scenario::lesson::{LESSONS, Lesson};

@@ -11,21 +11,21 @@
 
 use std::path::Path;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 
-use super::background::{Background, Job, JobOutput, SweepRuns};
+use super::background::Task;
 use super::changes;
+use super::jobs::{Job, JobOutput, SweepRuns};
+use super::platform;
 use super::worker::{Analysis, Command, Models, Worker};
 use crate::analysis::AnalysisError;
 use crate::analysis::compare::Comparison;
+use crate::analysis::jobs::RecordSource;
 use crate::analysis::sweep::SweepConfig;
 use crate::export::csv;
-#[cfg(not(target_arch = "wasm32"))]
-use crate::export::write_atomic;
 use crate::physics::BearingModel;
 use crate::render::View;
 use crate::scenario::params::{self, Change, Key};
-use crate::scenario::{Checked, DEFAULT_PRESET, Scenario, ScenarioFile, sensor_rate_violation};
+use crate::scenario::{Checked, DEFAULT_PRESET, Scenario, ScenarioFile};
 use crate::sim::{LiveSettings, LiveSim, ModalSummary, Published, Waterfall};
 use crate::ui::{PanelData, UiAction, UiState};
 
@@ -90,123 +90,6 @@ impl AnalysisRunner {
     }
 }
 
-/// Where a measured record comes from.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub enum RecordSource {
-    /// A file on this machine.
-    Path(String),
-    /// A file's contents (the browser's file dialog): its name and bytes.
-    Bytes(String, Vec<u8>),
-}
-
-/// Reads the record of `source` and compares it with `model`/`sensor` at the record's speed
-/// (`fallback_rpm` when the file has none): what the measured job runs.
-pub fn compare_record(
-    source: &RecordSource,
-    channel: &str,
-    fs_hz: f64,
-    fallback_rpm: f64,
-    model: &Arc<BearingModel>,
-    sensor: &crate::bearing::Sensor,
-    cancel: &AtomicBool,
-) -> Result<Comparison, String> {
-    use crate::analysis::compare::{MeasuredInput, STANDARD_GRAVITY_M_S2, compare};
-    let channel = (!channel.trim().is_empty()).then_some(channel.trim());
-    let (path, mut r, mat) = match source {
-        RecordSource::Path(path) => (
-            path.as_str(),
-            crate::measured::read(Path::new(path), channel, None, None)
-                .map_err(|e| e.to_string())?,
-            Path::new(path)
-                .extension()
-                .is_some_and(|e| e.eq_ignore_ascii_case("mat")),
-        ),
-        RecordSource::Bytes(name, bytes) => (
-            name.as_str(),
-            crate::measured::parse(bytes, channel).map_err(|e| format!("{name}: {e}"))?,
-            bytes.starts_with(b"MATLAB"),
-        ),
-    };
-    let fs = *r.fs_hz.get_or_insert(fs_hz);
-    let rpm = r.rpm.unwrap_or(fallback_rpm);
-    let (lo, hi) = crate::scenario::params::speed_range_rpm();
-    if !(rpm > 0.0 && rpm >= lo && rpm <= hi) {
-        return Err(format!(
-            "{path}: speed {rpm} rpm: must be in ({lo}, {hi}] rpm"
-        ));
-    }
-    crate::physics::feasibility::check_speed(model, rpm)
-        .map_err(|e| format!("{path} at {rpm} rpm: {e} (solver.time_step_s)"))?;
-    if let Some(v) = sensor_rate_violation(sensor.sample_rate_hz, model.time_step_s) {
-        return Err(v.to_string());
-    }
-    let freqs = model.kinematics.frequencies(rpm, model.outer_rpm());
-    let label = format!("{path}, {}", r.channel);
-    compare(
-        MeasuredInput {
-            samples: &r.samples,
-            fs_hz: fs,
-            rpm,
-            unit_m_s2: if mat { STANDARD_GRAVITY_M_S2 } else { 1.0 },
-            unit: if mat { "g" } else { "unit" },
-            label: &label,
-        },
-        model,
-        sensor,
-        &freqs,
-        &crate::analysis::diagnose::DiagnoseConfig::default(),
-        10.0,
-        Some(cancel),
-    )
-    .map_err(|e| format!("{path}: {e}"))
-}
-
-/// Length of the simulated record the app diagnoses, s.
-pub const SIMULATED_DIAGNOSIS_S: f64 = 5.0;
-
-/// The running scenario's sensor signal at `rpm`, diagnosed (what the diagnosis job runs and
-/// the lessons' test checks).
-pub fn diagnose_simulation(
-    model: &Arc<BearingModel>,
-    scenario: &Scenario,
-    rpm: f64,
-    cancel: Option<&AtomicBool>,
-) -> Result<crate::ui::SimulatedDiagnosis, String> {
-    let sensor = &scenario.sensor;
-    if let Some(v) = sensor_rate_violation(sensor.sample_rate_hz, model.time_step_s) {
-        return Err(v.to_string());
-    }
-    let (sensor, note) = sensor.for_diagnosis();
-    let sig = crate::analysis::sensor::sensor_signal(
-        model,
-        &sensor,
-        rpm,
-        0.5,
-        SIMULATED_DIAGNOSIS_S,
-        cancel,
-    )
-    .map_err(|e| e.to_string())?;
-    let freqs = model.kinematics.frequencies(rpm, model.outer_rpm());
-    let diagnosis = crate::analysis::diagnose::diagnose(
-        &sig.samples_m_s2,
-        sig.fs_hz,
-        rpm,
-        &freqs,
-        &crate::analysis::diagnose::DiagnoseConfig::default(),
-    )
-    .map_err(|e| e.to_string())?;
-    Ok(crate::ui::SimulatedDiagnosis {
-        diagnosis,
-        label: crate::analysis::sensor::simulated_label(
-            &scenario.name,
-            rpm,
-            &sig.describe(),
-            note.as_deref(),
-            &format!(", {SIMULATED_DIAGNOSIS_S} s"),
-        ),
-    })
-}
-
 /// The scenario that runs: its file (what Save writes), validated form, model and summary.
 struct Running {
     file: ScenarioFile,
@@ -224,8 +107,8 @@ pub struct Controller {
     running: Running,
     display: LiveSim,
     analysis: AnalysisRunner,
-    sweep: Option<Background>,
-    bifurcation_job: Option<Background>,
+    sweep: Option<Task<SweepRuns>>,
+    bifurcation_job: Option<Task<Vec<crate::analysis::lab::Branch>>>,
     /// The last full sweep's results (one, or up and down), for the resonance curves.
     sweep_curves: Option<Arc<SweepRuns>>,
     /// Which run of `sweep_curves` the waterfall shows.
@@ -233,12 +116,12 @@ pub struct Controller {
     bifurcation: Option<Arc<Vec<crate::analysis::lab::Branch>>>,
     /// The key the bifurcation diagram (running or last) varies.
     bifurcation_param: Key,
-    measured_job: Option<Background>,
+    measured_job: Option<Task<Comparison>>,
     measured: Option<Arc<Comparison>>,
-    diagnosis_job: Option<Background>,
+    diagnosis_job: Option<Task<crate::ui::SimulatedDiagnosis>>,
     simulated_diagnosis: Option<Arc<crate::ui::SimulatedDiagnosis>>,
     lesson: Option<(crate::scenario::lesson::Lesson, usize)>,
-    listener: Option<super::listen::Listener>,
+    listener: Option<platform::listen::Listener>,
     /// The model the listener plays.
     listen_model: Option<Arc<BearingModel>>,
     error: Option<String>,
@@ -298,7 +181,7 @@ impl Controller {
             AnalysisRunner::Threaded(Worker::spawn(analysis))
         } else {
             // The browser paces its inline analysis as the worker publishes.
-            let paced = cfg!(target_arch = "wasm32")
+            let paced = platform::PACED_ANALYSIS
                 .then(|| Box::new(Paced::new(super::worker::PUBLISH.as_secs_f64())));
             AnalysisRunner::Inline(Box::new(analysis), Arc::default(), paced)
         };
@@ -571,9 +454,7 @@ impl Controller {
             UiAction::OpenScenario(path) => self.open(&path),
             UiAction::RecordClip => self.record_clip(),
             UiAction::CopyLink => {
-                let q = self.state_query();
-                #[cfg(target_arch = "wasm32")]
-                let q = crate::web::link::copy_link(&q);
+                let q = platform::share_link(self.state_query());
                 self.status = Some(format!("link: {q}"));
             }
             UiAction::SaveScenario(path) => self.save(&path),
@@ -613,20 +494,10 @@ impl Controller {
     /// browser the path is ignored: the file dialog opens and the file arrives later
     /// ([`Controller::open_text`]).
     fn open(&mut self, path: &str) {
-        #[cfg(target_arch = "wasm32")]
-        {
-            let _ = path;
-            if let Err(e) = crate::web::files::open_dialog(
-                ".toml,text/plain",
-                crate::web::files::Purpose::Scenario,
-            ) {
-                self.error = Some(e);
-            }
-        }
-        #[cfg(not(target_arch = "wasm32"))]
-        match ScenarioFile::from_path(Path::new(path), &[]) {
-            Ok(file) => self.open_file(file, path),
-            Err(e) => self.error = Some(e.to_string()),
+        match platform::open_scenario(path) {
+            Ok(Some(file)) => self.open_file(file, path),
+            Ok(None) => {}
+            Err(e) => self.error = Some(e),
         }
     }
 
@@ -647,32 +518,15 @@ impl Controller {
         }
     }
 
-    /// Writes `bytes` to `path` completely or not at all; in the browser, offers them as a
-    /// download named after `path`'s file name. Returns what happened, for the status line.
-    fn deliver(path: &Path, mime: &str, bytes: &[u8]) -> Result<String, String> {
-        #[cfg(target_arch = "wasm32")]
-        {
-            let name = path
-                .file_name()
-                .map_or("ballpass.txt".into(), |n| n.to_string_lossy().to_string());
-            crate::web::files::download(&name, mime, bytes)?;
-            Ok(format!("{name} (download)"))
-        }
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            let _ = mime;
-            write_atomic(path, bytes).map_err(|e| e.to_string())?;
-            Ok(path.display().to_string())
-        }
-    }
-
     /// Writes the running scenario, its target speed included.
     fn save(&mut self, path: &str) {
         match self.running.file.to_toml_string() {
-            Ok(text) => match Self::deliver(Path::new(path), "application/toml", text.as_bytes()) {
-                Ok(m) => self.status = Some(format!("saved {m}")),
-                Err(e) => self.error = Some(e),
-            },
+            Ok(text) => {
+                match platform::deliver(Path::new(path), "application/toml", text.as_bytes()) {
+                    Ok(m) => self.status = Some(format!("saved {m}")),
+                    Err(e) => self.error = Some(e),
+                }
+            }
             Err(e) => self.error = Some(format!("cannot write the scenario as TOML: {e}")),
         }
     }
@@ -723,7 +577,7 @@ impl Controller {
             file_toml,
             rpm: self.state.target_rpm(),
         };
-        match self.start_job(job) {
+        match self.start_job(job, JobOutput::into_bifurcation) {
             Ok(j) => {
                 self.status = Some(if speed {
                     format!("bifurcation diagram of {steps} speeds started")
@@ -740,42 +594,62 @@ impl Controller {
         }
     }
 
-    /// Starts `job` on the running model in the background.
-    fn start_job(&self, job: Job) -> Result<Background, String> {
+    /// Starts `job` on the running model in the background; `unpack` takes its result.
+    fn start_job<T>(
+        &self,
+        job: Job,
+        unpack: fn(JobOutput) -> Option<T>,
+    ) -> Result<Task<T>, String> {
         let toml = self
             .running
             .file
             .to_toml_string()
             .map_err(|e| format!("cannot write the scenario as TOML: {e}"))?;
-        Background::start(
+        Task::start(
             &self.running.models.model,
             &self.running.scenario,
             &toml,
             job,
+            unpack,
         )
     }
 
-    fn poll_bifurcation(&mut self) {
-        if !self
-            .bifurcation_job
-            .as_ref()
-            .is_some_and(Background::is_finished)
-        {
-            return;
+    /// Collects every background job that has ended.
+    fn poll_jobs(&mut self) {
+        if let Some(r) = Task::finished(&mut self.sweep) {
+            self.sweep_done(r);
         }
-        let Some(job) = self.bifurcation_job.take() else {
-            return;
-        };
-        match job.join() {
-            Ok(JobOutput::Bifurcation(b)) => {
+        match Task::finished(&mut self.bifurcation_job) {
+            Some(Ok(b)) => {
                 self.status = Some("bifurcation diagram done".into());
                 self.bifurcation = Some(Arc::new(b));
             }
-            Err(AnalysisError::Cancelled) => {
+            Some(Err(AnalysisError::Cancelled)) => {
                 self.status = Some("bifurcation diagram cancelled".into());
             }
-            Err(e) => self.error = Some(format!("bifurcation diagram failed: {e}")),
-            Ok(_) => self.error = Some("bifurcation diagram: a job of another kind ended".into()),
+            Some(Err(e)) => self.error = Some(format!("bifurcation diagram failed: {e}")),
+            None => {}
+        }
+        match Task::finished(&mut self.diagnosis_job) {
+            Some(Ok(d)) => {
+                self.status = Some(format!("simulated diagnosis: {}", d.diagnosis.verdict));
+                self.simulated_diagnosis = Some(Arc::new(d));
+            }
+            Some(Err(AnalysisError::Cancelled)) | None => {}
+            Some(Err(e)) => self.error = Some(format!("diagnosis: {e}")),
+        }
+        match Task::finished(&mut self.measured_job) {
+            Some(Ok(c)) => {
+                self.status = Some(format!(
+                    "measured record: verdict {} (simulated: {})",
+                    c.measured.diagnosis.verdict, c.simulated.diagnosis.verdict
+                ));
+                self.measured = Some(Arc::new(c));
+                self.error = None;
+            }
+            Some(Err(AnalysisError::Cancelled)) | None => {}
+            Some(Err(AnalysisError::Invalid(e))) => self.error = Some(e),
+            Some(Err(e)) => self.error = Some(e.to_string()),
         }
     }
 
@@ -804,7 +678,7 @@ impl Controller {
             mode,
         };
         let total = job.total();
-        match self.start_job(job) {
+        match self.start_job(job, JobOutput::into_sweep) {
             Ok(j) => {
                 self.status = Some(format!("full sweep of {total} speeds started"));
                 self.sweep = Some(j);
@@ -862,31 +736,9 @@ impl Controller {
             return;
         }
         let rpm = self.state.target_rpm();
-        match self.start_job(Job::Diagnosis { rpm }) {
+        match self.start_job(Job::Diagnosis { rpm }, JobOutput::into_diagnosis) {
             Ok(j) => self.diagnosis_job = Some(j),
             Err(e) => self.error = Some(format!("diagnosis: {e}")),
-        }
-    }
-
-    fn poll_diagnosis(&mut self) {
-        if !self
-            .diagnosis_job
-            .as_ref()
-            .is_some_and(Background::is_finished)
-        {
-            return;
-        }
-        let Some(job) = self.diagnosis_job.take() else {
-            return;
-        };
-        match job.join().map(JobOutput::into_diagnosis) {
-            Ok(Some(d)) => {
-                self.status = Some(format!("simulated diagnosis: {}", d.diagnosis.verdict));
-                self.simulated_diagnosis = Some(Arc::new(d));
-            }
-            Err(AnalysisError::Cancelled) => {}
-            Err(e) => self.error = Some(format!("diagnosis: {e}")),
-            Ok(None) => self.error = Some("diagnosis: a job of another kind ended".into()),
         }
     }
 
@@ -906,22 +758,10 @@ impl Controller {
         if self.measured_job.is_some() {
             return;
         }
-        #[cfg(target_arch = "wasm32")]
-        if let Err(e) = crate::web::files::open_dialog(
-            ".mat,.wav,.csv,.txt",
-            crate::web::files::Purpose::Record,
-        ) {
-            self.error = Some(e);
-        }
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            let path = self.state.measured_path.trim().to_string();
-            if path.is_empty() {
-                self.error =
-                    Some("measured record: type the path of a .mat, .wav or .csv file".into());
-                return;
-            }
-            self.start_measured(RecordSource::Path(path));
+        match platform::open_record(&self.state.measured_path) {
+            Ok(Some(source)) => self.start_measured(source),
+            Ok(None) => {}
+            Err(e) => self.error = Some(e),
         }
     }
 
@@ -939,39 +779,12 @@ impl Controller {
             fs_hz: self.state.measured_fs_hz,
             fallback_rpm: self.state.target_rpm(),
         };
-        match self.start_job(job) {
+        match self.start_job(job, JobOutput::into_comparison) {
             Ok(j) => {
                 self.status = Some("reading and comparing the measured record…".into());
                 self.measured_job = Some(j);
             }
             Err(e) => self.error = Some(format!("measured record: {e}")),
-        }
-    }
-
-    fn poll_measured(&mut self) {
-        if !self
-            .measured_job
-            .as_ref()
-            .is_some_and(Background::is_finished)
-        {
-            return;
-        }
-        let Some(job) = self.measured_job.take() else {
-            return;
-        };
-        match job.join().map(JobOutput::into_comparison) {
-            Ok(Some(c)) => {
-                self.status = Some(format!(
-                    "measured record: verdict {} (simulated: {})",
-                    c.measured.diagnosis.verdict, c.simulated.diagnosis.verdict
-                ));
-                self.measured = Some(Arc::new(c));
-                self.error = None;
-            }
-            Err(AnalysisError::Cancelled) => {}
-            Err(AnalysisError::Invalid(e)) => self.error = Some(e),
-            Err(e) => self.error = Some(e.to_string()),
-            Ok(None) => self.error = Some("measured record: a job of another kind ended".into()),
         }
     }
 
@@ -985,15 +798,10 @@ impl Controller {
         self.measured.as_ref()
     }
 
-    fn poll_sweep(&mut self) {
-        if !self.sweep.as_ref().is_some_and(Background::is_finished) {
-            return;
-        }
-        let Some(job) = self.sweep.take() else {
-            return;
-        };
-        match job.join() {
-            Ok(JobOutput::Sweep(runs)) => {
+    /// A full sweep's end: its runs, the first shown in the waterfall.
+    fn sweep_done(&mut self, result: Result<SweepRuns, AnalysisError>) {
+        match result {
+            Ok(runs) => {
                 if let Some((label, r)) = runs.first() {
                     let mut status = format!(
                         "full sweep done ({label}): resonance x {:.0} rpm, y {:.0} rpm",
@@ -1019,7 +827,6 @@ impl Controller {
                 self.status = Some("full sweep cancelled".into());
             }
             Err(e) => self.error = Some(format!("full sweep failed: {e}")),
-            Ok(_) => self.error = Some("full sweep: a job of another kind ended".into()),
         }
     }
 
@@ -1037,7 +844,7 @@ impl Controller {
             self.error = Some(format!("cannot write the waterfall as CSV: {e}"));
             return;
         }
-        match Self::deliver(path, "text/csv", &bytes) {
+        match platform::deliver(path, "text/csv", &bytes) {
             Ok(m) => self.status = Some(format!("wrote {m} ({} speeds)", w.rows.len())),
             Err(e) => self.error = Some(e),
         }
@@ -1059,10 +866,7 @@ impl Controller {
                 p.since_s += dt;
             }
         }
-        self.poll_sweep();
-        self.poll_bifurcation();
-        self.poll_measured();
-        self.poll_diagnosis();
+        self.poll_jobs();
         self.sync_listener();
     }
 
@@ -1071,7 +875,7 @@ impl Controller {
         match (self.state.listen, self.listener.is_some()) {
             (true, false) => {
                 let model = Arc::clone(&self.running.models.model);
-                match super::listen::Listener::start(
+                match platform::listen::Listener::start(
                     Arc::clone(&model),
                     self.running.scenario.sensor,
                     self.state.target_rpm(),
@@ -1116,30 +920,9 @@ impl Controller {
     /// "record clip": starts or stops recording the page's canvas (the browser build; the
     /// native app records with `ballpass render --gif/--mp4`).
     fn record_clip(&mut self) {
-        #[cfg(target_arch = "wasm32")]
-        {
-            use crate::web::record;
-            let r = if record::recording_s().is_some() {
-                record::stop().map(|()| "record clip: finishing the clip…".to_string())
-            } else {
-                record::start().map(|mime| {
-                    format!(
-                        "recording a clip ({mime}, at most {} s): press stop to download it",
-                        record::MAX_CLIP_S
-                    )
-                })
-            };
-            match r {
-                Ok(s) => self.status = Some(s),
-                Err(e) => self.error = Some(e),
-            }
-        }
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            self.error = Some(
-                "record clip: the browser build's button; here `ballpass render --gif FILE` or                  `--mp4 FILE` writes a clip"
-                    .into(),
-            );
+        match platform::toggle_clip() {
+            Ok(s) => self.status = Some(s),
+            Err(e) => self.error = Some(e),
         }
     }
 
@@ -1167,30 +950,17 @@ impl Controller {
             &self.running.scenario.name,
             &self.running.preset_label,
         );
-        #[cfg(target_arch = "wasm32")]
-        {
-            data.recording_s = crate::web::record::recording_s();
-            match crate::web::record::take_new_clip() {
-                Some(Ok(c)) => {
-                    self.status = Some(format!(
-                        "clip: {} ({:.1} s, {:.1} MB, {}), downloaded",
-                        c.name,
-                        c.seconds,
-                        c.bytes / 1e6,
-                        c.mime
-                    ))
-                }
-                Some(Err(e)) => self.error = Some(e),
-                None => {}
-            }
+        let (recording_s, clip) = platform::clip_news();
+        data.recording_s = recording_s;
+        match clip {
+            Some(Ok(s)) => self.status = Some(s),
+            Some(Err(e)) => self.error = Some(e),
+            None => {}
         }
         data.error = self.error.clone().or(data.error);
         data.status = self.status.clone();
         data.fps = fps;
-        data.sweep_progress = self
-            .sweep
-            .as_ref()
-            .map(|j| (j.done.load(Ordering::Relaxed), j.total));
+        data.sweep_progress = self.sweep.as_ref().map(Task::progress);
         data.measured = self.measured.clone();
         data.measured_busy = self.measured_job.is_some();
         data.simulated_diagnosis = self.simulated_diagnosis.clone();
@@ -1203,10 +973,7 @@ impl Controller {
         };
         data.sweep_curves = self.sweep_curves.clone();
         data.sweep_run_shown = self.sweep_run_shown;
-        data.bifurcation_progress = self
-            .bifurcation_job
-            .as_ref()
-            .map(|j| (j.done.load(Ordering::Relaxed), j.total));
+        data.bifurcation_progress = self.bifurcation_job.as_ref().map(Task::progress);
         data.diagnosis_busy = self.diagnosis_job.is_some();
         data.lesson = self.lesson.as_ref().map(|(l, i)| crate::ui::LessonView {
             title: l.title.clone(),
@@ -1224,23 +991,6 @@ impl Controller {
         let actions = crate::ui::draw(ui, &mut self.state, &data, cache);
         for a in actions {
             self.handle(a);
-        }
-    }
-}
-
-impl Drop for Controller {
-    fn drop(&mut self) {
-        if let Some(j) = &mut self.sweep {
-            j.cancel();
-        }
-        if let Some(j) = &mut self.bifurcation_job {
-            j.cancel();
-        }
-        if let Some(j) = &mut self.measured_job {
-            j.cancel();
-        }
-        if let Some(j) = &mut self.diagnosis_job {
-            j.cancel();
         }
     }
 }

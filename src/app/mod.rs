@@ -3,17 +3,14 @@
 //! [`controller`] holds the logic (testable without a window, as the egui_kittest tests do),
 //! [`changes`] decides what an edit requires, [`worker`] the analysis thread that feeds the
 //! spectrum, [`surface`] the window's wgpu surface and its lifecycle, [`window`] the winit
-//! shell, [`persist`] the saved settings. The command line hands it a plain [`AppConfig`].
+//! shell, [`platform`] what differs between the native app and the browser (files, jobs,
+//! settings, sound). The command line hands it a plain [`AppConfig`].
 
 pub mod background;
 pub mod changes;
 pub mod controller;
-#[cfg(not(target_arch = "wasm32"))]
-pub mod listen;
-#[cfg(target_arch = "wasm32")]
-#[path = "listen_web.rs"]
-pub mod listen;
-pub mod persist;
+pub mod jobs;
+pub mod platform;
 pub mod surface;
 pub mod window;
 pub mod worker;
@@ -51,7 +48,7 @@ pub struct AppConfig {
 /// line's scenario and speed over them. Returns the state and an error to show.
 pub fn initial_state(config: &AppConfig) -> (UiState, Option<String>) {
     let mut state = if config.persist {
-        persist::load_state()
+        platform::load_state()
     } else {
         None
     }
@@ -92,7 +89,7 @@ pub fn run(config: AppConfig) -> anyhow::Result<()> {
     let persist = config.persist;
     let saver: Box<dyn FnMut(&UiState)> = Box::new(move |s| {
         if persist {
-            persist::save_state(s);
+            platform::save_state(s);
         }
     });
     let mut app = window::App::new(controller, config.script, saver);
@@ -132,6 +129,6 @@ pub fn start() -> Result<(), wasm_bindgen::JsValue> {
     crate::web::hook::install(params.backend.clone());
     crate::web::hook::set_present_request(params.present.clone());
     let app =
-        crate::app::window::App::new(controller, None, Box::new(crate::app::persist::save_state));
+        crate::app::window::App::new(controller, None, Box::new(crate::app::platform::save_state));
     crate::app::window::run(app).map_err(|e| wasm_bindgen::JsValue::from_str(&format!("{e:#}")))
 }

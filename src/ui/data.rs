@@ -107,13 +107,7 @@ pub struct LessonView {
 }
 
 /// The diagnosis of the running scenario's simulated sensor signal.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SimulatedDiagnosis {
-    /// The diagnosis.
-    pub diagnosis: crate::analysis::diagnose::Diagnosis,
-    /// What was diagnosed ("6205-2RS steel at 1797 rpm, housing …").
-    pub label: String,
-}
+pub use crate::analysis::jobs::SimulatedDiagnosis;
 
 impl PanelData {
     /// The panels' data of a single simulation that is both the animation and the analysis (the

@@ -47,7 +47,7 @@ pub struct HookState {
     pub panel_cache: (bool, f64),
     /// egui's draw calls, vertices and indices in the last frame.
     pub egui_counts: (usize, usize, usize),
-    /// The sound, while "listen" is on (`app::listen`).
+    /// The sound, while "listen" is on (`app::platform::listen`).
     pub audio: Option<AudioHook>,
     /// How frames reach the canvas: "canvas" (drawn into WebGL's default framebuffer
     /// directly, the WebGL2 default) or "copy" (wgpu's surface texture, copied in at present:

@@ -1,7 +1,7 @@
 //! Long jobs in Web Workers, the page's side: [`WorkerJob`] starts `worker.js` (a module worker
 //! that loads this same wasm module), posts it a job as JSON text and collects its progress
 //! messages (`{progress, total}`) and its end (`{result}`: JSON text, or `{error}`). What the
-//! text means, and the worker's side (`worker_run`), is `app::background`'s.
+//! text means, and the worker's side (`worker_run`), is `app::background`'s and `app::platform`'s.
 
 use std::cell::RefCell;
 use std::rc::Rc;

@@ -6,6 +6,7 @@ pub mod compare;
 pub mod decimate;
 pub mod diagnose;
 pub mod envelope;
+pub mod jobs;
 pub mod lab;
 pub mod poincare;
 pub mod runup;

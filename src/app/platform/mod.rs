@@ -1,0 +1,26 @@
+//! What differs between the native app and the browser edition, chosen in this one place (as
+//! eframe chooses `native` or `web`): writing and reading files (a file, or a download and a
+//! file dialog), the link, clip recording, where a background job runs (a thread, or a Web
+//! Worker), where the settings are kept (a file, or localStorage) and the sound card (cpal, or
+//! Web Audio). Both sides offer the same functions with the same signatures; the controller and
+//! the background jobs call them and carry no `cfg(target_arch)` of their own. The window's
+//! event loop and its surface (`window.rs`, `surface.rs`) are the other place the two differ.
+
+#[cfg(not(target_arch = "wasm32"))]
+mod native;
+#[cfg(not(target_arch = "wasm32"))]
+pub use native::*;
+
+#[cfg(target_arch = "wasm32")]
+mod web;
+#[cfg(target_arch = "wasm32")]
+pub use web::*;
+
+#[cfg(not(target_arch = "wasm32"))]
+pub mod listen;
+#[cfg(target_arch = "wasm32")]
+#[path = "listen_web.rs"]
+pub mod listen;
+
+/// The localStorage key of the browser build's settings.
+pub const STORAGE_KEY: &str = "ballpass.state";
