@@ -1,6 +1,7 @@
 //! The layers only look down: each top-level module of the two crates uses only the modules
 //! listed before it in `LAYERS` (the order the two `lib.rs` document), so there is no import
-//! cycle; and the core crate's dependency tree holds no GPU, window or sound library. Test
+//! cycle between them; inside them no two sibling modules name each other, at any depth; and
+//! the core crate's dependency tree holds no GPU, window or sound library. Test
 //! modules (`#[cfg(test)]` to the end of a file) may use anything.
 
 use std::collections::BTreeSet;
@@ -237,4 +238,230 @@ fn the_dependency_check_sees_a_gpu_crate() {
     let edited = format!("{}\n \"egui-wgpu\",{}", &lock[..deps], &lock[deps..]);
     let core = closure(&lock_graph(&edited), "ballpass-core");
     assert!(core.contains("wgpu") && core.contains("epaint"), "{core:?}");
+}
+
+/// A file's module path inside its crate (`physics/defect.rs` → `physics::defect`,
+/// `scenario/params/mod.rs` → `scenario::params`).
+fn module_of(rel: &Path) -> Vec<String> {
+    let mut parts: Vec<String> = rel
+        .components()
+        .filter_map(|c| c.as_os_str().to_str().map(str::to_string))
+        .collect();
+    if let Some(last) = parts.pop() {
+        let stem = last.trim_end_matches(".rs").to_string();
+        if !matches!(stem.as_str(), "mod" | "lib" | "main") {
+            parts.push(stem);
+        }
+    }
+    parts
+}
+
+/// The module paths a file's non-test code names: `crate::a::b`, `super::a` (resolved from
+/// `module`) and `child::x` for its own child modules; each is cut later to a known module.
+fn references(module: &[String], text: &str) -> Vec<Vec<String>> {
+    let code = match text.find("#[cfg(test)]\nmod tests") {
+        Some(i) => &text[..i],
+        None => text,
+    };
+    let code: String = code
+        .lines()
+        .map(|l| l.find("//").map_or(l, |i| &l[..i]))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
+    let mut out = Vec::new();
+    let bytes = code.as_bytes();
+    let mut i = 0;
+    while i < code.len() {
+        // Start of a path: not preceded by an identifier character or `::`.
+        if !code.is_char_boundary(i)
+            || !ident(bytes[i] as char)
+            || (i > 0 && (ident(bytes[i - 1] as char) || bytes[i - 1] == b':'))
+        {
+            i += 1;
+            continue;
+        }
+        let mut segs: Vec<&str> = Vec::new();
+        let mut j = i;
+        loop {
+            let start = j;
+            while j < code.len() && ident(bytes[j] as char) {
+                j += 1;
+            }
+            segs.push(&code[start..j]);
+            if code[j..].starts_with("::")
+                && code[j + 2..].starts_with(|c: char| ident(c) || c == '{')
+            {
+                j += 2;
+                if code[j..].starts_with('{') {
+                    // `a::{b, c::d}`: each first segment of the group.
+                    let end = code[j..].find('}').map_or(code.len(), |e| j + e);
+                    for item in code[j + 1..end].split(',') {
+                        let first: String = item.trim().chars().take_while(|c| ident(*c)).collect();
+                        if !first.is_empty() {
+                            let mut s: Vec<String> = segs.iter().map(|x| x.to_string()).collect();
+                            s.push(first);
+                            out.push(s);
+                        }
+                    }
+                    break;
+                }
+            } else {
+                break;
+            }
+        }
+        if segs.len() > 1 {
+            out.push(segs.iter().map(|s| s.to_string()).collect());
+        }
+        i = j.max(i + 1);
+    }
+    out.into_iter()
+        .filter_map(|segs: Vec<String>| {
+            let mut base: Vec<String> = match segs[0].as_str() {
+                "crate" | "ballpass_core" => Vec::new(),
+                "super" | "self" => module.to_vec(),
+                // A child module named without `self::` (or a path outside the crate, which
+                // then matches no module below this one).
+                _ => return Some([module.to_vec(), segs].concat()),
+            };
+            let mut rest = &segs[1..];
+            if segs[0] == "super" {
+                base.pop();
+                while rest.first().is_some_and(|s| s == "super") {
+                    base.pop();
+                    rest = &rest[1..];
+                }
+            }
+            Some([base, rest.to_vec()].concat())
+        })
+        .collect()
+}
+
+/// The circles between sibling modules among `files` (module path, source): an edge a → b
+/// (a's code names b, neither inside the other) counts between the children of their common
+/// parent, so `app::platform::native` naming `app::jobs` is `platform` → `jobs`. Each circle is
+/// reported once, as its modules joined by " → ".
+fn sibling_circles(files: &[(Vec<String>, String)]) -> Vec<String> {
+    use std::collections::{BTreeMap, BTreeSet};
+    let known: BTreeSet<&Vec<String>> = files.iter().map(|(m, _)| m).collect();
+    let mut graph: BTreeMap<Vec<String>, BTreeSet<Vec<String>>> = BTreeMap::new();
+    for (m, text) in files {
+        for r in references(m, text) {
+            let Some(target) = (1..=r.len())
+                .rev()
+                .map(|k| r[..k].to_vec())
+                .find(|p| known.contains(p))
+            else {
+                continue;
+            };
+            let k = m.iter().zip(&target).take_while(|(a, b)| a == b).count();
+            if k == m.len() || k == target.len() {
+                continue; // an ancestor or a descendant
+            }
+            graph
+                .entry(m[..=k].to_vec())
+                .or_default()
+                .insert(target[..=k].to_vec());
+        }
+    }
+    // A circle through each edge u → v where v reaches u.
+    let reaches = |from: &Vec<String>, to: &Vec<String>| -> Option<Vec<Vec<String>>> {
+        let mut stack = vec![vec![from.clone()]];
+        let mut seen = BTreeSet::new();
+        while let Some(path) = stack.pop() {
+            let last = path.last().cloned().unwrap_or_default();
+            if &last == to {
+                return Some(path);
+            }
+            if !seen.insert(last.clone()) {
+                continue;
+            }
+            for n in graph.get(&last).into_iter().flatten() {
+                let mut p = path.clone();
+                p.push(n.clone());
+                stack.push(p);
+            }
+        }
+        None
+    };
+    let mut circles = BTreeSet::new();
+    for (u, vs) in &graph {
+        for v in vs {
+            if let Some(path) = reaches(v, u) {
+                let mut names: Vec<String> = path.iter().map(|m| m.join("::")).collect();
+                // One rotation per circle: start at its smallest name.
+                let min = (0..names.len())
+                    .min_by_key(|&i| names[i].clone())
+                    .unwrap_or(0);
+                names.rotate_left(min);
+                circles.insert(names.join(" → "));
+            }
+        }
+    }
+    circles.into_iter().collect()
+}
+
+fn crate_files(src: &Path) -> Vec<(Vec<String>, String)> {
+    let mut all = Vec::new();
+    files(src, &mut all);
+    all.iter()
+        .map(|p| {
+            let rel = p.strip_prefix(src).expect("inside src");
+            (module_of(rel), std::fs::read_to_string(p).expect("read"))
+        })
+        .collect()
+}
+
+/// No two modules of either crate name each other, at any depth (a parent and its own
+/// children aside: a `mod.rs` re-exports, its children use its helpers).
+#[test]
+fn no_circles_between_modules() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for src in ["crates/ballpass-core/src", "src"] {
+        let circles = sibling_circles(&crate_files(&root.join(src)));
+        assert!(circles.is_empty(), "{src}: {}", circles.join("\n"));
+    }
+}
+
+/// The circle check finds a circle between siblings, through a `super::` path, a grouped
+/// `use` and a nested module, and none between a parent and its children.
+#[test]
+fn the_circle_check_sees_circles() {
+    let m = |p: &str| p.split("::").map(str::to_string).collect::<Vec<_>>();
+    let files = vec![
+        (m("physics"), "pub use model::BearingModel;".to_string()),
+        (
+            m("physics::model"),
+            "use super::defect::DefectModel;".to_string(),
+        ),
+        (
+            m("physics::defect"),
+            "use super::{model, rng};\nfn f(_: model::X) {}".to_string(),
+        ),
+        (m("physics::rng"), "use crate::physics::Thing;".to_string()),
+        (m("app"), String::new()),
+        (m("app::platform"), "mod native;".to_string()),
+        (
+            m("app::platform::native"),
+            "use crate::app::jobs::run_job;".to_string(),
+        ),
+        (
+            m("app::jobs"),
+            "// use super::platform::x;\nfn g() {}".to_string(),
+        ),
+    ];
+    assert_eq!(
+        sibling_circles(&files),
+        ["physics::defect → physics::model"],
+        "a comment is not a use, a child naming its parent is not a circle"
+    );
+    let mut files = files;
+    files[7].1 = "fn g() { super::platform::spawn() }".into();
+    assert_eq!(
+        sibling_circles(&files),
+        [
+            "app::jobs → app::platform",
+            "physics::defect → physics::model"
+        ]
+    );
 }

@@ -32,10 +32,8 @@ use std::sync::Arc;
 use super::PhysicsError;
 use std::f64::consts::TAU;
 
-use super::defect::Angles;
-use super::dynamics::{
-    Hot, Phasor, Prepared, RESYNC_STEPS, Simulation, StepPlan, ball_forces_of, wrap_tau,
-};
+use super::defect::{Angles, wrap_tau};
+use super::dynamics::{Hot, Phasor, Prepared, RESYNC_STEPS, Simulation, StepPlan, ball_forces_of};
 use super::kernel::{BeyondElastic, LaneConsts, Masks, StageIn, rk4_lanes};
 use super::law::HertzLaw;
 use super::model::BearingModel;

@@ -15,7 +15,7 @@
 
 use std::f64::consts::{PI, TAU};
 
-use super::model::BearingContacts;
+use super::contacts::BearingContacts;
 use crate::bearing::{Defect, DefectKind, DefectProfile, Geometry};
 
 /// A defect ready for the step.
@@ -260,13 +260,27 @@ impl Angles {
     /// Every angle wrapped into [0, 2π).
     #[inline(always)]
     pub fn wrapped(&self) -> Angles {
-        use super::dynamics::wrap_tau;
         Angles {
             cage_rad: wrap_tau(self.cage_rad),
             shaft_rad: wrap_tau(self.shaft_rad),
             outer_rad: wrap_tau(self.outer_rad),
             spin_rad: wrap_tau(self.spin_rad),
         }
+    }
+}
+
+/// Wraps an angle that has just left [0, 2π) by less than a turn back into it (the step's
+/// angles advance by a small fraction of a turn); anything else goes through rem_euclid.
+#[inline(always)]
+pub(crate) fn wrap_tau(a: f64) -> f64 {
+    if (0.0..TAU).contains(&a) {
+        a
+    } else if (TAU..2.0 * TAU).contains(&a) {
+        a - TAU
+    } else if (-TAU..0.0).contains(&a) {
+        a + TAU
+    } else {
+        a.rem_euclid(TAU)
     }
 }
 

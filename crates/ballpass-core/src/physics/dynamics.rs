@@ -801,24 +801,10 @@ impl<L: RadialLoad> BeyondElastic for LawBeyond<'_, L> {
     }
 }
 
-/// Wraps an angle that has just left [0, 2π) by less than a turn back into it (the step's
-/// angles advance by a small fraction of a turn); anything else goes through rem_euclid.
-#[inline(always)]
-pub(crate) fn wrap_tau(a: f64) -> f64 {
-    if (0.0..TAU).contains(&a) {
-        a
-    } else if (TAU..2.0 * TAU).contains(&a) {
-        a - TAU
-    } else if (-TAU..0.0).contains(&a) {
-        a + TAU
-    } else {
-        a.rem_euclid(TAU)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::physics::defect::wrap_tau;
     use crate::physics::modal::static_equilibrium;
     use crate::scenario::Scenario;
 

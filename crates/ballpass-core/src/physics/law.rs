@@ -430,7 +430,7 @@ fn k_outer_over_inner(li: ContactLawFn, lo: ContactLawFn) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::model::BearingContacts;
+    use crate::physics::contacts::BearingContacts;
     use crate::scenario::Scenario;
 
     fn contacts(sets: &[&str]) -> (BearingContacts, f64) {

@@ -3,6 +3,7 @@
 //! Knows nothing of rendering or UI. Every formula names its source in its module's docs.
 
 pub mod batch;
+pub mod contacts;
 pub mod defect;
 pub mod dynamics;
 pub mod elliptic;
@@ -38,8 +39,9 @@ pub mod counters {
 
 use thiserror::Error;
 
+pub use contacts::BearingContacts;
 pub use dynamics::Simulation;
-pub use model::{BallContact, BearingContacts, BearingModel};
+pub use model::{BallContact, BearingModel};
 
 /// Errors of the numeric core. The feasibility variants ([`PhysicsError::Overload`],
 /// [`PhysicsError::TimeStepTooCoarse`]) carry their numbers, so that validation can name the

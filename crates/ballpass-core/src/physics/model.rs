@@ -9,11 +9,11 @@ use std::sync::Arc;
 use serde::Serialize;
 
 use super::PhysicsError;
+use super::contacts::BearingContacts;
 use super::defect::DefectModel;
-use super::hertz::{Curvature, HertzContact, Race, series_stiffness};
 use super::kinematics::Kinematics;
 use super::law::BallLaw;
-use super::plastic::{Regime, YieldOnset};
+use super::plastic::Regime;
 use crate::bearing::{Assembly, ContactModelKind, Geometry, Shaft};
 
 /// The largest radial ball deflection the contact model is trusted with, as a fraction of the
@@ -21,72 +21,6 @@ use crate::bearing::{Assembly, ContactModelKind, Geometry, Shaft};
 /// where the small-strain, half-space assumptions of Hertz theory are stretched to their limit; a
 /// run that goes further stops with [`PhysicsError::Diverged`].
 pub const MAX_DEFLECTION_FRACTION_OF_BALL: f64 = 0.02;
-
-/// The two contacts of a ball and their yield data.
-#[derive(Debug, Clone, Serialize)]
-pub struct BearingContacts {
-    /// Ball–inner race Hertz contact.
-    #[serde(skip)]
-    pub inner: HertzContact,
-    /// Ball–outer race Hertz contact.
-    #[serde(skip)]
-    pub outer: HertzContact,
-    /// Yield onset of the inner contact.
-    pub inner_yield: YieldOnset,
-    /// Yield onset of the outer contact.
-    pub outer_yield: YieldOnset,
-    /// Series stiffness K (normal direction), N/m^{3/2}.
-    pub stiffness_n_per_m1_5: f64,
-}
-
-impl BearingContacts {
-    /// Hertz contacts and yield onsets of an assembly's geometry and materials.
-    pub fn new(s: &Assembly) -> Self {
-        let g = &s.geometry;
-        let m = &s.materials;
-        let inner = HertzContact::new(
-            Curvature::ball_on_race(
-                g.ball_diameter_m,
-                g.inner_raceway_diameter_m(),
-                g.inner_groove_radius_m,
-                Race::Inner,
-            ),
-            &m.ball,
-            &m.inner_race,
-        );
-        let outer = HertzContact::new(
-            Curvature::ball_on_race(
-                g.ball_diameter_m,
-                g.outer_raceway_diameter_m(),
-                g.outer_groove_radius_m,
-                Race::Outer,
-            ),
-            &m.ball,
-            &m.outer_race,
-        );
-        let inner_yield = YieldOnset::new(&inner, &m.ball, &m.inner_race);
-        let outer_yield = YieldOnset::new(&outer, &m.ball, &m.outer_race);
-        Self {
-            stiffness_n_per_m1_5: series_stiffness(
-                inner.stiffness_n_per_m1_5,
-                outer.stiffness_n_per_m1_5,
-            ),
-            inner,
-            outer,
-            inner_yield,
-            outer_yield,
-        }
-    }
-
-    /// The contact that yields first (the smaller critical load) and its yield data.
-    pub fn governing(&self) -> (Race, &YieldOnset) {
-        if self.inner_yield.critical_load_n <= self.outer_yield.critical_load_n {
-            (Race::Inner, &self.inner_yield)
-        } else {
-            (Race::Outer, &self.outer_yield)
-        }
-    }
-}
 
 /// Everything constant during a run.
 #[derive(Debug, Clone)]

@@ -5,8 +5,21 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use super::params;
 use crate::bearing::{ContactModelKind, DefectKind, DefectProfile, MaterialProps};
+
+/// Default viscous damping, N·s/m (the paper states none; ζ ≈ 1.8 % at 212 Hz on the seed's
+/// shaft).
+pub const DEFAULT_DAMPING_N_S_PER_M: f64 = 30.0;
+/// Default gravitational acceleration, m/s².
+pub const DEFAULT_GRAVITY_M_S2: f64 = 9.81;
+/// Default shaft speed, rpm (the paper's x resonance).
+pub const DEFAULT_SHAFT_SPEED_RPM: f64 = 3050.0;
+/// Default RK4 step, s.
+pub const DEFAULT_TIME_STEP_S: f64 = 1e-5;
+/// Default angular width of a defect, degrees.
+pub const DEFAULT_DEFECT_WIDTH_DEG: f64 = 2.0;
+/// Default defect depth, m.
+pub const DEFAULT_DEFECT_DEPTH_M: f64 = 20e-6;
 
 /// A scenario as written in TOML. Keys carry their units; omitted optional keys take the default
 /// stated on each field.
@@ -221,10 +234,10 @@ fn is_zero(v: &f64) -> bool {
 }
 
 fn default_damping() -> f64 {
-    params::DEFAULT_DAMPING_N_S_PER_M
+    DEFAULT_DAMPING_N_S_PER_M
 }
 fn default_gravity() -> f64 {
-    params::DEFAULT_GRAVITY_M_S2
+    DEFAULT_GRAVITY_M_S2
 }
 
 /// `[operation]`.
@@ -240,7 +253,7 @@ pub struct OperationFile {
 }
 
 fn default_speed() -> f64 {
-    params::DEFAULT_SHAFT_SPEED_RPM
+    DEFAULT_SHAFT_SPEED_RPM
 }
 
 impl Default for OperationFile {
@@ -272,7 +285,7 @@ pub struct SolverFile {
 }
 
 fn default_dt() -> f64 {
-    params::DEFAULT_TIME_STEP_S
+    DEFAULT_TIME_STEP_S
 }
 
 impl Default for SolverFile {
@@ -386,8 +399,8 @@ pub struct DefectFile {
 }
 
 fn default_defect_width() -> f64 {
-    params::DEFAULT_DEFECT_WIDTH_DEG
+    DEFAULT_DEFECT_WIDTH_DEG
 }
 fn default_defect_depth() -> f64 {
-    params::DEFAULT_DEFECT_DEPTH_M
+    DEFAULT_DEFECT_DEPTH_M
 }

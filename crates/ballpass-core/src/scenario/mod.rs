@@ -29,8 +29,9 @@ pub use file::{
     ScenarioFile, ShaftFile, SignalFile, SolverFile,
 };
 pub use overrides::apply_override;
+pub use params::fmt_num;
 pub use presets::{DEFAULT_PRESET, PRESETS, preset_text};
-pub use validate::{Violation, fmt_num, sensor_rate_violation};
+pub use validate::{Violation, sensor_rate_violation};
 
 use crate::bearing::{Assembly, MaterialTable};
 use crate::physics::BearingModel;

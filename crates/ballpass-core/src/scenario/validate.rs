@@ -9,7 +9,7 @@ use std::fmt;
 
 use super::Scenario;
 use super::file::{GeometryFile, MaterialSpec, ScenarioFile};
-use super::params::{self, Key, Param};
+use super::params::{self, Key, Param, fmt_num};
 use crate::bearing::{
     Assembly, Defect, DefectKind, Geometry, Material, MaterialSet, MaterialTable, Shaft,
 };
@@ -186,38 +186,6 @@ impl Checker {
     /// Checks the table parameter `key` of the scenario.
     fn key(&mut self, file: &ScenarioFile, key: Key, d_m: Option<f64>) -> bool {
         self.param("", key.param(), file, d_m)
-    }
-}
-
-/// Formats a number compactly for messages (`0.00426`, `5e-6`, `inf`).
-pub fn fmt_num(v: f64) -> String {
-    if v.is_nan() {
-        return "nan".into();
-    }
-    if v.is_infinite() {
-        return if v > 0.0 { "inf".into() } else { "-inf".into() };
-    }
-    let a = v.abs();
-    if a == 0.0 {
-        return "0".into();
-    }
-    if !(1e-3..1e6).contains(&a) {
-        // Six significant figures in scientific notation, trailing zeros trimmed.
-        let s = format!("{v:.5e}");
-        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
-        let m = if m.contains('.') {
-            m.trim_end_matches('0').trim_end_matches('.')
-        } else {
-            m
-        };
-        return format!("{m}e{e}");
-    }
-    let decimals = (5 - a.log10().floor() as i32).max(0) as usize;
-    let s = format!("{v:.decimals$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
     }
 }
 

@@ -12,19 +12,10 @@ mod table;
 pub use keys::{DefectKey, Key, MaterialKey, ParamKey};
 pub use table::{DEFECT, MATERIAL, SCENARIO};
 
-/// Default viscous damping, N·s/m (the paper states none; ζ ≈ 1.8 % at 212 Hz on the seed's
-/// shaft).
-pub const DEFAULT_DAMPING_N_S_PER_M: f64 = 30.0;
-/// Default gravitational acceleration, m/s².
-pub const DEFAULT_GRAVITY_M_S2: f64 = 9.81;
-/// Default shaft speed, rpm (the paper's x resonance).
-pub const DEFAULT_SHAFT_SPEED_RPM: f64 = 3050.0;
-/// Default RK4 step, s.
-pub const DEFAULT_TIME_STEP_S: f64 = 1e-5;
-/// Default angular width of a defect, degrees.
-pub const DEFAULT_DEFECT_WIDTH_DEG: f64 = 2.0;
-/// Default defect depth, m.
-pub const DEFAULT_DEFECT_DEPTH_M: f64 = 20e-6;
+pub use super::file::{
+    DEFAULT_DAMPING_N_S_PER_M, DEFAULT_DEFECT_DEPTH_M, DEFAULT_DEFECT_WIDTH_DEG,
+    DEFAULT_GRAVITY_M_S2, DEFAULT_SHAFT_SPEED_RPM, DEFAULT_TIME_STEP_S,
+};
 
 /// One end of an allowed interval.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -162,13 +153,13 @@ impl<T> Param<T> {
         let lo = self.lo.resolve(d_m, true);
         let hi = self.hi.resolve(d_m, false);
         let l = match lo {
-            Bound::Open(x) => format!("({}", super::validate::fmt_num(x)),
-            Bound::Closed(x) => format!("[{}", super::validate::fmt_num(x)),
+            Bound::Open(x) => format!("({}", fmt_num(x)),
+            Bound::Closed(x) => format!("[{}", fmt_num(x)),
             _ => "(-inf".to_string(),
         };
         let h = match hi {
-            Bound::Open(x) => format!("{})", super::validate::fmt_num(x)),
-            Bound::Closed(x) => format!("{}]", super::validate::fmt_num(x)),
+            Bound::Open(x) => format!("{})", fmt_num(x)),
+            Bound::Closed(x) => format!("{}]", fmt_num(x)),
             _ => "inf)".to_string(),
         };
         let mut unit = String::new();
@@ -189,7 +180,7 @@ impl<T> Param<T> {
     /// The range as the README writes it, D-relative bounds symbolically.
     pub fn range_doc(&self) -> String {
         let sym = |b: Bound| match b {
-            Bound::Open(x) | Bound::Closed(x) => super::validate::fmt_num(x),
+            Bound::Open(x) | Bound::Closed(x) => fmt_num(x),
             Bound::OpenD(f) | Bound::ClosedD(f) => d_multiple(f),
             Bound::Unbounded => "inf".into(),
         };
@@ -207,6 +198,38 @@ impl<T> Param<T> {
     }
 }
 
+/// Formats a number compactly for messages (`0.00426`, `5e-6`, `inf`).
+pub fn fmt_num(v: f64) -> String {
+    if v.is_nan() {
+        return "nan".into();
+    }
+    if v.is_infinite() {
+        return if v > 0.0 { "inf".into() } else { "-inf".into() };
+    }
+    let a = v.abs();
+    if a == 0.0 {
+        return "0".into();
+    }
+    if !(1e-3..1e6).contains(&a) {
+        // Six significant figures in scientific notation, trailing zeros trimmed.
+        let s = format!("{v:.5e}");
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        let m = if m.contains('.') {
+            m.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            m
+        };
+        return format!("{m}e{e}");
+    }
+    let decimals = (5 - a.log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
 /// "D/10", "D/2", "D", "10 D".
 fn d_multiple(f: f64) -> String {
     if f == 1.0 {
@@ -214,7 +237,7 @@ fn d_multiple(f: f64) -> String {
     } else if f < 1.0 && (1.0 / f - (1.0 / f).round()).abs() < 1e-9 {
         format!("D/{}", (1.0 / f).round())
     } else {
-        format!("{} D", super::validate::fmt_num(f))
+        format!("{} D", fmt_num(f))
     }
 }
 
@@ -253,7 +276,7 @@ pub fn markdown_table() -> String {
     };
     let default = |p: Option<f64>, optional: bool| match (p, optional) {
         (_, true) => "optional".to_string(),
-        (Some(v), _) => super::validate::fmt_num(v),
+        (Some(v), _) => fmt_num(v),
         (None, _) => "required".to_string(),
     };
     for p in SCENARIO {
