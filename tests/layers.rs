@@ -316,13 +316,13 @@ fn references(module: &[String], text: &str) -> Vec<Vec<String>> {
         i = j.max(i + 1);
     }
     out.into_iter()
-        .filter_map(|segs: Vec<String>| {
+        .map(|segs: Vec<String>| {
             let mut base: Vec<String> = match segs[0].as_str() {
                 "crate" | "ballpass_core" => Vec::new(),
                 "super" | "self" => module.to_vec(),
                 // A child module named without `self::` (or a path outside the crate, which
                 // then matches no module below this one).
-                _ => return Some([module.to_vec(), segs].concat()),
+                _ => return [module.to_vec(), segs].concat(),
             };
             let mut rest = &segs[1..];
             if segs[0] == "super" {
@@ -332,7 +332,7 @@ fn references(module: &[String], text: &str) -> Vec<Vec<String>> {
                     rest = &rest[1..];
                 }
             }
-            Some([base, rest.to_vec()].concat())
+            [base, rest.to_vec()].concat()
         })
         .collect()
 }
