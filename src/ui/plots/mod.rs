@@ -9,10 +9,10 @@ use super::{Axis, PanelData, UiState};
 use crate::analysis::spectrum::SpeedSpectrum;
 use crate::sim::Waterfall;
 
-mod waterfall;
 mod diagnosis;
-pub use waterfall::*;
+mod waterfall;
 pub use diagnosis::*;
+pub use waterfall::*;
 
 /// Colour of x data.
 pub const X_COLOR: Color32 = Color32::from_rgb(80, 170, 255);
