@@ -356,30 +356,15 @@ mod tests {
             "signal.housing_mass_kg=0",
             "signal.noise_rms_m_s2=0",
         ]);
-        let clean = sensor_signal(
-            &m,
-            &Sensor {
-                noise_snr_db: None,
+        let at_snr = |noise_snr_db| {
+            let s = Sensor {
+                noise_snr_db,
                 ..sensor
-            },
-            1797.0,
-            0.1,
-            0.5,
-            None,
-        )
-        .unwrap();
-        let noisy = sensor_signal(
-            &m,
-            &Sensor {
-                noise_snr_db: Some(0.0),
-                ..sensor
-            },
-            1797.0,
-            0.1,
-            0.5,
-            None,
-        )
-        .unwrap();
+            };
+            sensor_signal(&m, &s, 1797.0, 0.1, 0.5, None).unwrap()
+        };
+        let clean = at_snr(None);
+        let noisy = at_snr(Some(0.0));
         let var = |x: &[f64]| {
             let n = x.len() as f64;
             let m = x.iter().sum::<f64>() / n;

@@ -99,6 +99,22 @@ impl DefectModel {
         }
     }
 
+    /// For a race defect: ball 0's angle from the defect's centre, wrapped into (−π, π]
+    /// (θ_cage − φ_d, the defect turning with its race), and how fast it changes at `speeds`
+    /// (the cage's speed relative to that race), rad and rad/s.
+    #[inline(always)]
+    fn race_offset(&self, angles: &Angles, speeds: &Angles) -> (f64, f64) {
+        let (frame, frame_speed) = if self.kind == DefectKind::Outer {
+            (angles.outer_rad, speeds.outer_rad)
+        } else {
+            (angles.shaft_rad, speeds.shaft_rad)
+        };
+        (
+            wrap_pi(angles.cage_rad - self.angle_rad - frame),
+            speeds.cage_rad - frame_speed,
+        )
+    }
+
     /// Whether any ball can be inside this defect during the step that starts at `angles` and
     /// lasts `dt_s` with the given angular speeds: a few operations that let the step skip the
     /// defect (and use the healthy equations) for the ~95 % of steps when no ball is near it.
@@ -106,17 +122,12 @@ impl DefectModel {
     pub fn may_touch(&self, angles: &Angles, speeds: &Angles, dt_s: f64) -> bool {
         match self.kind {
             DefectKind::Outer | DefectKind::Inner => {
-                let (frame, frame_speed) = if self.kind == DefectKind::Outer {
-                    (angles.outer_rad, speeds.outer_rad)
-                } else {
-                    (angles.shaft_rad, speeds.shaft_rad)
-                };
-                let base = wrap_pi(angles.cage_rad - self.angle_rad - frame);
+                let (base, rate) = self.race_offset(angles, speeds);
                 let z = TAU / self.spacing_rad;
                 let r = -base / self.spacing_rad;
                 let nearest = ((r + z + 0.5) as usize) as f64 - z;
                 let dist = (r - nearest).abs() * self.spacing_rad;
-                dist <= self.half_width_rad + ((speeds.cage_rad - frame_speed) * dt_s).abs()
+                dist <= self.half_width_rad + (rate * dt_s).abs()
             }
             DefectKind::Ball => {
                 let psi = angles.spin_rad + self.angle_rad;
@@ -145,13 +156,7 @@ impl DefectModel {
         };
         match self.kind {
             DefectKind::Outer | DefectKind::Inner => {
-                let (frame, frame_speed) = if self.kind == DefectKind::Outer {
-                    (angles.outer_rad, speeds.outer_rad)
-                } else {
-                    (angles.shaft_rad, speeds.shaft_rad)
-                };
-                let rate = speeds.cage_rad - frame_speed;
-                let base = wrap_pi(angles.cage_rad - self.angle_rad - frame);
+                let (base, rate) = self.race_offset(angles, speeds);
                 let z = (TAU / self.spacing_rad).round() as usize;
                 for j in 0..z {
                     let s_j = base + j as f64 * self.spacing_rad;
@@ -194,15 +199,15 @@ impl DefectModel {
         }
         match self.kind {
             DefectKind::Outer | DefectKind::Inner => {
-                let (frame, h) = if self.kind == DefectKind::Outer {
-                    (angles.outer_rad, self.outer_depth_m)
+                let h = if self.kind == DefectKind::Outer {
+                    self.outer_depth_m
                 } else {
-                    (angles.shaft_rad, self.inner_depth_m)
+                    self.inner_depth_m
                 };
                 // s_j = θ_j − φ_d = base + j·spacing, base = θ_cage − φ_d(t) ∈ (−π, π].
                 // The nearest ball is j0 = round(−base/spacing) mod Z (float-to-int
                 // truncation of a positive number: no libm rounding in the step).
-                let base = wrap_pi(angles.cage_rad - self.angle_rad - frame);
+                let (base, _) = self.race_offset(angles, angles);
                 let u = -base / self.spacing_rad + z as f64 + 0.5;
                 let mut j0 = u as usize;
                 while j0 >= z {

@@ -384,6 +384,34 @@ pub struct BallPassRange {
     pub modes_hz: [(f64, f64); 2],
 }
 
+impl BallPassRange {
+    /// The range of no point: every low end +∞, every high end −∞.
+    pub const EMPTY: BallPassRange = BallPassRange {
+        lo: Xy {
+            x: f64::INFINITY,
+            y: f64::INFINITY,
+        },
+        hi: Xy {
+            x: f64::NEG_INFINITY,
+            y: f64::NEG_INFINITY,
+        },
+        modes_hz: [(f64::INFINITY, f64::NEG_INFINITY); 2],
+    };
+
+    /// Widens the ranges to include `p`'s natural frequencies.
+    pub fn include(&mut self, p: &ModalPoint) {
+        let f = p.natural_frequencies_hz;
+        self.lo.x = self.lo.x.min(f.x);
+        self.lo.y = self.lo.y.min(f.y);
+        self.hi.x = self.hi.x.max(f.x);
+        self.hi.y = self.hi.y.max(f.y);
+        for (k, m) in p.modes.iter().enumerate() {
+            self.modes_hz[k].0 = self.modes_hz[k].0.min(m.frequency_hz);
+            self.modes_hz[k].1 = self.modes_hz[k].1.max(m.frequency_hz);
+        }
+    }
+}
+
 /// Cage positions of [`scan_ball_pass`]: relative to the load, half a ball-pass period (the
 /// other half mirrors it) in this many intervals (13 positions; the 24 of a full period).
 pub const SCAN_INTERVALS: usize = 12;
@@ -400,24 +428,8 @@ pub fn scan_ball_pass(
 ) -> Result<BallPassRange, PhysicsError> {
     let spacing = std::f64::consts::TAU / model.ball_count as f64;
     let load = at_zero.load_direction_rad.unwrap_or(0.0);
-    let inf = f64::INFINITY;
-    let mut r = BallPassRange {
-        lo: Xy { x: inf, y: inf },
-        hi: Xy { x: -inf, y: -inf },
-        modes_hz: [(inf, -inf); 2],
-    };
-    let mut add = |p: &ModalPoint| {
-        let f = p.natural_frequencies_hz;
-        r.lo.x = r.lo.x.min(f.x);
-        r.lo.y = r.lo.y.min(f.y);
-        r.hi.x = r.hi.x.max(f.x);
-        r.hi.y = r.hi.y.max(f.y);
-        for (k, m) in p.modes.iter().enumerate() {
-            r.modes_hz[k].0 = r.modes_hz[k].0.min(m.frequency_hz);
-            r.modes_hz[k].1 = r.modes_hz[k].1.max(m.frequency_hz);
-        }
-    };
-    add(at_zero);
+    let mut r = BallPassRange::EMPTY;
+    r.include(at_zero);
     // The ball nearest the load at cage 0 is under it at cage `first`.
     let first = load - (load / spacing).round() * spacing;
     let mut start = Some([at_zero.static_deflection_m.x, at_zero.static_deflection_m.y]);
@@ -425,7 +437,7 @@ pub fn scan_ball_pass(
         let cage = first + 0.5 * spacing * k as f64 / SCAN_INTERVALS as f64;
         let p = analyse_from(model, cage, start)?;
         start = Some([p.static_deflection_m.x, p.static_deflection_m.y]);
-        add(&p);
+        r.include(&p);
     }
     Ok(r)
 }
@@ -436,23 +448,10 @@ pub fn ball_pass_range(
     samples: usize,
 ) -> Result<BallPassRange, PhysicsError> {
     let period = std::f64::consts::TAU / model.ball_count as f64;
-    let inf = f64::INFINITY;
-    let mut r = BallPassRange {
-        lo: Xy { x: inf, y: inf },
-        hi: Xy { x: -inf, y: -inf },
-        modes_hz: [(inf, -inf); 2],
-    };
+    let mut r = BallPassRange::EMPTY;
     for i in 0..samples.max(1) {
         let p = analyse_at(model, period * i as f64 / samples.max(1) as f64)?;
-        let f = p.natural_frequencies_hz;
-        r.lo.x = r.lo.x.min(f.x);
-        r.lo.y = r.lo.y.min(f.y);
-        r.hi.x = r.hi.x.max(f.x);
-        r.hi.y = r.hi.y.max(f.y);
-        for (k, m) in p.modes.iter().enumerate() {
-            r.modes_hz[k].0 = r.modes_hz[k].0.min(m.frequency_hz);
-            r.modes_hz[k].1 = r.modes_hz[k].1.max(m.frequency_hz);
-        }
+        r.include(&p);
     }
     Ok(r)
 }
