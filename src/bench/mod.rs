@@ -45,6 +45,18 @@ pub struct StepRate {
     pub ns_per_step: f64,
 }
 
+/// egui's input for the app's 1280×720-point window: what the UI benchmarks and the soak
+/// run lay out.
+pub(crate) fn window_input() -> egui::RawInput {
+    egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(
+            egui::Pos2::ZERO,
+            egui::vec2(1280.0, 720.0),
+        )),
+        ..Default::default()
+    }
+}
+
 /// Steps per second of one trajectory of `scenario` at its speed: the best of `repeats` runs of
 /// `steps` steps, started from the static equilibrium.
 pub fn step_rate(

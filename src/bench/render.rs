@@ -12,7 +12,7 @@ use crate::physics::BearingModel;
 use crate::render::renderer::Msaa;
 use crate::scenario::{DEFAULT_PRESET, Scenario, ScenarioFile};
 use crate::sim::{LiveSettings, LiveSim, ModalSummary};
-use crate::ui::PanelData;
+use crate::ui::{PanelData, UiState};
 use crate::view::BallColoring;
 
 /// One rendering measurement.
@@ -65,14 +65,17 @@ pub fn frame_timing(
     );
     let waterfall: Arc<crate::sim::Waterfall> = Arc::default();
     let mut hl = Headless::with_scene_scale(size, panels, msaa, scene_scale)?;
-    let mut data = PanelData::of_single(
-        &mut live,
-        Arc::clone(&waterfall),
-        summary.as_ref(),
-        &state,
-        &s.name,
-        DEFAULT_PRESET,
-    );
+    let panels_of = |live: &mut LiveSim, state: &UiState| {
+        PanelData::of_single(
+            live,
+            Arc::clone(&waterfall),
+            summary.as_ref(),
+            state,
+            &s.name,
+            DEFAULT_PRESET,
+        )
+    };
+    let mut data = panels_of(&mut live, &state);
     let mut first_ms = 0.0;
     let mut total = 0.0;
     let mut stages = crate::frame::FrameStages::default();
@@ -83,14 +86,7 @@ pub fn frame_timing(
     let mut published_at = live.sim().time_s();
     for i in 0..frames.max(2) {
         live.advance(1.0 / 60.0)?;
-        let fresh = PanelData::of_single(
-            &mut live,
-            Arc::clone(&waterfall),
-            summary.as_ref(),
-            &state,
-            &s.name,
-            DEFAULT_PRESET,
-        );
+        let fresh = panels_of(&mut live, &state);
         if live.sim().time_s() - published_at >= crate::app::worker::PUBLISH.as_secs_f64() - 1e-9 {
             published_at = live.sim().time_s();
             data = fresh;

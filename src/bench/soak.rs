@@ -443,13 +443,7 @@ pub fn soak(cfg: &SoakConfig, mut progress: impl FnMut(&MemorySample)) -> Result
     let mut c = Controller::new(UiState::default(), cfg.threaded);
     let ctx = egui::Context::default();
     let mut cache = PlotCache::default();
-    let input = || egui::RawInput {
-        screen_rect: Some(egui::Rect::from_min_size(
-            egui::Pos2::ZERO,
-            egui::vec2(1280.0, 720.0),
-        )),
-        ..Default::default()
-    };
+    let input = super::window_input;
     let mut rng = Rng(cfg.seed);
     let frame = Duration::from_secs_f64(1.0 / cfg.fps.max(1.0));
     // Warm-up, before the clock: every kind of action, every preset, material and view once,

@@ -36,13 +36,7 @@ pub fn ui_drag(frames: usize) -> Result<Vec<DragCost>> {
         let mut c = Controller::new(UiState::default(), true);
         let ctx = egui::Context::default();
         let mut cache = PlotCache::default();
-        let input = || egui::RawInput {
-            screen_rect: Some(egui::Rect::from_min_size(
-                egui::Pos2::ZERO,
-                egui::vec2(1280.0, 720.0),
-            )),
-            ..Default::default()
-        };
+        let input = super::window_input;
         // Warm up: the first frames measure text.
         for _ in 0..3 {
             c.tick(1.0 / 60.0);

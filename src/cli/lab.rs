@@ -38,6 +38,21 @@ fn values(from: f64, to: f64, n: usize) -> Vec<f64> {
         .collect()
 }
 
+/// Runs `job` under a progress line named `name`: its result and its wall time, s.
+fn timed<T>(
+    name: &str,
+    job: impl FnOnce(
+        &(dyn Fn(usize, usize) + Sync),
+        &AtomicBool,
+    ) -> Result<T, crate::analysis::AnalysisError>,
+) -> Result<(T, f64)> {
+    let t0 = std::time::Instant::now();
+    let progress = Progress::new(name);
+    let r = job(&|d, t| progress.update(d, t), &AtomicBool::new(false))?;
+    drop(progress);
+    Ok((r, t0.elapsed().as_secs_f64()))
+}
+
 /// The numeric scenario key `key` names (`--param`, `--x`, `--y`).
 fn check_key(flag: &str, key: &str) -> Result<ParamKey> {
     key.parse::<ParamKey>()
@@ -232,16 +247,7 @@ pub(super) fn bifurcation(
         },
         directions,
     };
-    let t0 = std::time::Instant::now();
-    let progress = Progress::new("bifurcation");
-    let branches = run_bifurcation(
-        &space,
-        &cfg,
-        &|d, t| progress.update(d, t),
-        &AtomicBool::new(false),
-    )?;
-    drop(progress);
-    let elapsed = t0.elapsed().as_secs_f64();
+    let (branches, elapsed) = timed("bifurcation", |p, c| run_bifurcation(&space, &cfg, p, c))?;
     if let Some(out) = &a.out {
         write_atomic_with(out, |w| -> std::io::Result<()> {
             writeln!(w, "direction,value,k,x_m,y_m,class")?;
@@ -371,16 +377,7 @@ pub(super) fn map(sargs: &ScenarioArgs, a: &MapArgs, allow_large: bool) -> Resul
         threads,
         lyapunov: a.lyapunov,
     };
-    let t0 = std::time::Instant::now();
-    let progress = Progress::new("map");
-    let r = run_map(
-        &space,
-        &cfg,
-        &|d, t| progress.update(d, t),
-        &AtomicBool::new(false),
-    )?;
-    drop(progress);
-    let elapsed = t0.elapsed().as_secs_f64();
+    let (r, elapsed) = timed("map", |p, c| run_map(&space, &cfg, p, c))?;
     if let Some(out) = &a.out {
         write_atomic_with(out, |w| -> std::io::Result<()> {
             writeln!(

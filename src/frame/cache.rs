@@ -456,33 +456,17 @@ impl PanelCache {
                 .renderer
                 .update_buffers(device, queue, encoder, &list, screen);
             let fill_f = fill.to_normalized_gamma_f32();
-            let mut pass = encoder
-                .begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("ballpass kept panels"),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: if fresh {
-                                wgpu::LoadOp::Clear(wgpu::Color {
-                                    r: f64::from(fill_f[0]),
-                                    g: f64::from(fill_f[1]),
-                                    b: f64::from(fill_f[2]),
-                                    a: 1.0,
-                                })
-                            } else {
-                                wgpu::LoadOp::Load
-                            },
-                            store: wgpu::StoreOp::Store,
-                        },
-                        depth_slice: None,
-                    })],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
+            let load = if fresh {
+                wgpu::LoadOp::Clear(wgpu::Color {
+                    r: f64::from(fill_f[0]),
+                    g: f64::from(fill_f[1]),
+                    b: f64::from(fill_f[2]),
+                    a: 1.0,
                 })
-                .forget_lifetime();
+            } else {
+                wgpu::LoadOp::Load
+            };
+            let mut pass = super::color_pass(encoder, "ballpass kept panels", view, load);
             self.renderer.render(&mut pass, &list, screen);
             drop(pass);
             self.drawn = panels.iter().copied().zip(hashes).collect();

@@ -142,29 +142,15 @@ impl Headless {
             .gpu
             .device
             .push_error_scope(wgpu::ErrorFilter::Validation);
-        let [w, h] = self.size;
         if let Some(frame) = &mut self.frame {
             let ppp = state.ui_scale.clamp(0.5, 3.0);
             let input = egui::RawInput {
-                screen_rect: Some(egui::Rect::from_min_size(
-                    egui::Pos2::ZERO,
-                    egui::vec2(w as f32 / ppp, h as f32 / ppp),
-                )),
-                max_texture_side: Some(8192),
                 time: Some(data.sim_time_s),
-                ..Default::default()
+                ..frame_input(self.size, ppp)
             };
             let (out, _actions) = frame.layout(input, state, data);
-            let readback = &self.readback;
-            let texture = &self.texture;
-            frame.paint(
-                &self.gpu.device,
-                &self.gpu.queue,
-                &self.texture,
-                self.size,
-                out,
-                Some(&mut |enc: &mut wgpu::CommandEncoder| readback.copy(enc, texture)),
-            );
+            let target = (&self.texture, self.size);
+            paint_for_readback(frame, &self.gpu, target, &self.readback, out);
         } else if let (Some(scene), Some(snapshot)) = (&mut self.scene, &data.scene) {
             let mut enc = self
                 .gpu
@@ -207,33 +193,16 @@ impl Headless {
         ui_scale: f32,
         f: &mut dyn FnMut(&mut egui::Ui),
     ) -> Result<Vec<u8>, RenderError> {
-        let [w, h] = self.size;
         let Some(frame) = &mut self.frame else {
             return Err(RenderError::Gpu(
                 "a figure needs a renderer with panels".into(),
             ));
         };
         let ppp = ui_scale.clamp(0.5, 3.0);
-        let input = egui::RawInput {
-            screen_rect: Some(egui::Rect::from_min_size(
-                egui::Pos2::ZERO,
-                egui::vec2(w as f32 / ppp, h as f32 / ppp),
-            )),
-            max_texture_side: Some(8192),
-            ..Default::default()
-        };
-        let out = frame.layout_ui(input, ppp, &mut |ui, _| f(ui));
-        let readback = &self.readback;
-        let texture = &self.texture;
+        let out = frame.layout_ui(frame_input(self.size, ppp), ppp, &mut |ui, _| f(ui));
         frame.set_panel_cache(false);
-        frame.paint(
-            &self.gpu.device,
-            &self.gpu.queue,
-            &self.texture,
-            self.size,
-            out,
-            Some(&mut |enc: &mut wgpu::CommandEncoder| readback.copy(enc, texture)),
-        );
+        let target = (&self.texture, self.size);
+        paint_for_readback(frame, &self.gpu, target, &self.readback, out);
         self.readback.read(&self.gpu.device)
     }
 
@@ -251,4 +220,35 @@ impl Headless {
     pub fn msaa_samples(&self) -> u32 {
         if self.msaa_4x { 4 } else { 1 }
     }
+}
+
+/// egui's input for a frame of `size` pixels at `ppp` pixels per point.
+fn frame_input(size: [u32; 2], ppp: f32) -> egui::RawInput {
+    egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(
+            egui::Pos2::ZERO,
+            egui::vec2(size[0] as f32 / ppp, size[1] as f32 / ppp),
+        )),
+        max_texture_side: Some(8192),
+        ..Default::default()
+    }
+}
+
+/// Paints `out` with `frame` into `texture` (of `size` pixels) and queues its copy into
+/// `readback`.
+fn paint_for_readback(
+    frame: &mut FrameRenderer,
+    gpu: &Gpu,
+    (texture, size): (&wgpu::Texture, [u32; 2]),
+    readback: &Readback,
+    out: egui::FullOutput,
+) {
+    frame.paint(
+        &gpu.device,
+        &gpu.queue,
+        texture,
+        size,
+        out,
+        Some(&mut |enc: &mut wgpu::CommandEncoder| readback.copy(enc, texture)),
+    );
 }

@@ -368,24 +368,7 @@ impl FrameRenderer {
                 .update_buffers(device, queue, &mut encoder, &live, &screen),
         );
         {
-            let mut pass = encoder
-                .begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("ballpass egui"),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load,
-                            store: wgpu::StoreOp::Store,
-                        },
-                        depth_slice: None,
-                    })],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                })
-                .forget_lifetime();
+            let mut pass = color_pass(&mut encoder, "ballpass egui", view, load);
             self.renderer.render(&mut pass, &live, &screen);
         }
         if let Some(f) = extra {
@@ -431,4 +414,32 @@ fn centre_of(panels: &[egui::Rect], screen: egui::Rect) -> egui::Rect {
         ),
         _ => screen,
     }
+}
+
+/// A pass that draws into `view` alone (no depth), starting from `load`, with the lifetime
+/// egui-wgpu's `Renderer::render` takes: what the panels are drawn in, live or kept.
+pub(crate) fn color_pass(
+    encoder: &mut wgpu::CommandEncoder,
+    label: &str,
+    view: &wgpu::TextureView,
+    load: wgpu::LoadOp<wgpu::Color>,
+) -> wgpu::RenderPass<'static> {
+    encoder
+        .begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(label),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load,
+                    store: wgpu::StoreOp::Store,
+                },
+                depth_slice: None,
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        })
+        .forget_lifetime()
 }

@@ -137,6 +137,24 @@ pub struct Controller {
 }
 
 /// The scenario to run for a UI state: its file, without defects when they are switched off.
+impl Running {
+    /// The running scenario of `file` (validated as `checked`, built into `models`), run as
+    /// `preset`.
+    fn new(preset: &str, file: ScenarioFile, checked: Checked, models: Models) -> Self {
+        Running {
+            preset_label: preset_label(preset, &file),
+            summary: ModalSummary::from_analysis(
+                &checked.model,
+                &checked.equilibrium,
+                checked.range,
+            ),
+            file,
+            scenario: checked.scenario,
+            models,
+        }
+    }
+}
+
 fn effective_file(state: &UiState) -> ScenarioFile {
     let mut f = state.scenario.clone();
     if !state.defects_enabled {
@@ -193,17 +211,7 @@ impl Controller {
         };
         let display = Self::display_sim(&models, rpm, state.ramp_rpm_per_s);
         let file = effective_file(&state);
-        let running = Running {
-            preset_label: preset_label(&state.preset, &file),
-            summary: ModalSummary::from_analysis(
-                &checked.model,
-                &checked.equilibrium,
-                checked.range,
-            ),
-            file,
-            scenario: checked.scenario,
-            models,
-        };
+        let running = Running::new(&state.preset, file, checked, models);
         Self {
             state,
             running,
@@ -364,17 +372,7 @@ impl Controller {
             self.bifurcation = None;
             self.sweep_curves = None;
         }
-        self.running = Running {
-            preset_label: preset_label(&self.state.preset, &file),
-            summary: ModalSummary::from_analysis(
-                &checked.model,
-                &checked.equilibrium,
-                checked.range,
-            ),
-            file,
-            scenario: checked.scenario,
-            models,
-        };
+        self.running = Running::new(&self.state.preset, file, checked, models);
         if od_changed {
             let view = self.state.view;
             self.state.set_view(view);

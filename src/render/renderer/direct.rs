@@ -57,22 +57,13 @@ impl SceneRenderer {
         } else {
             (y, sy)
         };
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("ballpass scene, direct"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: target.view,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: target.clear.map_or(wgpu::LoadOp::Load, wgpu::LoadOp::Clear),
-                    store: wgpu::StoreOp::Store,
-                },
-                depth_slice: None,
-            })],
-            depth_stencil_attachment: Some(cleared_depth(&targets.depth)),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = scene_pass(
+            encoder,
+            "ballpass scene, direct",
+            (target.view, None),
+            target.clear.map_or(wgpu::LoadOp::Load, wgpu::LoadOp::Clear),
+            &targets.depth,
+        );
         pass.set_viewport(x as f32, vy as f32, vw as f32, vh as f32, 0.0, 1.0);
         pass.set_scissor_rect(sx, sy, sw, sh);
         pass.set_pipeline(&direct.background);

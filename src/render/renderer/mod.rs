@@ -65,6 +65,33 @@ struct Globals {
     section: [f32; 4],
 }
 
+/// A pass that draws the scene into `view` (resolved into `resolve`, if any, when
+/// multisampled), starting from `load`, with the depth buffer `depth` cleared.
+fn scene_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    label: &str,
+    (view, resolve_target): (&wgpu::TextureView, Option<&wgpu::TextureView>),
+    load: wgpu::LoadOp<wgpu::Color>,
+    depth: &wgpu::TextureView,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            resolve_target,
+            ops: wgpu::Operations {
+                load,
+                store: wgpu::StoreOp::Store,
+            },
+            depth_slice: None,
+        })],
+        depth_stencil_attachment: Some(cleared_depth(depth)),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
+
 /// `view` as a pass's depth attachment, cleared to the far plane and not kept.
 fn cleared_depth(view: &wgpu::TextureView) -> wgpu::RenderPassDepthStencilAttachment<'_> {
     wgpu::RenderPassDepthStencilAttachment {
@@ -561,28 +588,20 @@ impl SceneRenderer {
                 srgb_to_linear(bg[k])
             }
         };
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("ballpass scene"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view,
-                resolve_target,
-                ops: wgpu::Operations {
-                    // Clear colours are linear for an sRGB target, stored as given otherwise.
-                    load: wgpu::LoadOp::Clear(wgpu::Color {
-                        r: bg_channel(0),
-                        g: bg_channel(1),
-                        b: bg_channel(2),
-                        a: 1.0,
-                    }),
-                    store: wgpu::StoreOp::Store,
-                },
-                depth_slice: None,
-            })],
-            depth_stencil_attachment: Some(cleared_depth(&targets.depth)),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
+        // Clear colours are linear for an sRGB target, stored as given otherwise.
+        let clear = wgpu::LoadOp::Clear(wgpu::Color {
+            r: bg_channel(0),
+            g: bg_channel(1),
+            b: bg_channel(2),
+            a: 1.0,
         });
+        let mut pass = scene_pass(
+            encoder,
+            "ballpass scene",
+            (view, resolve_target),
+            clear,
+            &targets.depth,
+        );
         self.record(
             &mut pass,
             &ranges,

@@ -27,24 +27,30 @@ impl SceneRenderer {
         }
         let slices = 72;
         let rb = 0.5 * d.ball_diameter;
-        let outer = mesh::outer_ring(
-            &RingDims {
-                back_radius: 0.5 * d.outside_diameter,
-                land_radius: d.outer_land_radius(),
-                raceway_radius: 0.5 * d.outer_raceway_diameter,
-                groove_radius: d.outer_groove_radius,
+        let ring =
+            |back_diameter: f32, land_radius: f32, raceway_diameter: f32, groove: f32| RingDims {
+                back_radius: 0.5 * back_diameter,
+                land_radius,
+                raceway_radius: 0.5 * raceway_diameter,
+                groove_radius: groove,
                 width: d.width,
-            },
+            };
+        let outer = mesh::outer_ring(
+            &ring(
+                d.outside_diameter,
+                d.outer_land_radius(),
+                d.outer_raceway_diameter,
+                d.outer_groove_radius,
+            ),
             slices,
         );
         let inner = mesh::inner_ring(
-            &RingDims {
-                back_radius: 0.5 * d.bore_diameter,
-                land_radius: d.inner_land_radius(),
-                raceway_radius: 0.5 * d.inner_raceway_diameter,
-                groove_radius: d.inner_groove_radius,
-                width: d.width,
-            },
+            &ring(
+                d.bore_diameter,
+                d.inner_land_radius(),
+                d.inner_raceway_diameter,
+                d.inner_groove_radius,
+            ),
             slices,
         );
         let meshes = [

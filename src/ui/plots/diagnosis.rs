@@ -252,16 +252,7 @@ pub fn comparison(
         c.unit.clone()
     };
     let f = &c.measured.diagnosis.frequencies_hz;
-    Plot::new(("comparison", envelope))
-        .show_background(false)
-        .height(height)
-        .legend(Legend::default().position(egui_plot::Corner::RightTop))
-        .default_x_bounds(0.0, fmax)
-        .default_y_bounds(ymin, ymax)
-        .allow_drag(false)
-        .allow_zoom(false)
-        .allow_scroll(false)
-        .x_axis_label("frequency (Hz)")
+    frequency_plot(("comparison", envelope), height, fmax, (ymin, ymax))
         .y_axis_label(if envelope {
             format!("squared envelope ({unit})")
         } else {

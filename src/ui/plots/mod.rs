@@ -74,16 +74,7 @@ pub fn spectrum(ui: &mut egui::Ui, data: &PanelData, height: f32) {
             .collect::<Vec<_>>()
             .into()
     };
-    let resp = Plot::new("spectrum")
-        .show_background(false)
-        .height(height)
-        .legend(Legend::default().position(egui_plot::Corner::RightTop))
-        .default_x_bounds(0.0, fmax)
-        .default_y_bounds(ymin, ymax)
-        .allow_drag(false)
-        .allow_zoom(false)
-        .allow_scroll(false)
-        .x_axis_label("frequency (Hz)")
+    let resp = frequency_plot("spectrum", height, fmax, (ymin, ymax))
         .y_axis_label("amplitude (m)")
         .y_axis_formatter(log_axis)
         .show(ui, |p| {
@@ -126,6 +117,26 @@ pub fn spectrum(ui: &mut egui::Ui, data: &PanelData, height: f32) {
 /// (from its memory), whose frame rect is stale when the layout changed (a resize, the UI
 /// scale, the first frame); the rect allocated this frame with the previous bounds is current
 /// (the bounds here are fixed or change slowly).
+/// A fixed plot against frequency from 0 to `fmax` Hz over `y` (low, high), `height` points
+/// high, its legend at the top right: the spectrum's and the comparison's frame.
+fn frequency_plot<'a>(
+    id: impl std::hash::Hash + std::fmt::Debug,
+    height: f32,
+    fmax: f64,
+    y: (f64, f64),
+) -> Plot<'a> {
+    Plot::new(id)
+        .show_background(false)
+        .height(height)
+        .legend(Legend::default().position(egui_plot::Corner::RightTop))
+        .default_x_bounds(0.0, fmax)
+        .default_y_bounds(y.0, y.1)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_scroll(false)
+        .x_axis_label("frequency (Hz)")
+}
+
 fn current_transform(p: &egui_plot::PlotUi) -> egui_plot::PlotTransform {
     egui_plot::PlotTransform::new(p.response().rect, *p.transform().bounds(), false)
 }
