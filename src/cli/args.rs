@@ -10,16 +10,7 @@ use crate::render::View;
 use crate::render::renderer::Msaa;
 
 /// The paper's headline numbers (seed, Section 4), printed beside the model's.
-pub mod paper {
-    /// Natural frequency along x, Hz.
-    pub const FX_HZ: f64 = 212.40;
-    /// Natural frequency along y, Hz.
-    pub const FY_HZ: f64 = 179.95;
-    /// Resonance speed in x, rpm.
-    pub const RESONANCE_X_RPM: f64 = 3050.0;
-    /// Resonance speed in y ("about"), rpm.
-    pub const RESONANCE_Y_RPM: f64 = 2500.0;
-}
+pub use crate::report::paper;
 
 /// ballpass: a polymer hybrid ball bearing and its shaft, simulated and shown in 3D.
 ///

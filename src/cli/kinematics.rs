@@ -3,7 +3,6 @@
 use std::process::ExitCode;
 
 use anyhow::Result;
-use serde_json::json;
 
 use super::{check_rpm, print_json};
 use crate::physics::kinematics::Kinematics;
@@ -16,12 +15,7 @@ pub(super) fn run(s: &Scenario, rpm: Option<f64>, json_out: bool) -> Result<Exit
     let outer = s.assembly.outer_race_speed_rpm;
     let f = k.frequencies(rpm, outer);
     if json_out {
-        return print_json(&json!({
-            "rpm": rpm,
-            "outer_race_rpm": outer,
-            "gamma": k.gamma,
-            "frequencies_hz": f,
-        }));
+        return print_json(&crate::report::kinematics(s, rpm));
     }
     println!(
         "{} at {rpm} rpm (outer race {} rpm), γ = D/d_m cos α = {:.5}",

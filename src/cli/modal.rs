@@ -11,54 +11,16 @@ use super::{check_range, print_json};
 use crate::analysis;
 use crate::physics::BearingModel;
 use crate::physics::hertz::HertzContact;
-use crate::physics::modal;
 use crate::physics::plastic::{Regime, YieldOnset};
+use crate::report;
 use crate::scenario::{Reproduces, Scenario};
-
-fn contact_json(c: &HertzContact, y: &YieldOnset, load_n: f64) -> serde_json::Value {
-    let (a, b) = c.semi_axes_m(load_n);
-    let d = c.deflection_m(load_n);
-    let ratio = d / y.critical_interference_m;
-    json!({
-        "kappa": c.kappa,
-        "delta_star": c.delta_star,
-        "a_star": c.a_star,
-        "b_star": c.b_star,
-        "elliptic_k": c.elliptic_k,
-        "elliptic_e": c.elliptic_e,
-        "curvature_sum_per_m": c.curvature.sum_per_m(),
-        "curvature_difference": c.curvature.difference(),
-        "stiffness_n_per_m1_5": c.stiffness_n_per_m1_5,
-        "equivalent_modulus_pa": c.equivalent_modulus_pa(),
-        "semi_major_axis_m": a,
-        "semi_minor_axis_m": b,
-        "max_pressure_pa": c.max_pressure_pa(load_n),
-        "deflection_m": d,
-        "critical_interference_m": y.critical_interference_m,
-        "critical_load_n": y.critical_load_n,
-        "critical_pressure_pa": y.critical_pressure_pa,
-        "equivalent_radius_m": y.equivalent_radius_m,
-        "yielding_body": y.yielding_body,
-        "yielding_material": y.yielding_material,
-        "plastic_model": y.model.as_str(),
-        "delta_ratio": ratio,
-        "regime": Regime::of_ratio(ratio),
-        "kogut_etsion_critical_interference_m": y.kogut_etsion_critical_interference_m,
-    })
-}
 
 pub(super) fn contact(s: &Scenario, load_n: Option<f64>, json_out: bool) -> Result<ExitCode> {
     let model = BearingModel::new(&s.assembly)?;
-    let q = match load_n {
-        Some(q) => {
-            check_range("--load-n", q, 0.0, 1e6, "N")?;
-            q
-        }
-        None => modal::analyse_at(&model, 0.0)?
-            .most_loaded_ball
-            .map(|b| b.load_n)
-            .unwrap_or(0.0),
-    };
+    if let Some(q) = load_n {
+        check_range("--load-n", q, 0.0, 1e6, "N")?;
+    }
+    let q = report::contact_load_n(&model, load_n)?;
     let c = &model.contacts;
     let (gov, gy) = c.governing();
     let gov_name = match gov {
@@ -66,17 +28,7 @@ pub(super) fn contact(s: &Scenario, load_n: Option<f64>, json_out: bool) -> Resu
         crate::physics::hertz::Race::Outer => "outer",
     };
     if json_out {
-        return print_json(&json!({
-            "scenario": s.name,
-            "load_n": q,
-            "inner": contact_json(&c.inner, &c.inner_yield, q),
-            "outer": contact_json(&c.outer, &c.outer_yield, q),
-            "stiffness_n_per_m1_5": c.stiffness_n_per_m1_5,
-            "radial_stiffness_n_per_m1_5": model.law.radial_stiffness,
-            "critical_interference_m": gy.critical_interference_m,
-            "critical_load_n": gy.critical_load_n,
-            "governing_contact": gov_name,
-        }));
+        return print_json(&report::contact(s, &model, q));
     }
     println!("{}", s.name);
     println!(
@@ -149,61 +101,14 @@ pub(super) fn contact(s: &Scenario, load_n: Option<f64>, json_out: bool) -> Resu
     Ok(ExitCode::SUCCESS)
 }
 
-/// Free-vibration record length used by `modal`, s (0.5 Hz resolution before refinement).
-const FREE_VIBRATION_S: f64 = 2.0;
-
 pub(super) fn modal(s: &Scenario, json_out: bool) -> Result<ExitCode> {
-    let model = BearingModel::new(&s.assembly)?;
-    let p = modal::analyse_at(&model, 0.0)?;
-    let range = modal::ball_pass_range(&model, 72)?;
-    let (lo, hi) = (range.lo, range.hi);
-    let free = analysis::free_vibration(&model, FREE_VIBRATION_S)?;
+    let m = report::Modal::of(s)?;
+    let (model, p, range, free) = (&m.model, &m.point, &m.range, &m.free);
     let k = &model.kinematics;
-    let f = p.natural_frequencies_hz;
     let labels = p.mode_labels();
     let paper_case = s.reproduces == Some(Reproduces::SeedPaper);
     if json_out {
-        let modes: Vec<_> = p
-            .modes
-            .iter()
-            .zip(labels)
-            .zip(free.modes_hz)
-            .map(|((m, label), fv)| {
-                json!({
-                    "label": label,
-                    "frequency_hz": m.frequency_hz,
-                    "direction_deg": m.direction_rad.to_degrees(),
-                    "damping_ratio": m.damping_ratio,
-                    "bpf_crossing_rpm": k.rpm_for_bpf(m.frequency_hz),
-                    "free_vibration_hz": fv,
-                })
-            })
-            .collect();
-        let mut modes = modes;
-        for (m, r) in modes.iter_mut().zip(range.modes_hz) {
-            m["range_hz"] = json!([r.0, r.1]);
-        }
-        let mut v = json!({
-            "scenario": s.name,
-            "natural_frequencies_hz": f,
-            "modes": modes,
-            "load_direction_deg": p.load_direction_rad.map(f64::to_degrees),
-            "static_deflection_m": p.static_deflection_m,
-            "stiffness_n_per_m": p.stiffness_n_per_m,
-            "damping_ratio": p.damping_ratio,
-            "natural_frequency_range_hz": {
-                "x": [lo.x, hi.x],
-                "y": [lo.y, hi.y],
-            },
-            "free_vibration_hz": {"x": free.x_hz, "y": free.y_hz},
-            "free_vibration_search_hz": [free.search_hz.0, free.search_hz.1],
-            "bpf_crossing_rpm": {"x": k.rpm_for_bpf(f.x), "y": k.rpm_for_bpf(f.y)},
-            "most_loaded_ball": p.most_loaded_ball,
-        });
-        if paper_case {
-            v["paper"] = json!({"natural_frequencies_hz": {"x": paper::FX_HZ, "y": paper::FY_HZ}});
-        }
-        return print_json(&v);
+        return print_json(&report::modal(s, &m));
     }
     println!("{}", s.name);
     let support = if model.support_stiffness_n_per_m > 0.0 {
@@ -290,7 +195,8 @@ pub(super) fn modal(s: &Scenario, json_out: bool) -> Result<ExitCode> {
         .map(|((_, label), fv)| format!("{label} {}", found(fv)))
         .collect();
     println!(
-        "Free vibration (the paper's way: {FREE_VIBRATION_S} s from a 1 % offset, spectrum peak along each mode, searched {:.1}–{:.0} Hz): {}",
+        "Free vibration (the paper's way: {} s from a 1 % offset, spectrum peak along each mode, searched {:.1}–{:.0} Hz): {}",
+        report::FREE_VIBRATION_S,
         free.search_hz.0,
         free.search_hz.1,
         readings.join(", ")

@@ -37,19 +37,6 @@ fn sweep_one(model: &Arc<BearingModel>, cfg: &SweepConfig, label: &str) -> Resul
     )?)
 }
 
-fn sweep_json(r: &SweepResult) -> serde_json::Value {
-    json!({
-        "rpm": r.points.iter().map(|p| p.rpm).collect::<Vec<_>>(),
-        "bpf_hz": r.points.iter().map(|p| p.bpf_hz).collect::<Vec<_>>(),
-        "amplitude_at_bpf_m": {
-            "x": r.points.iter().map(|p| p.amplitude_at_bpf_m.x).collect::<Vec<_>>(),
-            "y": r.points.iter().map(|p| p.amplitude_at_bpf_m.y).collect::<Vec<_>>(),
-        },
-        "resonance_rpm": r.resonance_rpm,
-        "peak_amplitude_m": r.peak_amplitude_m,
-    })
-}
-
 /// `sweep --direction`: continuation sweeps, printed, as JSON, or as a waterfall CSV with a
 /// `direction` column.
 fn continuation(
@@ -98,7 +85,7 @@ fn continuation(
     if a.json {
         let mut v = json!({ "scenario": s.name, "elapsed_s": elapsed });
         for (dir, r) in &runs {
-            v[dir.name()] = sweep_json(r);
+            v[dir.name()] = crate::report::sweep(r);
         }
         if let [(_, up), (_, down)] = runs.as_slice() {
             v["hysteresis"] = hysteresis_json(up, down);
@@ -331,9 +318,9 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &SweepArgs, allow_large: bool) -> Res
         curves_png(png, &format!("{}: full sweep", s.name), &curves)?;
     }
     if a.json {
-        let mut v = sweep_json(&r);
+        let mut v = crate::report::sweep(&r);
         if let (Some(r2), Some(o)) = (&r2, &other) {
-            v["compare"] = sweep_json(r2);
+            v["compare"] = crate::report::sweep(r2);
             v["compare"]["scenario"] = json!(o.name);
         }
         v["scenario"] = json!(s.name);

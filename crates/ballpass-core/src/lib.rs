@@ -16,12 +16,14 @@
 //! - [`scenario`]: the TOML bearing case, presets, `--set`, the parameter table, validation;
 //! - [`analysis`]: spectra, envelope spectra, sweeps, run-ups, diagnosis, the lab;
 //! - [`sim`]: the running simulation, its waterfall and summary;
-//! - [`export`]: files written whole or not at all: CSV, PNG, WAV, animations.
+//! - [`export`]: files written whole or not at all: CSV, PNG, WAV, animations;
+//! - [`report`]: the JSON answers the command line and the Python package give.
 
 pub mod analysis;
 pub mod bearing;
 pub mod export;
 pub mod measured;
 pub mod physics;
+pub mod report;
 pub mod scenario;
 pub mod sim;

@@ -1,0 +1,66 @@
+"""The native module: see ``ballpass`` for the documented functions."""
+
+from typing import Any, Callable, List, Optional, Tuple
+
+__version__: str
+
+class BallpassError(ValueError):
+    """An input ballpass refuses: the message names the key or argument, its value and the
+    allowed range."""
+
+class ScenarioError(BallpassError):
+    """A scenario that cannot be read or is invalid (every problem listed, each naming its
+    key)."""
+
+class AnalysisError(BallpassError):
+    """An analysis that cannot run with these arguments, or a model that diverged."""
+
+class Scenario:
+    """A bearing case being edited; ``Scenario()`` is the default preset."""
+
+    def __init__(self) -> None: ...
+    @staticmethod
+    def preset(name: str) -> "Scenario":
+        """The shipped preset ``name`` (``ballpass.presets()`` lists them)."""
+    @staticmethod
+    def from_toml(path_or_text: str) -> "Scenario":
+        """A scenario from a TOML file's path, or from TOML text."""
+    @property
+    def name(self) -> str:
+        """The scenario's name."""
+    def __getitem__(self, key: str) -> Optional[float]:
+        """The value of a numeric key (``"shaft.mass_kg"``, ``"defect.0.depth_m"``)."""
+    def __setitem__(self, key: str, value: float) -> None:
+        """Sets a numeric key; its range is checked when an analysis validates."""
+    def keys(self) -> List[str]:
+        """The numeric keys, in file order."""
+    def to_toml(self) -> str:
+        """The scenario as TOML text."""
+    def validate(self) -> None:
+        """Raises ``ScenarioError`` naming every invalid key."""
+
+def kinematics(s: Scenario, rpm: Optional[float] = None) -> str: ...
+def contact(s: Scenario, load_n: Optional[float] = None) -> str: ...
+def modal(s: Scenario) -> str: ...
+def sweep_speeds(start: float, stop: float, step: float) -> List[float]: ...
+def sweep_points(
+    s: Scenario,
+    speeds_rpm: List[float],
+    settle: float,
+    record: float,
+    max_freq_hz: float,
+    threads: Optional[int] = None,
+) -> str: ...
+def sweep(
+    s: Scenario,
+    speeds_rpm: List[float],
+    settle: float,
+    record: float,
+    max_freq_hz: float,
+    threads: Optional[int] = None,
+    progress: Optional[Callable[[int, int], None]] = None,
+) -> str: ...
+def sweep_report(s: Scenario, chunks: List[str]) -> str: ...
+def key_table() -> List[Tuple[str, str, Optional[float], str, str]]: ...
+def presets() -> List[str]: ...
+def float_array(v: List[float]) -> Any: ...

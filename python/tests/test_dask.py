@@ -1,0 +1,73 @@
+"""Big jobs on a Dask cluster: the same answer as on one machine, bit for bit, also when a
+worker dies mid-job. Each test starts its own LocalCluster on the loopback and is bounded in
+time."""
+
+import os
+import threading
+
+import numpy as np
+import pytest
+
+import ballpass
+
+distributed = pytest.importorskip("distributed")
+
+ARGS = dict(start=1000, stop=4000, step=50, settle=0.3, record=0.5)
+
+
+def same(a, b):
+    if isinstance(a, dict):
+        return a.keys() == b.keys() and all(same(a[k], b[k]) for k in a)
+    if isinstance(a, np.ndarray):
+        return a.dtype == b.dtype and np.array_equal(a, b)
+    return a == b
+
+
+@pytest.fixture
+def client():
+    cluster = distributed.LocalCluster(
+        host="127.0.0.1", n_workers=2, threads_per_worker=1, processes=True,
+        dashboard_address=None, silence_logs=40,
+    )
+    c = distributed.Client(cluster, timeout="60s")
+    yield c
+    c.close(timeout=30)
+    cluster.close(timeout=30)
+
+
+def test_a_sweep_on_two_workers_is_the_local_sweep(client):
+    s = ballpass.Scenario()
+    local = ballpass.sweep(s, **ARGS)
+    remote = ballpass.sweep(s, client=client, **ARGS)
+    assert same(local, remote)
+    assert len(local["rpm"]) == 61
+
+
+def test_a_worker_killed_mid_sweep_changes_nothing(client):
+    s = ballpass.Scenario()
+    args = dict(ARGS, step=20)  # 151 speeds, 19 chunks: the kill lands while most still run
+    local = ballpass.sweep(s, **args)
+    done_when_killed = []
+    first = threading.Event()
+    result = {}
+
+    def run():
+        def progress(d, t):
+            first.set()
+            done_when_killed.append(d)
+
+        result["v"] = ballpass.sweep(s, client=client, progress=progress, **args)
+
+    t = threading.Thread(target=run)
+    t.start()
+    assert first.wait(60), "no chunk finished"
+    victim = list(client.scheduler_info()["workers"])[0]
+    try:
+        client.run(os._exit, 1, workers=[victim])
+    except Exception:  # the worker's connection drops as it exits: that is the point
+        pass
+    t.join(180)
+    assert not t.is_alive(), "the sweep did not finish after the worker died"
+    assert victim not in client.scheduler_info()["workers"], "the worker did not die"
+    assert done_when_killed[0] < 151, "the sweep had ended before the kill"
+    assert same(local, result["v"])

@@ -1,0 +1,55 @@
+"""The Scenario object, the tables, and the errors a Python user expects."""
+
+import copy
+import pickle
+
+import pytest
+
+import ballpass
+
+
+def test_keys_get_set_and_round_trip_through_toml():
+    s = ballpass.Scenario()
+    assert s["shaft.mass_kg"] == pytest.approx(0.61458)
+    s["shaft.mass_kg"] = 0.7
+    s["geometry.ball_count"] = 9
+    assert s["shaft.mass_kg"] == 0.7 and s["geometry.ball_count"] == 9
+    back = ballpass.Scenario.from_toml(s.to_toml())
+    assert back["shaft.mass_kg"] == 0.7 and back.to_toml() == s.to_toml()
+    assert "shaft.mass_kg" in s.keys() and len(s.keys()) == len(set(s.keys()))
+    assert s["signal.noise_snr_db"] is None  # optional, left out
+    assert pickle.loads(pickle.dumps(s)).to_toml() == s.to_toml()
+    assert copy.deepcopy(s).to_toml() == s.to_toml()
+
+
+def test_the_parameter_table_and_presets():
+    table = {k["key"]: k for k in ballpass.keys()}
+    assert table["shaft.mass_kg"]["unit"] == "kg"
+    assert table["shaft.mass_kg"]["range"] == "[1e-6, 10000]"
+    assert table["geometry.radial_clearance_m"]["range"] == "[0, D/10]"
+    assert "6203-polymer-hybrid" in ballpass.presets()
+    assert ballpass.Scenario.preset("6203-glass-balls").name != ballpass.Scenario().name
+
+
+def test_errors_are_value_errors_naming_the_key_and_range(tmp_path):
+    s = ballpass.Scenario()
+    s["shaft.mass_kg"] = -1.0
+    with pytest.raises(ballpass.ScenarioError, match=r"shaft.mass_kg = -1: must be in \[1e-6, 10000\] kg"):
+        ballpass.modal(s)
+    assert issubclass(ballpass.ScenarioError, ValueError)
+    with pytest.raises(KeyError, match="not a numeric scenario key"):
+        s["shaft.mass"] = 1.0
+    with pytest.raises(ballpass.BallpassError, match="whole number"):
+        s["geometry.ball_count"] = 8.5
+    with pytest.raises(FileNotFoundError):
+        ballpass.Scenario.from_toml(str(tmp_path / "missing.toml"))
+    with pytest.raises(ballpass.ScenarioError, match="not valid TOML"):
+        ballpass.Scenario.from_toml("name = [")
+    with pytest.raises(ballpass.ScenarioError, match="unknown preset"):
+        ballpass.Scenario.preset("6203-nothing")
+    with pytest.raises(ballpass.BallpassError, match=r"rpm = -5: must be in"):
+        ballpass.kinematics(ballpass.Scenario(), rpm=-5)
+    with pytest.raises(ballpass.BallpassError, match=r"record = 0: must be in \[0.01, 1000\] s"):
+        ballpass.sweep(ballpass.Scenario(), 1000, 2000, 100, record=0)
+    with pytest.raises(ballpass.BallpassError, match="load_n = nan"):
+        ballpass.contact(ballpass.Scenario(), load_n=float("nan"))
