@@ -4,7 +4,9 @@
 //! Worker), where the settings are kept (a file, or localStorage) and the sound card (cpal, or
 //! Web Audio). Both sides offer the same functions with the same signatures; the controller and
 //! the background jobs call them and carry no `cfg(target_arch)` of their own. The window's
-//! event loop and its surface (`window.rs`, `surface.rs`) are the other place the two differ.
+//! two sides (`window/native.rs`, `window/web.rs`: creating the device, the page's hook,
+//! screenshots, quitting, the loop's pace) and the surface (`surface.rs`) are the other places
+//! the two differ.
 
 #[cfg(not(target_arch = "wasm32"))]
 mod native;
