@@ -41,6 +41,7 @@ __all__ = [
     "kinematics",
     "modal",
     "presets",
+    "spectrum",
     "sweep",
 ]
 
@@ -99,6 +100,28 @@ def modal(s: Scenario) -> Dict[str, Any]:
     """``ballpass modal --json``: static equilibrium, natural frequencies and modes at cage
     angle 0, their range over a ball pass, the free vibration and the BPF-crossing speeds."""
     return _answer(_ballpass.modal(s))
+
+
+def spectrum(
+    s: Scenario,
+    rpm: float,
+    settle: float = 0.5,
+    record: float = 1.0,
+    max_freq_hz: float = 1000.0,
+    envelope: bool = False,
+    band_lo_hz: float = 2000.0,
+    band_hi_hz: float = 10000.0,
+) -> Dict[str, Any]:
+    """``ballpass spectrum --json``: the x and y amplitude spectra (Hann) of the shaft's
+    displacement at ``rpm`` after ``settle`` s, over ``record`` s (``1/record`` Hz bins), up to
+    ``max_freq_hz``, their peaks and the amplitude at exactly the BPF; with ``envelope=True``,
+    the envelope spectra of the acceleration band-passed to [``band_lo_hz``, ``band_hi_hz``]
+    and their amplitudes at BPFO, BPFI, 2·BSF, FTF and the shaft frequency."""
+    return _answer(
+        _ballpass.spectrum(
+            s, rpm, settle, record, max_freq_hz, envelope, band_lo_hz, band_hi_hz
+        )
+    )
 
 
 def _sweep_chunk(

@@ -15,6 +15,16 @@ def keys() -> List[Dict[str, Any]]: ...
 def kinematics(s: Scenario, rpm: Optional[float] = None) -> Dict[str, Any]: ...
 def contact(s: Scenario, load_n: Optional[float] = None) -> Dict[str, Any]: ...
 def modal(s: Scenario) -> Dict[str, Any]: ...
+def spectrum(
+    s: Scenario,
+    rpm: float,
+    settle: float = 0.5,
+    record: float = 1.0,
+    max_freq_hz: float = 1000.0,
+    envelope: bool = False,
+    band_lo_hz: float = 2000.0,
+    band_hi_hz: float = 10000.0,
+) -> Dict[str, Any]: ...
 def sweep(
     s: Scenario,
     start: float = 500.0,

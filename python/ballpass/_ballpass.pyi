@@ -42,6 +42,16 @@ class Scenario:
 def kinematics(s: Scenario, rpm: Optional[float] = None) -> str: ...
 def contact(s: Scenario, load_n: Optional[float] = None) -> str: ...
 def modal(s: Scenario) -> str: ...
+def spectrum(
+    s: Scenario,
+    rpm: float,
+    settle: float,
+    record: float,
+    max_freq_hz: float,
+    envelope: bool,
+    band_lo_hz: float,
+    band_hi_hz: float,
+) -> str: ...
 def sweep_speeds(start: float, stop: float, step: float) -> List[float]: ...
 def sweep_points(
     s: Scenario,

@@ -1,3 +1,6 @@
+// `!(x > 0.0)` is used on purpose, as in the core: unlike `x <= 0.0` it is also true for NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 //! `ballpass._ballpass`: the native half of the Python package. Each function takes a
 //! [`Scenario`] (a scenario file being edited) and returns the JSON text that the command line's
 //! `--json` prints for the same subcommand, built by the core's `report` module, so the two front
@@ -443,6 +446,68 @@ fn sweep_report(s: &Scenario, chunks: Vec<String>) -> PyResult<String> {
     json_text(&v)
 }
 
+/// `ballpass spectrum --json` at `rpm`: the x and y amplitude spectra of the displacement
+/// after `settle` s, over `record` s, up to `max_freq_hz`, with the amplitude at the BPF; with
+/// `envelope`, the spectra of the acceleration's envelope in [`band_lo_hz`, `band_hi_hz`] and
+/// its amplitudes at the fault frequencies.
+#[pyfunction]
+#[pyo3(signature = (s, rpm, settle, record, max_freq_hz, envelope, band_lo_hz, band_hi_hz))]
+#[allow(clippy::too_many_arguments)]
+fn spectrum(
+    py: Python<'_>,
+    s: &Scenario,
+    rpm: f64,
+    settle: f64,
+    record: f64,
+    max_freq_hz: f64,
+    envelope: bool,
+    band_lo_hz: f64,
+    band_hi_hz: f64,
+) -> PyResult<String> {
+    check_rpm("rpm", rpm)?;
+    check_range("settle", settle, 0.0, 1000.0, "s")?;
+    check_range("record", record, 0.01, 1000.0, "s")?;
+    check_range("max_freq_hz", max_freq_hz, 1.0, 1e6, "Hz")?;
+    let c = s.checked_model()?;
+    let model = std::sync::Arc::new(c.model);
+    ballpass_core::physics::feasibility::check_speed(&model, rpm)
+        .map_err(|e| BallpassError::new_err(format!("rpm = {}: {e}", sc::fmt_num(rpm))))?;
+    let band = if envelope {
+        let nyquist = 0.5 / model.time_step_s;
+        check_range(
+            "band_lo_hz",
+            band_lo_hz,
+            0.0,
+            nyquist,
+            "Hz (below the Nyquist frequency 1/(2 dt))",
+        )?;
+        check_range(
+            "band_hi_hz",
+            band_hi_hz,
+            band_lo_hz,
+            nyquist,
+            "Hz (between band_lo_hz and the Nyquist frequency 1/(2 dt))",
+        )?;
+        if !(band_hi_hz > band_lo_hz) {
+            return Err(BallpassError::new_err(format!(
+                "band_hi_hz = {}: must be above band_lo_hz = {} (a band of zero width holds no \
+                 signal)",
+                sc::fmt_num(band_hi_hz),
+                sc::fmt_num(band_lo_hz)
+            )));
+        }
+        Some((band_lo_hz, band_hi_hz))
+    } else {
+        None
+    };
+    let outer = c.scenario.assembly.outer_race_speed_rpm;
+    let v = run_watched(py, None, |_, _| {
+        report::Spectrum::of(&model, outer, rpm, (settle, record), max_freq_hz, band)
+            .map(|sp| report::spectrum(&sp))
+    })?;
+    json_text(&v.map_err(report_err)?)
+}
+
 /// The numeric keys of a scenario, a defect and an inline material: key, unit, default (None:
 /// required or optional), allowed range and what it means.
 #[pyfunction]
@@ -488,6 +553,7 @@ fn _ballpass(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(kinematics, m)?)?;
     m.add_function(wrap_pyfunction!(contact, m)?)?;
     m.add_function(wrap_pyfunction!(modal, m)?)?;
+    m.add_function(wrap_pyfunction!(spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_speeds, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_points, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;

@@ -54,6 +54,19 @@ def test_an_edited_scenario_matches_the_cli_with_set(cli):
     )
 
 
+@pytest.mark.parametrize("preset", ["6203-polymer-hybrid", "6203-outer-race-fault"])
+def test_spectra_match_the_cli(cli, preset):
+    s = ballpass.Scenario.preset(preset)
+    py = ballpass.spectrum(s, rpm=2500, settle=0.2, record=0.5)
+    args = ["--preset", preset, "--rpm", "2500", "--settle", "0.2", "--record", "0.5"]
+    assert plain(py) == run_cli(cli, "spectrum", *args)
+    assert py["amplitude_m"]["x"].dtype == np.float64
+    env = ballpass.spectrum(s, rpm=2500, settle=0.2, record=0.5, envelope=True)
+    assert plain(env) == run_cli(cli, "spectrum", *args, "--envelope")
+    lines = {l["line"]: l for l in env["envelope_at_m_s2"]}
+    assert lines["BPFO"]["freq_hz"] == ballpass.kinematics(s, rpm=2500)["frequencies_hz"]["bpfo_hz"]
+
+
 def test_sweep_matches_the_cli(cli):
     s = ballpass.Scenario()
     py = ballpass.sweep(s, start=2400, stop=3200, step=100, settle=0.2, record=0.5)

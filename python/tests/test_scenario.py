@@ -51,5 +51,7 @@ def test_errors_are_value_errors_naming_the_key_and_range(tmp_path):
         ballpass.kinematics(ballpass.Scenario(), rpm=-5)
     with pytest.raises(ballpass.BallpassError, match=r"record = 0: must be in \[0.01, 1000\] s"):
         ballpass.sweep(ballpass.Scenario(), 1000, 2000, 100, record=0)
+    with pytest.raises(ballpass.BallpassError, match="band_hi_hz = 3000: must be above band_lo_hz = 3000"):
+        ballpass.spectrum(ballpass.Scenario(), 2000, envelope=True, band_lo_hz=3000, band_hi_hz=3000)
     with pytest.raises(ballpass.BallpassError, match="load_n = nan"):
         ballpass.contact(ballpass.Scenario(), load_n=float("nan"))

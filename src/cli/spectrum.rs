@@ -9,12 +9,10 @@ use serde_json::json;
 use super::args::{ScenarioArgs, SpectrumArgs};
 use super::cost::{self, Cost};
 use super::{check_out, check_range, check_rpm, check_step_at, print_json, usage};
-use crate::analysis::envelope::envelope;
-use crate::analysis::spectrum::{Spectrum, SpectrumAnalyzer, Window, amplitude_at};
-use crate::analysis::{RecordSpec, steady_record};
+use crate::analysis::spectrum::Spectrum;
 use crate::export::{csv, write_atomic_with};
 use crate::physics::BearingModel;
-use crate::physics::modal::Xy;
+use crate::report;
 use crate::scenario::Scenario;
 
 pub(super) fn run(s: &Scenario, a: &SpectrumArgs, allow_large: bool) -> Result<ExitCode> {
@@ -38,11 +36,7 @@ pub(super) fn run(s: &Scenario, a: &SpectrumArgs, allow_large: bool) -> Result<E
     if a.envelope {
         check_envelope_band(a.band_lo_hz, a.band_hi_hz, model.time_step_s)?;
     }
-    let spec = if a.envelope {
-        RecordSpec::acceleration(a.band_hi_hz)
-    } else {
-        RecordSpec::displacement(a.max_freq_hz)
-    };
+    let spec = report::Spectrum::record_spec(a.max_freq_hz, a.envelope.then_some(a.band_hi_hz));
     let dt = model.time_step_s;
     let kept = a.record * spec.rate_hz(dt);
     let transforms = if a.envelope { 3.0 } else { 1.0 };
@@ -60,75 +54,22 @@ pub(super) fn run(s: &Scenario, a: &SpectrumArgs, allow_large: bool) -> Result<E
         allow_large,
         "use a shorter --record or --settle, or a coarser solver.time_step_s",
     )?;
-    let rec = steady_record(&model, a_rpm, a.settle, a.record, spec, None)?;
-    let freqs = model
-        .kinematics
-        .frequencies(a_rpm, s.assembly.outer_race_speed_rpm);
-    let mut an = SpectrumAnalyzer::new();
-    // The envelope signals (envelope mode) or the displacements, and the lines read at their
-    // exact frequencies (no scalloping loss): the fault frequencies of the envelope, the BPF of
-    // the displacement.
-    let (sig_x, sig_y, unit) = if a.envelope {
-        (
-            envelope(&rec.ax_m_s2, rec.dt_s, a.band_lo_hz, a.band_hi_hz),
-            envelope(&rec.ay_m_s2, rec.dt_s, a.band_lo_hz, a.band_hi_hz),
-            "m/s²",
-        )
-    } else {
-        (rec.x_m.clone(), rec.y_m.clone(), "m")
-    };
-    let sx = an.amplitude_spectrum(&sig_x, rec.dt_s, Window::Hann, true, Some(a.max_freq_hz));
-    let sy = an.amplitude_spectrum(&sig_y, rec.dt_s, Window::Hann, true, Some(a.max_freq_hz));
-    let at = |f: f64| Xy {
-        x: amplitude_at(&sig_x, rec.dt_s, f, Window::Hann),
-        y: amplitude_at(&sig_y, rec.dt_s, f, Window::Hann),
-    };
-    let lines: Vec<(&str, f64)> = if a.envelope {
-        vec![
-            ("BPFO", freqs.bpfo_hz),
-            ("2×BPFO", 2.0 * freqs.bpfo_hz),
-            ("BPFI", freqs.bpfi_hz),
-            ("2×BPFI", 2.0 * freqs.bpfi_hz),
-            ("2·BSF", 2.0 * freqs.bsf_hz),
-            ("FTF", freqs.ftf_hz),
-            ("f_s", freqs.shaft_hz),
-        ]
-    } else {
-        vec![("BPF", freqs.bpf_hz)]
-    };
-    let line_values: Vec<(&str, f64, Xy)> = lines.iter().map(|&(n, f)| (n, f, at(f))).collect();
+    let band = a.envelope.then_some((a.band_lo_hz, a.band_hi_hz));
+    let sp = report::Spectrum::of(
+        &model,
+        s.assembly.outer_race_speed_rpm,
+        a_rpm,
+        (a.settle, a.record),
+        a.max_freq_hz,
+        band,
+    )?;
+    let (freqs, sx, sy, unit, line_values) = (&sp.frequencies, &sp.x, &sp.y, sp.unit, &sp.lines);
     if let Some(out) = &a.out {
         let unit = if a.envelope { "m_s2" } else { "m" };
         write_atomic_with(out, |w| csv::spectrum(w, &sx, &sy, unit))?;
     }
-    let lo = 2.0 * sx.resolution_hz();
-    let px = sx.peak_in(lo, a.max_freq_hz);
-    let py = sy.peak_in(lo, a.max_freq_hz);
     if a.json {
-        let mut v = json!({
-            "rpm": a_rpm,
-            "envelope": a.envelope,
-            "unit": unit,
-            "freq_hz": sx.freq_hz,
-            "bpf_hz": freqs.bpf_hz,
-            "frequencies_hz": freqs,
-            "peak": {
-                "x": px.map(|p| json!({"freq_hz": p.0, "amplitude": p.1})),
-                "y": py.map(|p| json!({"freq_hz": p.0, "amplitude": p.1})),
-            },
-        });
-        if a.envelope {
-            v["amplitude_m_s2"] = json!({"x": sx.amplitude, "y": sy.amplitude});
-            v["band_hz"] = json!([a.band_lo_hz, a.band_hi_hz]);
-            v["envelope_at_m_s2"] = line_values
-                .iter()
-                .map(|(n, f, xy)| json!({"line": n, "freq_hz": f, "x": xy.x, "y": xy.y}))
-                .collect();
-        } else {
-            v["amplitude_m"] = json!({"x": sx.amplitude, "y": sy.amplitude});
-            v["amplitude_at_bpf_m"] = json!(line_values[0].2);
-        }
-        return print_json(&v);
+        return print_json(&report::spectrum(&sp));
     }
     println!(
         "{} at {} rpm: settled {} s, recorded {} s ({:.2} Hz bins){}",
@@ -160,7 +101,7 @@ pub(super) fn run(s: &Scenario, a: &SpectrumArgs, allow_large: bool) -> Result<E
     }
     if a.envelope {
         println!("  envelope amplitude at the fault frequencies (exact-frequency DFT), m/s²:");
-        for (n, f, xy) in &line_values {
+        for (n, f, xy) in line_values {
             println!("    {n:<7} {f:8.2} Hz   x {:.4e}   y {:.4e}", xy.x, xy.y);
         }
     } else {

@@ -5,10 +5,17 @@
 
 use serde_json::{Value, json};
 
+use crate::analysis::envelope::envelope;
+use crate::analysis::spectrum::{
+    Spectrum as AmplitudeSpectrum, SpectrumAnalyzer, Window, amplitude_at,
+};
 use crate::analysis::sweep::SweepResult;
 use crate::analysis::{AnalysisError, FreeVibration};
+use crate::analysis::{RecordSpec, steady_record};
 use crate::physics::hertz::{HertzContact, Race};
+use crate::physics::kinematics::CharacteristicFrequencies;
 use crate::physics::kinematics::Kinematics;
+use crate::physics::modal::Xy;
 use crate::physics::modal::{BallPassRange, ModalPoint};
 use crate::physics::plastic::{Regime, YieldOnset};
 use crate::physics::{BearingModel, PhysicsError, modal as modal_analysis};
@@ -212,4 +219,130 @@ pub fn sweep(r: &SweepResult) -> Value {
         "resonance_rpm": r.resonance_rpm,
         "peak_amplitude_m": r.peak_amplitude_m,
     })
+}
+
+/// What `spectrum` computes at one speed: the x and y amplitude spectra of the displacement, or
+/// of the acceleration's envelope in a band, and the amplitudes at the lines that matter (the
+/// BPF; for an envelope the fault frequencies), read by an exact-frequency DFT.
+pub struct Spectrum {
+    /// Shaft speed, rpm.
+    pub rpm: f64,
+    /// The envelope band, Hz (None: the displacement's spectrum).
+    pub band_hz: Option<(f64, f64)>,
+    /// Spectra up to this frequency, Hz.
+    pub max_freq_hz: f64,
+    /// `"m"` or `"m/s²"`.
+    pub unit: &'static str,
+    /// The characteristic frequencies at `rpm`.
+    pub frequencies: CharacteristicFrequencies,
+    /// The x spectrum.
+    pub x: AmplitudeSpectrum,
+    /// The y spectrum.
+    pub y: AmplitudeSpectrum,
+    /// Each line's name, frequency (Hz) and amplitude in x and y.
+    pub lines: Vec<(&'static str, f64, Xy)>,
+}
+
+impl Spectrum {
+    /// The record `spectrum` keeps: the displacement up to `max_freq_hz`, or the acceleration
+    /// up to the envelope band's top `band_hi_hz`.
+    pub fn record_spec(max_freq_hz: f64, band_hi_hz: Option<f64>) -> RecordSpec {
+        match band_hi_hz {
+            Some(hi) => RecordSpec::acceleration(hi),
+            None => RecordSpec::displacement(max_freq_hz),
+        }
+    }
+
+    /// The spectra of `model` at `rpm` (outer race at `outer_rpm`) after `times.0` s of
+    /// settling, over `times.1` s, up to `max_freq_hz`; of the envelope in `band` when given.
+    pub fn of(
+        model: &std::sync::Arc<BearingModel>,
+        outer_rpm: f64,
+        rpm: f64,
+        times: (f64, f64),
+        max_freq_hz: f64,
+        band: Option<(f64, f64)>,
+    ) -> Result<Self, ReportError> {
+        let spec = Self::record_spec(max_freq_hz, band.map(|b| b.1));
+        let rec = steady_record(model, rpm, times.0, times.1, spec, None)?;
+        let freqs = model.kinematics.frequencies(rpm, outer_rpm);
+        let mut an = SpectrumAnalyzer::new();
+        // The envelope signals (envelope mode) or the displacements, and the lines read at
+        // their exact frequencies (no scalloping loss): the fault frequencies of the envelope,
+        // the BPF of the displacement.
+        let (sig_x, sig_y, unit) = match band {
+            Some((lo, hi)) => (
+                envelope(&rec.ax_m_s2, rec.dt_s, lo, hi),
+                envelope(&rec.ay_m_s2, rec.dt_s, lo, hi),
+                "m/s²",
+            ),
+            None => (rec.x_m.clone(), rec.y_m.clone(), "m"),
+        };
+        let x = an.amplitude_spectrum(&sig_x, rec.dt_s, Window::Hann, true, Some(max_freq_hz));
+        let y = an.amplitude_spectrum(&sig_y, rec.dt_s, Window::Hann, true, Some(max_freq_hz));
+        let at = |f: f64| Xy {
+            x: amplitude_at(&sig_x, rec.dt_s, f, Window::Hann),
+            y: amplitude_at(&sig_y, rec.dt_s, f, Window::Hann),
+        };
+        let names: Vec<(&'static str, f64)> = if band.is_some() {
+            vec![
+                ("BPFO", freqs.bpfo_hz),
+                ("2×BPFO", 2.0 * freqs.bpfo_hz),
+                ("BPFI", freqs.bpfi_hz),
+                ("2×BPFI", 2.0 * freqs.bpfi_hz),
+                ("2·BSF", 2.0 * freqs.bsf_hz),
+                ("FTF", freqs.ftf_hz),
+                ("f_s", freqs.shaft_hz),
+            ]
+        } else {
+            vec![("BPF", freqs.bpf_hz)]
+        };
+        let lines = names.iter().map(|&(n, f)| (n, f, at(f))).collect();
+        Ok(Self {
+            rpm,
+            band_hz: band,
+            max_freq_hz,
+            unit,
+            frequencies: freqs,
+            x,
+            y,
+            lines,
+        })
+    }
+}
+
+/// `spectrum --json`: the spectra, their strongest peaks above two bins and the lines.
+pub fn spectrum(sp: &Spectrum) -> Value {
+    let (sx, sy) = (&sp.x, &sp.y);
+    let lo = 2.0 * sx.resolution_hz();
+    let px = sx.peak_in(lo, sp.max_freq_hz);
+    let py = sy.peak_in(lo, sp.max_freq_hz);
+    let mut v = json!({
+        "rpm": sp.rpm,
+        "envelope": sp.band_hz.is_some(),
+        "unit": sp.unit,
+        "freq_hz": sx.freq_hz,
+        "bpf_hz": sp.frequencies.bpf_hz,
+        "frequencies_hz": sp.frequencies,
+        "peak": {
+            "x": px.map(|p| json!({"freq_hz": p.0, "amplitude": p.1})),
+            "y": py.map(|p| json!({"freq_hz": p.0, "amplitude": p.1})),
+        },
+    });
+    match sp.band_hz {
+        Some((lo, hi)) => {
+            v["amplitude_m_s2"] = json!({"x": sx.amplitude, "y": sy.amplitude});
+            v["band_hz"] = json!([lo, hi]);
+            v["envelope_at_m_s2"] = sp
+                .lines
+                .iter()
+                .map(|(n, f, xy)| json!({"line": n, "freq_hz": f, "x": xy.x, "y": xy.y}))
+                .collect();
+        }
+        None => {
+            v["amplitude_m"] = json!({"x": sx.amplitude, "y": sy.amplitude});
+            v["amplitude_at_bpf_m"] = json!(sp.lines[0].2);
+        }
+    }
+    v
 }
