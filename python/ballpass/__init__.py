@@ -69,6 +69,37 @@ def _answer(text: str) -> Dict[str, Any]:
     return _arrays(json.loads(text))
 
 
+class _Bar:
+    """``progress=True``: a tqdm bar where tqdm is installed, else nothing; called as
+    ``bar(done, total)`` and closed with ``bar.close()``."""
+
+    def __init__(self, label: str) -> None:
+        try:
+            from tqdm.auto import tqdm
+        except ImportError:
+            self._bar = None
+        else:
+            self._bar = tqdm(desc=label, unit="speed")
+
+    def __call__(self, done: int, total: int) -> None:
+        if self._bar is not None:
+            self._bar.total = total
+            self._bar.n = done
+            self._bar.refresh()
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()
+
+
+def _progress(progress: Any, label: str) -> Optional[Callable[[int, int], None]]:
+    if progress is True:
+        return _Bar(label)
+    if progress is False:
+        return None
+    return progress
+
+
 def presets() -> List[str]:
     """The shipped presets' names (``Scenario.preset(name)`` opens one)."""
     return list(_ballpass.presets())
@@ -144,7 +175,7 @@ def sweep(
     record: float = 1.0,
     max_freq_hz: float = 1000.0,
     threads: Optional[int] = None,
-    progress: Optional[Callable[[int, int], None]] = None,
+    progress: Any = None,
     client: Any = None,
 ) -> Dict[str, Any]:
     """``ballpass sweep --json``: each speed from ``start`` to ``stop`` every ``step`` rpm run
@@ -155,7 +186,19 @@ def sweep(
     ``SWEEP_CHUNK`` on its workers, one thread per task, each retried up to three times if its
     worker dies; the answer is the same as without it, bit for bit. Memory per task: one
     model and one speed's record and spectra at a time.
+
+    ``progress``: a callable ``(done, total)``, or ``True`` for a tqdm bar (where tqdm is
+    installed).
     """
+    bar = _progress(progress, "sweep")
+    try:
+        return _sweep(s, start, stop, step, settle, record, max_freq_hz, threads, bar, client)
+    finally:
+        if isinstance(bar, _Bar):
+            bar.close()
+
+
+def _sweep(s, start, stop, step, settle, record, max_freq_hz, threads, progress, client):
     speeds = _ballpass.sweep_speeds(start, stop, step)
     if client is None:
         return _answer(

@@ -34,6 +34,6 @@ def sweep(
     record: float = 1.0,
     max_freq_hz: float = 1000.0,
     threads: Optional[int] = None,
-    progress: Optional[Callable[[int, int], None]] = None,
+    progress: Optional[Callable[[int, int], None]] | bool = None,
     client: Any = None,
 ) -> Dict[str, Any]: ...

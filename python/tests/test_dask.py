@@ -10,7 +10,10 @@ import pytest
 
 import ballpass
 
-distributed = pytest.importorskip("distributed")
+if os.environ.get("CI"):
+    import distributed  # CI installs it: missing, these tests fail rather than skip
+else:
+    distributed = pytest.importorskip("distributed")
 
 ARGS = dict(start=1000, stop=4000, step=50, settle=0.3, record=0.5)
 
