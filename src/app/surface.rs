@@ -5,10 +5,9 @@
 use std::sync::Arc;
 
 use egui_wgpu::wgpu;
-#[cfg(not(target_arch = "wasm32"))]
-use winit::event_loop::ActiveEventLoop;
 use winit::window::Window;
 
+use super::platform;
 use crate::render::{Gpu, RenderError};
 
 /// A window, its device and its configured surface.
@@ -22,7 +21,7 @@ pub struct WindowSurface {
     /// The browser build on WebGL2: the canvas's own drawing buffer (WebGL's default
     /// framebuffer) as a texture, drawn into directly instead of the surface's texture, which
     /// wgpu's GL backend copies into the canvas at `present` (see [`canvas_texture`]).
-    #[cfg(target_arch = "wasm32")]
+    /// The page's WebGL canvas as a texture, drawn into directly (natively always None).
     canvas: Option<wgpu::Texture>,
 }
 
@@ -32,7 +31,7 @@ pub enum FrameTarget {
     Surface(wgpu::SurfaceTexture),
     /// The page's canvas itself (WebGL2), which the browser shows when the frame's task ends;
     /// its rows count from the bottom ([`crate::frame::FrameRenderer::set_flip_y`]).
-    #[cfg(target_arch = "wasm32")]
+    /// The page's canvas (never natively).
     Canvas(wgpu::Texture),
 }
 
@@ -41,71 +40,12 @@ impl FrameTarget {
     pub fn texture(&self) -> &wgpu::Texture {
         match self {
             Self::Surface(t) => &t.texture,
-            #[cfg(target_arch = "wasm32")]
             Self::Canvas(t) => t,
         }
     }
 }
 
-/// WebGL's default framebuffer (the canvas's drawing buffer) as a `width`×`height` wgpu texture
-/// of `format`, or None off the GL backend. wgpu's GL backend on the web otherwise draws into a
-/// texture of its own and copies it into the canvas with a flipping `glBlitFramebuffer` at
-/// `present`: about 12 ms a 1280×720 frame on SwiftShader, measured (README, browser section).
-/// The default framebuffer's rows count from the bottom, so what draws into it flips its
-/// output (`FrameRenderer::set_flip_y`).
-#[cfg(target_arch = "wasm32")]
-fn canvas_texture(
-    gpu: &Gpu,
-    format: wgpu::TextureFormat,
-    width: u32,
-    height: u32,
-) -> Option<wgpu::Texture> {
-    if gpu.adapter.get_info().backend != wgpu::Backend::Gl {
-        return None;
-    }
-    let hal = wgpu::hal::gles::Texture::default_framebuffer(format);
-    let desc = wgpu::TextureDescriptor {
-        label: Some("ballpass canvas (WebGL default framebuffer)"),
-        size: wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-        view_formats: &[],
-    };
-    // SAFETY: the default framebuffer of the context the device was created on (the surface's
-    // canvas), alive as long as the canvas; described with the canvas's size and the surface's
-    // format, used only as a render attachment, its contents undefined at first (UNINITIALIZED).
-    Some(unsafe {
-        gpu.device.create_texture_from_hal::<wgpu::hal::api::Gles>(
-            hal,
-            &desc,
-            wgpu::TextureUses::UNINITIALIZED,
-        )
-    })
-}
-
 impl WindowSurface {
-    /// Opens a 1280×720 window titled `title` with a surface in a gamma-space (non-sRGB)
-    /// format, as egui wants.
-    #[cfg(not(target_arch = "wasm32"))]
-    pub fn open(el: &ActiveEventLoop, title: &str) -> anyhow::Result<Self> {
-        let attrs = Window::default_attributes()
-            .with_title(title)
-            .with_inner_size(winit::dpi::LogicalSize::new(1280.0, 720.0));
-        let window = Arc::new(el.create_window(attrs)?);
-        let instance = wgpu::Instance::new(
-            wgpu::InstanceDescriptor::new_with_display_handle(Box::new(el.owned_display_handle()))
-                .with_env(),
-        );
-        pollster::block_on(Self::with_window(window, instance))
-    }
-
     /// The surface, device and configuration for `window` on `instance` (the browser's
     /// path: WebGPU where the browser has it, else WebGL2).
     pub async fn with_window(
@@ -146,28 +86,19 @@ impl WindowSurface {
             color_space: wgpu::SurfaceColorSpace::Auto,
         };
         surface.configure(&gpu.device, &config);
-        #[cfg(target_arch = "wasm32")]
-        let canvas = if crate::web::hook::present_request().as_deref() == Some("copy") {
-            None
-        } else {
-            canvas_texture(&gpu, format, config.width, config.height)
-        };
+        let canvas = platform::canvas_texture(&gpu, format, config.width, config.height);
         Ok(Self {
             window,
             gpu,
             surface,
             config,
-            #[cfg(target_arch = "wasm32")]
             canvas,
         })
     }
 
     /// Whether frames draw into the page's canvas directly ([`FrameTarget::Canvas`]).
     pub fn draws_into_canvas(&self) -> bool {
-        #[cfg(target_arch = "wasm32")]
-        return self.canvas.is_some();
-        #[cfg(not(target_arch = "wasm32"))]
-        false
+        self.canvas.is_some()
     }
 
     /// The surface's texture usages.
@@ -197,9 +128,8 @@ impl WindowSurface {
         self.config.height = height.min(max);
         if !self.is_minimised() {
             self.surface.configure(&self.gpu.device, &self.config);
-            #[cfg(target_arch = "wasm32")]
             if self.canvas.is_some() {
-                self.canvas = canvas_texture(
+                self.canvas = platform::canvas_texture(
                     &self.gpu,
                     self.config.format,
                     self.config.width,
@@ -216,7 +146,6 @@ impl WindowSurface {
         if self.is_minimised() {
             return Ok(None);
         }
-        #[cfg(target_arch = "wasm32")]
         if let Some(t) = &self.canvas {
             return Ok(Some(FrameTarget::Canvas(t.clone())));
         }
@@ -245,7 +174,6 @@ impl WindowSurface {
     pub fn present(&self, target: FrameTarget) {
         match target {
             FrameTarget::Surface(t) => self.gpu.queue.present(t),
-            #[cfg(target_arch = "wasm32")]
             FrameTarget::Canvas(_) => {}
         }
     }
@@ -254,7 +182,7 @@ impl WindowSurface {
 /// AutoNoVsync unless `BALLPASS_VSYNC=1`: on a software rasteriser, vsync rounds a 25 ms
 /// frame up to 33 ms and a 35 ms one to 50 ms.
 fn present_mode() -> wgpu::PresentMode {
-    if cfg!(target_arch = "wasm32") {
+    if platform::BROWSER_PACES_FRAMES {
         // The browser paces the canvas itself.
         wgpu::PresentMode::AutoVsync
     } else if std::env::var("BALLPASS_VSYNC").as_deref() == Ok("1") {

@@ -66,7 +66,7 @@ pub(super) fn run(s: &Scenario, a: &SpectrumArgs, allow_large: bool) -> Result<E
     let (freqs, sx, sy, unit, line_values) = (&sp.frequencies, &sp.x, &sp.y, sp.unit, &sp.lines);
     if let Some(out) = &a.out {
         let unit = if a.envelope { "m_s2" } else { "m" };
-        write_atomic_with(out, |w| csv::spectrum(w, &sx, &sy, unit))?;
+        write_atomic_with(out, |w| csv::spectrum(w, sx, sy, unit))?;
     }
     if a.json {
         return print_json(&report::spectrum(&sp));
@@ -122,8 +122,8 @@ pub(super) fn run(s: &Scenario, a: &SpectrumArgs, allow_large: bool) -> Result<E
             .collect();
         println!("  strongest lines in {axis} ({unit}): {}", lines.join(", "));
     };
-    show("x", &sx);
-    show("y", &sy);
+    show("x", sx);
+    show("y", sy);
     if let Some(out) = &a.out {
         println!("  wrote {}", out.display());
     }

@@ -146,3 +146,16 @@ pub fn save_state(state: &UiState) {
         Err(e) => eprintln!("warning: settings not saved: {e}"),
     }
 }
+
+/// The native loop paces itself (the present mode decides).
+pub const BROWSER_PACES_FRAMES: bool = false;
+
+/// A window's frames go to its surface: there is no page canvas natively.
+pub fn canvas_texture(
+    _gpu: &crate::render::Gpu,
+    _format: egui_wgpu::wgpu::TextureFormat,
+    _width: u32,
+    _height: u32,
+) -> Option<egui_wgpu::wgpu::Texture> {
+    None
+}

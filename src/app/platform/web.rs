@@ -3,6 +3,8 @@
 //! the settings in localStorage.
 
 use std::path::Path;
+
+use egui_wgpu::wgpu;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize};
 
@@ -190,4 +192,63 @@ pub fn save_state(state: &UiState) {
         }
         Err(e) => web_sys::console::warn_1(&format!("ballpass: settings not saved: {e}").into()),
     }
+}
+
+/// The browser paces the canvas itself: the surface asks for vsync there.
+pub const BROWSER_PACES_FRAMES: bool = true;
+
+/// The page's canvas as the frame's target, unless the page asked for the copy path
+/// (`present=copy`) or the backend is not WebGL; see [`canvas_texture_of`].
+pub fn canvas_texture(
+    gpu: &crate::render::Gpu,
+    format: egui_wgpu::wgpu::TextureFormat,
+    width: u32,
+    height: u32,
+) -> Option<egui_wgpu::wgpu::Texture> {
+    if crate::web::hook::present_request().as_deref() == Some("copy") {
+        return None;
+    }
+    canvas_texture_of(gpu, format, width, height)
+}
+
+/// WebGL's default framebuffer (the canvas's drawing buffer) as a `width`×`height` wgpu texture
+/// of `format`, or None off the GL backend. wgpu's GL backend on the web otherwise draws into a
+/// texture of its own and copies it into the canvas with a flipping `glBlitFramebuffer` at
+/// `present`: about 12 ms a 1280×720 frame on SwiftShader, measured (README, browser section).
+/// The default framebuffer's rows count from the bottom, so what draws into it flips its
+/// output (`FrameRenderer::set_flip_y`).
+pub fn canvas_texture_of(
+    gpu: &crate::render::Gpu,
+    format: wgpu::TextureFormat,
+    width: u32,
+    height: u32,
+) -> Option<wgpu::Texture> {
+    if gpu.adapter.get_info().backend != wgpu::Backend::Gl {
+        return None;
+    }
+    let hal = wgpu::hal::gles::Texture::default_framebuffer(format);
+    let desc = wgpu::TextureDescriptor {
+        label: Some("ballpass canvas (WebGL default framebuffer)"),
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+        view_formats: &[],
+    };
+    // SAFETY: the default framebuffer of the context the device was created on (the surface's
+    // canvas), alive as long as the canvas; described with the canvas's size and the surface's
+    // format, used only as a render attachment, its contents undefined at first (UNINITIALIZED).
+    Some(unsafe {
+        gpu.device.create_texture_from_hal::<wgpu::hal::api::Gles>(
+            hal,
+            &desc,
+            wgpu::TextureUses::UNINITIALIZED,
+        )
+    })
 }

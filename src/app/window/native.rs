@@ -1,8 +1,11 @@
 //! The native window's side of the app: the device opened with the window, screenshots read
 //! back from an offscreen copy of the frame, SIGINT/SIGTERM ending the loop, a polled loop.
 
+use std::sync::Arc;
+
 use egui_wgpu::wgpu;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::window::Window;
 
 use super::{App, Gfx, gfx_for};
 use crate::app::controller::Controller;
@@ -22,7 +25,7 @@ impl Side {
 impl App {
     /// Opens the window and its device; without them the run ends with the reason.
     pub(super) fn start(&mut self, el: &ActiveEventLoop) {
-        let opened = WindowSurface::open(el, "ballpass — polymer hybrid ball bearing")
+        let opened = open_window(el, "ballpass — polymer hybrid ball bearing")
             .map(|surface| gfx_for(surface, self.scene_scale));
         match opened {
             Ok(g) => {
@@ -58,6 +61,20 @@ impl App {
     pub(super) fn control_flow(&self) -> ControlFlow {
         ControlFlow::Poll
     }
+}
+
+/// Opens a 1280×720 window titled `title` with a surface in a gamma-space (non-sRGB)
+/// format, as egui wants.
+fn open_window(el: &ActiveEventLoop, title: &str) -> anyhow::Result<WindowSurface> {
+    let attrs = Window::default_attributes()
+        .with_title(title)
+        .with_inner_size(winit::dpi::LogicalSize::new(1280.0, 720.0));
+    let window = Arc::new(el.create_window(attrs)?);
+    let instance = wgpu::Instance::new(
+        wgpu::InstanceDescriptor::new_with_display_handle(Box::new(el.owned_display_handle()))
+            .with_env(),
+    );
+    pollster::block_on(WindowSurface::with_window(window, instance))
 }
 
 /// Writes the frame `out` to `path` as a PNG before it is presented, and says so.
