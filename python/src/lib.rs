@@ -294,19 +294,13 @@ fn modal(py: Python<'_>, s: &Scenario) -> PyResult<String> {
     json_text(&v.map_err(report_err)?)
 }
 
+/// A shaft speed in the parameter table's range, rpm.
 fn check_rpm(name: &str, rpm: f64) -> PyResult<()> {
     let (lo, hi) = params::speed_range_rpm();
-    if !(rpm.is_finite() && rpm >= lo && rpm <= hi) {
-        return Err(BallpassError::new_err(format!(
-            "{name} = {}: must be in [{}, {}] rpm",
-            sc::fmt_num(rpm),
-            sc::fmt_num(lo),
-            sc::fmt_num(hi)
-        )));
-    }
-    Ok(())
+    check_range(name, rpm, lo, hi, "rpm")
 }
 
+/// `v` finite and in [`lo`, `hi`] `unit`, or the message naming `name`, the value and the range.
 fn check_range(name: &str, v: f64, lo: f64, hi: f64, unit: &str) -> PyResult<()> {
     if !(v.is_finite() && v >= lo && v <= hi) {
         return Err(BallpassError::new_err(format!(
