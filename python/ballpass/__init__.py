@@ -201,9 +201,9 @@ def sweep(
 def _sweep(s, start, stop, step, settle, record, max_freq_hz, threads, progress, client):
     speeds = _ballpass.sweep_speeds(start, stop, step)
     if client is None:
-        return _answer(
-            _ballpass.sweep(s, speeds, settle, record, max_freq_hz, threads, progress)
-        )
+        chunks = [
+            _ballpass.sweep_points(s, speeds, settle, record, max_freq_hz, threads, progress)
+        ]
     else:
         s.validate()
         parts = [speeds[i : i + SWEEP_CHUNK] for i in range(0, len(speeds), SWEEP_CHUNK)]

@@ -1,6 +1,6 @@
 """The native module: see ``ballpass`` for the documented functions."""
 
-from typing import Any, Callable, List, Optional, Tuple
+from typing import Callable, List, Optional, Tuple
 
 __version__: str
 
@@ -60,17 +60,8 @@ def sweep_points(
     record: float,
     max_freq_hz: float,
     threads: Optional[int] = None,
-) -> str: ...
-def sweep(
-    s: Scenario,
-    speeds_rpm: List[float],
-    settle: float,
-    record: float,
-    max_freq_hz: float,
-    threads: Optional[int] = None,
     progress: Optional[Callable[[int, int], None]] = None,
 ) -> str: ...
 def sweep_report(s: Scenario, chunks: List[str]) -> str: ...
 def key_table() -> List[Tuple[str, str, Optional[float], str, str]]: ...
 def presets() -> List[str]: ...
-def float_array(v: List[float]) -> Any: ...

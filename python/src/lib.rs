@@ -17,7 +17,6 @@ use ballpass_core::analysis::{AnalysisError as CoreAnalysisError, spectrum::Spee
 use ballpass_core::report::{self, ReportError};
 use ballpass_core::scenario::params::{self, ParamKey};
 use ballpass_core::scenario::{self as sc, ScenarioError as CoreScenarioError, ScenarioFile};
-use numpy::{PyArray1, PyArrayMethods};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyFileNotFoundError, PyKeyError, PyKeyboardInterrupt, PyValueError};
 use pyo3::prelude::*;
@@ -190,8 +189,9 @@ impl Scenario {
 }
 
 /// Runs `job` off the GIL on a thread of its own; meanwhile this thread checks for Ctrl-C
-/// every 50 ms (setting the job's cancel flag, and raising `KeyboardInterrupt` once it has
-/// stopped) and calls `progress(done, total)` when the count moves.
+/// every 50 ms and calls `progress(done, total)` when the count moves (and once at the end).
+/// Ctrl-C, or an exception from `progress`, sets the job's cancel flag and is raised once the
+/// job has stopped.
 fn run_watched<T: Send>(
     py: Python<'_>,
     progress: Option<&Bound<'_, PyAny>>,
@@ -214,7 +214,27 @@ fn run_watched<T: Send>(
             ended.1.notify_all();
             r
         });
+        // Stops the job (its cancel flag) and waits for it with the GIL released.
+        let stop = |e: PyErr| {
+            cancel.store(true, Ordering::Relaxed);
+            py.detach(|| {
+                while !handle.is_finished() {
+                    std::thread::sleep(Duration::from_millis(5));
+                }
+            });
+            Err(e)
+        };
         let mut shown = (usize::MAX, 0);
+        let show = |shown: &mut (usize, usize)| -> PyResult<()> {
+            let now = (done.load(Ordering::Relaxed), total.load(Ordering::Relaxed));
+            match progress {
+                Some(cb) if now != *shown && now.1 > 0 => {
+                    *shown = now;
+                    cb.call1(now).map(|_| ())
+                }
+                _ => Ok(()),
+            }
+        };
         loop {
             // Woken at once when the job ends, else every 50 ms for Ctrl-C and progress.
             let over = py.detach(|| match ended.0.lock() {
@@ -227,24 +247,11 @@ fn run_watched<T: Send>(
             if over || handle.is_finished() {
                 break;
             }
-            if let Err(e) = py.check_signals() {
-                cancel.store(true, Ordering::Relaxed);
-                py.detach(|| {
-                    while !handle.is_finished() {
-                        std::thread::sleep(Duration::from_millis(5));
-                    }
-                });
-                return Err(e);
-            }
-            let now = (done.load(Ordering::Relaxed), total.load(Ordering::Relaxed));
-            if let Some(cb) = progress
-                && now != shown
-                && now.1 > 0
-            {
-                shown = now;
-                cb.call1(now)?;
+            if let Err(e) = py.check_signals().and_then(|()| show(&mut shown)) {
+                return stop(e);
             }
         }
+        show(&mut shown)?;
         handle
             .join()
             .map_err(|_| AnalysisError::new_err("the computation stopped unexpectedly"))
@@ -322,10 +329,15 @@ fn sweep_speeds(start: f64, stop: f64, step: f64) -> PyResult<Vec<f64>> {
     SweepConfig::speeds(start, stop, step).map_err(|e| BallpassError::new_err(e.to_string()))
 }
 
-/// Runs the speeds `speeds_rpm` of a sweep of `s`, each from rest, after checking the
-/// arguments as the command line checks its flags.
+/// The points of a sweep's `speeds_rpm`, each from rest (settle `settle` s, record `record`
+/// s, spectra up to `max_freq_hz`, on `threads` threads), as JSON: the speeds, BPFs and
+/// amplitudes at the BPF that `sweep_report` turns into the answer, the spectra left out. The
+/// arguments are checked as the command line checks its flags. All of a sweep here, or one
+/// chunk on a Dask worker: the points do not depend on how the speeds are chunked.
+#[pyfunction]
+#[pyo3(signature = (s, speeds_rpm, settle, record, max_freq_hz, threads=None, progress=None))]
 #[allow(clippy::too_many_arguments)]
-fn run_speeds(
+fn sweep_points(
     py: Python<'_>,
     s: &Scenario,
     speeds_rpm: Vec<f64>,
@@ -333,8 +345,8 @@ fn run_speeds(
     record: f64,
     max_freq_hz: f64,
     threads: Option<usize>,
-    progress: Option<&Bound<'_, PyAny>>,
-) -> PyResult<SweepResult> {
+    progress: Option<Bound<'_, PyAny>>,
+) -> PyResult<String> {
     check_range("settle", settle, 0.0, 1000.0, "s")?;
     check_range("record", record, 0.01, 1000.0, "s")?;
     check_range("max_freq_hz", max_freq_hz, 1.0, 1e6, "Hz")?;
@@ -358,71 +370,15 @@ fn run_speeds(
         max_freq_hz,
         threads,
     };
-    run_watched(py, progress, |p, c| run_sweep(&model, &cfg, p, c))?.map_err(analysis_err)
-}
-
-/// The points of a sweep's `speeds_rpm`, each from rest (settle `settle` s, record `record`
-/// s, spectra up to `max_freq_hz`), as JSON: one chunk of `sweep` on a Dask worker (speeds,
-/// BPFs, amplitudes at the BPF; the spectra left out). The points do not depend on how the
-/// speeds are chunked.
-#[pyfunction]
-#[pyo3(signature = (s, speeds_rpm, settle, record, max_freq_hz, threads=None))]
-fn sweep_points(
-    py: Python<'_>,
-    s: &Scenario,
-    speeds_rpm: Vec<f64>,
-    settle: f64,
-    record: f64,
-    max_freq_hz: f64,
-    threads: Option<usize>,
-) -> PyResult<String> {
-    let mut r = run_speeds(
-        py,
-        s,
-        speeds_rpm,
-        settle,
-        record,
-        max_freq_hz,
-        threads,
-        None,
-    )?;
-    // What `sweep`'s answer is made of travels back; the spectra themselves (two thousand
-    // numbers a speed, which the answer does not hold) stay on the worker.
+    let mut r = run_watched(py, progress.as_ref(), |p, c| run_sweep(&model, &cfg, p, c))?
+        .map_err(analysis_err)?;
+    // What the answer is made of travels back; the spectra themselves (two thousand numbers
+    // a speed, which the answer does not hold) are dropped here, on the worker.
     for p in &mut r.points {
         p.x_m = Vec::new();
         p.y_m = Vec::new();
     }
     serde_json::to_string(&r.points).map_err(|e| AnalysisError::new_err(e.to_string()))
-}
-
-/// `ballpass sweep --json` run here: the speeds, BPFs, amplitudes at the BPF and the
-/// resonance speeds.
-#[pyfunction]
-#[pyo3(signature = (s, speeds_rpm, settle, record, max_freq_hz, threads=None, progress=None))]
-#[allow(clippy::too_many_arguments)]
-fn sweep(
-    py: Python<'_>,
-    s: &Scenario,
-    speeds_rpm: Vec<f64>,
-    settle: f64,
-    record: f64,
-    max_freq_hz: f64,
-    threads: Option<usize>,
-    progress: Option<Bound<'_, PyAny>>,
-) -> PyResult<String> {
-    let r = run_speeds(
-        py,
-        s,
-        speeds_rpm,
-        settle,
-        record,
-        max_freq_hz,
-        threads,
-        progress.as_ref(),
-    )?;
-    let mut v = report::sweep(&r);
-    v["scenario"] = serde_json::json!(s.file.name);
-    json_text(&v)
 }
 
 /// `ballpass sweep --json` of the points of one or more chunks (JSON lists, in speed order):
@@ -528,14 +484,6 @@ fn presets() -> Vec<&'static str> {
     sc::PRESETS.iter().map(|(name, _)| *name).collect()
 }
 
-/// A float64 array of `v` (used by the tests of the array conversion).
-#[pyfunction]
-fn float_array<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
-    let a = PyArray1::from_vec(py, v);
-    let _ = a.readonly();
-    a
-}
-
 /// The native module.
 #[pymodule]
 fn _ballpass(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -550,10 +498,8 @@ fn _ballpass(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_speeds, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_points, m)?)?;
-    m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_report, m)?)?;
     m.add_function(wrap_pyfunction!(key_table, m)?)?;
     m.add_function(wrap_pyfunction!(presets, m)?)?;
-    m.add_function(wrap_pyfunction!(float_array, m)?)?;
     Ok(())
 }

@@ -55,3 +55,15 @@ def test_progress_is_reported_in_order():
     done = [d for d, _ in seen]
     assert done == sorted(done)
     assert all(t == 41 for _, t in seen)
+
+
+def test_an_exception_from_progress_stops_the_job():
+    def fail(done, total):
+        raise RuntimeError("stop here")
+
+    t0 = time.monotonic()
+    with pytest.raises(RuntimeError, match="stop here"):
+        # About 60 s of work if it ran to the end.
+        ballpass.sweep(ballpass.Scenario(), 500, 6000, 10, settle=2.0, record=4.0, threads=1,
+                       progress=fail)
+    assert time.monotonic() - t0 < 2.0
