@@ -13,16 +13,18 @@ NumPy float64 array (the same numbers, bit for bit).
 >>> sweep = ballpass.sweep(s, start=500, stop=5000, step=50)       # doctest: +SKIP
 
 Long jobs release the GIL, stop on Ctrl-C within a fraction of a second and report progress
-(``progress=callable(done, total)``). ``sweep`` takes ``client=`` (a
-``dask.distributed.Client``) to run its speeds as deterministic chunks on a cluster's workers,
-with the same answer as without it.
+(``progress=callable(done, total)``). ``sweep``, ``bifurcation`` and ``map`` take ``client=``
+(a ``dask.distributed.Client``) to run as deterministic chunks on a cluster's workers, with the
+same answer as without it. ``simulate`` and ``audio`` return signals as arrays; ``diagnose``
+reads an array, a file or the simulated sensor.
 """
 
 from __future__ import annotations
 
 import json
 import math
-from typing import Any, Callable, Dict, List, Optional
+import os
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -36,11 +38,18 @@ __all__ = [
     "BallpassError",
     "Scenario",
     "ScenarioError",
+    "audio",
+    "bifurcation",
     "contact",
+    "diagnose",
     "keys",
     "kinematics",
+    "map",
     "modal",
+    "poincare",
     "presets",
+    "runup",
+    "simulate",
     "spectrum",
     "sweep",
 ]
@@ -48,14 +57,29 @@ __all__ = [
 #: Speeds per Dask task in ``sweep(client=…)``: a multiple of the batch's eight lanes.
 SWEEP_CHUNK = 16
 
+#: Rows of y per Dask task in ``map(client=…)``: one batch of eight lanes (a chunk must
+#: start at a multiple of eight rows to give the points the whole map gives).
+MAP_CHUNK_ROWS = 8
+
+
+def _numbers(v: Any) -> bool:
+    return bool(v) and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)
+
 
 def _arrays(v: Any) -> Any:
-    """JSON values with every list of numbers as a float64 array (nested dicts and lists of
-    objects kept as they are)."""
+    """JSON values with every list of numbers as a float64 array, and a list of equally long
+    lists of numbers (a section's points) as a 2-D one; nested dicts and lists of objects kept
+    as they are."""
     if isinstance(v, dict):
         return {k: _arrays(x) for k, x in v.items()}
     if isinstance(v, list):
-        if v and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v):
+        if _numbers(v):
+            return np.asarray(v, dtype=np.float64)
+        if (
+            v
+            and all(isinstance(x, list) and _numbers(x) for x in v)
+            and len({len(x) for x in v}) == 1
+        ):
             return np.asarray(v, dtype=np.float64)
         if v and all(x is None or isinstance(x, (int, float)) for x in v) and any(
             x is None for x in v
@@ -79,7 +103,7 @@ class _Bar:
         except ImportError:
             self._bar = None
         else:
-            self._bar = tqdm(desc=label, unit="speed")
+            self._bar = tqdm(desc=label)
 
     def __call__(self, done: int, total: int) -> None:
         if self._bar is not None:
@@ -223,3 +247,259 @@ def _sweep(s, start, stop, step, settle, record, max_freq_hz, threads, progress,
             if progress is not None:
                 progress(min((k + 1) * SWEEP_CHUNK, len(speeds)), len(speeds))
     return _answer(_ballpass.sweep_report(s, chunks))
+
+
+def runup(
+    s: Scenario,
+    start: float = 500.0,
+    stop: float = 5000.0,
+    duration: float = 20.0,
+    settle: float = 0.5,
+    frame: float = 0.1,
+    max_freq_hz: float = 1000.0,
+) -> Dict[str, Any]:
+    """``ballpass runup --json``: one transient ramp from ``start`` to ``stop`` rpm over
+    ``duration`` s (after ``settle`` s at ``start``), cut into frames of ``frame`` s with 50 %
+    overlap; per frame its centre time, speed, BPF and amplitude at the BPF in x and y (m), and
+    the ridge's maximum (``ridge_rpm``, ``ridge_amplitude_m``)."""
+    return _answer(_ballpass.runup(s, start, stop, duration, settle, frame, max_freq_hz))
+
+
+def poincare(
+    s: Scenario,
+    rpm: Optional[float] = None,
+    periods: int = 200,
+    transient: Optional[float] = None,
+    strobe: str = "ball-pass",
+    lyapunov: bool = True,
+) -> Dict[str, Any]:
+    """``ballpass poincare --json``: ``periods`` Poincaré-section points (x, y, ẋ, ẏ; m, m/s)
+    at ``rpm`` (the scenario's speed when None), one per ball pass (``strobe="ball-pass"``) or
+    shaft revolution (``"shaft"``), after ``transient`` s (eight decay times 2M/c when None);
+    the periodicity class, peak-to-peak and, unless ``lyapunov=False`` (the CLI's
+    ``--no-lyapunov``), the largest Lyapunov exponent."""
+    return _answer(_ballpass.poincare(s, rpm, periods, transient, strobe, lyapunov))
+
+
+def _directions(direction: str) -> List[str]:
+    if direction == "both":
+        return ["up", "down"]
+    return [direction]
+
+
+def _bifurcation_task(s, param, start, stop, steps, periods, transient, strobe, lyapunov, d):
+    # On a Dask worker: one direction, one thread.
+    return _ballpass.bifurcation_branches(
+        s, param, start, stop, steps, periods, transient, strobe, lyapunov, [d]
+    )
+
+
+def bifurcation(
+    s: Scenario,
+    param: str = "operation.shaft_speed_rpm",
+    start: float = 500.0,
+    stop: float = 5000.0,
+    steps: int = 100,
+    periods: int = 64,
+    transient: Optional[float] = None,
+    direction: str = "both",
+    lyapunov: bool = False,
+    strobe: str = "ball-pass",
+    progress: Any = None,
+    client: Any = None,
+) -> Dict[str, Any]:
+    """``ballpass bifurcation --json``: a bifurcation diagram against ``param`` (any numeric
+    key) from ``start`` to ``stop`` in ``steps`` values, by continuation (the state carried
+    from one value to the next) going ``"up"``, ``"down"`` or ``"both"``; at each value a
+    transient of ``transient`` s and ``periods`` section points, their class, peak-to-peak and
+    (``lyapunov=True``) λ₁ per period. ``branches`` holds one entry per direction, its points
+    in ascending order of the value.
+
+    With ``client`` (a ``dask.distributed.Client``) each direction is one task on the cluster
+    (a continuation is sequential: two directions run on two workers at once), retried up to
+    three times if its worker dies; the answer is the same as without it, bit for bit. Memory
+    per task: one model per distinct value and ``steps × periods`` points.
+    """
+    dirs = _directions(direction)
+    bar = _progress(progress, "bifurcation")
+    try:
+        if client is None:
+            text = _ballpass.bifurcation_branches(
+                s, param, start, stop, steps, periods, transient, strobe, lyapunov, dirs, bar
+            )
+            branches = json.loads(text)
+        else:
+            # Arguments checked here, before anything is sent (the same messages).
+            _ballpass.bifurcation_check(
+                s, param, start, stop, steps, periods, transient, strobe, lyapunov, dirs
+            )
+            futures = [
+                client.submit(
+                    _bifurcation_task, s, param, start, stop, steps, periods, transient,
+                    strobe, lyapunov, d, retries=3, pure=False,
+                )
+                for d in dirs
+            ]
+            branches = []
+            for k, f in enumerate(futures):
+                branches.extend(json.loads(f.result()))
+                if bar is not None:
+                    bar((k + 1) * steps, len(dirs) * steps)
+    finally:
+        if isinstance(bar, _Bar):
+            bar.close()
+    return _arrays({"param": param, "branches": branches})
+
+
+Axis = Tuple[str, float, float, int]
+
+
+def _axis(name: str, a: Sequence[Any]) -> Axis:
+    if len(a) != 4:
+        raise BallpassError(f"{name} = {a!r}: give (key, first value, last value, count)")
+    key, lo, hi, n = a
+    return (str(key), float(lo), float(hi), int(n))
+
+
+def _map_task(s, x, y, settle, record, lyapunov, rows):
+    # On a Dask worker: some rows, one thread.
+    return _ballpass.map_points(s, x, y, settle, record, lyapunov, rows, 1)
+
+
+def map(  # noqa: A001 - the subcommand's name
+    s: Scenario,
+    x: Sequence[Any],
+    y: Sequence[Any],
+    settle: float = 0.5,
+    record: float = 0.5,
+    lyapunov: bool = False,
+    threads: Optional[int] = None,
+    progress: Any = None,
+    client: Any = None,
+) -> Dict[str, Any]:
+    """``ballpass map --json``: a parameter map over ``x = (key, first, last, n)`` and
+    ``y = (key, first, last, n)`` (any two numeric keys), by continuation along x, each point
+    ``settle`` s then ``record`` s sampled: its amplitude at the BPF and peak-to-peak in x and
+    y (m) and its periodicity class (with ``lyapunov=True`` the aperiodic points split into
+    quasi-periodic, chaotic and converging by λ₁). ``points[j * nx + i]`` is (x_i, y_j).
+
+    With ``client`` (a ``dask.distributed.Client``) the rows of y run in chunks of
+    ``MAP_CHUNK_ROWS`` on its workers, one thread per task, each retried up to three times if
+    its worker dies; the answer is the same as without it, bit for bit. Memory per task: one
+    model per grid point of its rows and eight trajectories at a time.
+    """
+    xa, ya = _axis("x", x), _axis("y", y)
+    bar = _progress(progress, "map")
+    try:
+        if client is None:
+            chunks = [_ballpass.map_points(s, xa, ya, settle, record, lyapunov, None, threads, bar)]
+        else:
+            # Arguments checked here, before anything is sent (the same messages).
+            _ballpass.map_check(s, xa, ya, settle, record, lyapunov)
+            ny = max(ya[3], 0)
+            rows = [(r, min(r + MAP_CHUNK_ROWS, ny)) for r in range(0, ny, MAP_CHUNK_ROWS)]
+            futures = client.map(
+                _map_task,
+                [s] * len(rows),
+                [xa] * len(rows),
+                [ya] * len(rows),
+                [settle] * len(rows),
+                [record] * len(rows),
+                [lyapunov] * len(rows),
+                rows,
+                retries=3,
+                pure=False,
+            )
+            chunks = []
+            for (r0, r1), f in zip(rows, futures):
+                chunks.append(f.result())
+                if bar is not None:
+                    bar(r1 * xa[3], ny * xa[3])
+    finally:
+        if isinstance(bar, _Bar):
+            bar.close()
+    return _answer(_ballpass.map_report(xa, ya, chunks))
+
+
+def simulate(
+    s: Scenario,
+    rpm: Optional[float] = None,
+    duration: float = 0.1,
+    every: int = 1,
+    from_equilibrium: bool = False,
+    sensor: bool = False,
+) -> Dict[str, Any]:
+    """``ballpass simulate`` as arrays: the shaft at ``rpm`` (the scenario's speed when None)
+    over ``duration`` s from the centre (or the static equilibrium), every ``every``-th RK4
+    step: ``time_s``, ``x_m``, ``y_m``, ``vx_m_s``, ``vy_m_s``, ``cage_angle_rad`` and
+    ``ball_load_n`` (rows × balls, N) — the CSV's columns and the velocities. With
+    ``sensor=True``: the sensor signal (the scenario's ``[signal]`` chain at
+    signal.sensor_rate_hz, after 0.5 s of settling), ``time_s`` and ``acceleration_m_s2``.
+    At most 10⁸ numbers are returned (an error says which ``every`` fits)."""
+    return _ballpass.simulate(s, rpm, duration, every, from_equilibrium, sensor)
+
+
+def diagnose(
+    s: Optional[Scenario] = None,
+    signal: Any = None,
+    fs: Optional[float] = None,
+    rpm: Optional[float] = None,
+    channel: Optional[str] = None,
+    record: float = 10.0,
+    settle: float = 0.5,
+    band_lo_hz: Optional[float] = None,
+    band_hi_hz: Optional[float] = None,
+    threshold_db: float = 15.0,
+    min_kurtosis: float = 0.5,
+    slip_tolerance: float = 0.02,
+) -> Dict[str, Any]:
+    """``ballpass diagnose --json``: the envelope diagnosis (kurtogram band, squared envelope
+    spectrum, the fault lines and their scores, a verdict) of ``signal`` with the fault
+    frequencies of scenario ``s`` (the CWRU bearing, 6205-2rs-steel, when None).
+
+    ``signal``: an array of samples (``fs`` Hz needed, ``rpm`` the shaft's speed, else the
+    scenario's), a file's path (MAT, WAV or CSV as ``--measured`` reads it; ``channel``, and
+    ``fs``/``rpm`` where the file lacks them), or None for the scenario's simulated sensor
+    signal (``settle`` s, then ``record`` s)."""
+    samples = path = None
+    if isinstance(signal, (str, os.PathLike)):
+        path = os.fspath(signal)
+    elif signal is not None:
+        samples = np.ascontiguousarray(signal, dtype=np.float64)
+        if samples.ndim != 1:
+            raise BallpassError(f"signal: a one-dimensional array, not shape {samples.shape}")
+    return _answer(
+        _ballpass.diagnose(
+            s, samples, path, channel, fs, rpm, record, settle, band_lo_hz, band_hi_hz,
+            threshold_db, min_kurtosis, slip_tolerance,
+        )
+    )
+
+
+def audio(
+    s: Scenario,
+    rpm: Optional[float] = None,
+    start: Optional[float] = None,
+    stop: Optional[float] = None,
+    duration: float = 3.0,
+    rate: float = 48000.0,
+    signal: str = "acceleration",
+    y: bool = False,
+    out: Union[str, "os.PathLike[str]", None] = None,
+    progress: Any = None,
+) -> Dict[str, Any]:
+    """``ballpass audio``: the sound of the bearing, ``duration`` s at ``rate`` Hz, of
+    ``signal`` (``"acceleration"`` through the sensor chain, ``"velocity"`` or
+    ``"displacement"``) along x (y with ``y=True``), at ``rpm`` or ramping from ``start`` to
+    ``stop``: ``samples`` in [−1, 1] (peak 1 dB below full scale), ``full_scale`` in
+    ``unit``. With ``out``, also the 16-bit WAV file the command line writes, byte for byte,
+    written whole or not at all."""
+    bar = _progress(progress, "audio")
+    try:
+        return _ballpass.audio(
+            s, rpm, start, stop, duration, rate, signal, y,
+            None if out is None else os.fspath(out), bar,
+        )
+    finally:
+        if isinstance(bar, _Bar):
+            bar.close()

@@ -1,6 +1,11 @@
 """The native module: see ``ballpass`` for the documented functions."""
 
-from typing import Callable, List, Optional, Tuple
+from typing import Any, Callable, Dict, List, Optional, Tuple
+
+import numpy as np
+
+Axis = Tuple[str, float, float, int]
+Progress = Optional[Callable[[int, int], None]]
 
 __version__: str
 
@@ -63,5 +68,47 @@ def sweep_points(
     progress: Optional[Callable[[int, int], None]] = None,
 ) -> str: ...
 def sweep_report(s: Scenario, chunks: List[str]) -> str: ...
+def grid_values(start: float, stop: float, n: int) -> List[float]: ...
+def runup(
+    s: Scenario, start: float, stop: float, duration: float, settle: float, frame: float,
+    max_freq_hz: float,
+) -> str: ...
+def poincare(
+    s: Scenario, rpm: Optional[float], periods: int, transient: Optional[float], strobe: str,
+    lyapunov: bool,
+) -> str: ...
+def bifurcation_check(
+    s: Scenario, param: str, start: float, stop: float, steps: int, periods: int,
+    transient: Optional[float], strobe: str, lyapunov: bool, directions: List[str],
+) -> None: ...
+def bifurcation_branches(
+    s: Scenario, param: str, start: float, stop: float, steps: int, periods: int,
+    transient: Optional[float], strobe: str, lyapunov: bool, directions: List[str],
+    progress: Progress = None,
+) -> str: ...
+def map_check(
+    s: Scenario, x: Axis, y: Axis, settle: float, record: float, lyapunov: bool
+) -> None: ...
+def map_points(
+    s: Scenario, x: Axis, y: Axis, settle: float, record: float, lyapunov: bool,
+    rows: Optional[Tuple[int, int]] = None, threads: Optional[int] = None,
+    progress: Progress = None,
+) -> str: ...
+def map_report(x: Axis, y: Axis, chunks: List[str]) -> str: ...
+def simulate(
+    s: Scenario, rpm: Optional[float], duration: float, every: int, from_equilibrium: bool,
+    sensor: bool,
+) -> Dict[str, Any]: ...
+def diagnose(
+    s: Optional[Scenario], samples: Optional["np.ndarray[Any, Any]"], path: Optional[str],
+    channel: Optional[str], fs: Optional[float], rpm: Optional[float], record: float,
+    settle: float, band_lo_hz: Optional[float], band_hi_hz: Optional[float],
+    threshold_db: float, min_kurtosis: float, slip_tolerance: float,
+) -> str: ...
+def audio(
+    s: Scenario, rpm: Optional[float], start: Optional[float], stop: Optional[float],
+    duration: float, rate: float, signal: str, y: bool, out: Optional[str],
+    progress: Progress = None,
+) -> Dict[str, Any]: ...
 def key_table() -> List[Tuple[str, str, Optional[float], str, str]]: ...
 def presets() -> List[str]: ...

@@ -17,7 +17,7 @@ def plain(v):
     if isinstance(v, dict):
         return {k: plain(x) for k, x in v.items()}
     if isinstance(v, np.ndarray):
-        return [float(x) for x in v]
+        return [plain(x) for x in v] if v.ndim > 1 else [float(x) for x in v]
     if isinstance(v, list):
         return [plain(x) for x in v]
     if isinstance(v, int) and not isinstance(v, bool):

@@ -23,6 +23,8 @@ def same(a, b):
         return a.keys() == b.keys() and all(same(a[k], b[k]) for k in a)
     if isinstance(a, np.ndarray):
         return a.dtype == b.dtype and np.array_equal(a, b)
+    if isinstance(a, list):
+        return isinstance(b, list) and len(a) == len(b) and all(map(same, a, b))
     return a == b
 
 
@@ -73,4 +75,64 @@ def test_a_worker_killed_mid_sweep_changes_nothing(client):
     assert not t.is_alive(), "the sweep did not finish after the worker died"
     assert victim not in client.scheduler_info()["workers"], "the worker did not die"
     assert done_when_killed[0] < 151, "the sweep had ended before the kill"
+    assert same(local, result["v"])
+
+
+MAP = dict(
+    x=("operation.shaft_speed_rpm", 2600, 3400, 12),
+    y=("geometry.radial_clearance_m", 0.0, 8e-6, 20),  # 20 rows: chunks of 8, 8 and 4
+    settle=0.1,
+    record=0.2,
+)
+
+
+def test_a_map_on_two_workers_is_the_local_map(client):
+    s = ballpass.Scenario()
+    local = ballpass.map(s, **MAP)
+    remote = ballpass.map(s, client=client, **MAP)
+    assert same(local, remote)
+    assert len(local["points"]) == 240
+    # With λ₁ too (its extra runs start from each point's own state: the same on a worker).
+    args = dict(MAP, x=("operation.shaft_speed_rpm", 2600, 3400, 3), lyapunov=True)
+    assert same(ballpass.map(s, **args), ballpass.map(s, client=client, **args))
+
+
+def test_a_bifurcation_on_two_workers_is_the_local_one(client):
+    s = ballpass.Scenario()
+    args = dict(start=2800, stop=3300, steps=6, periods=16)
+    local = ballpass.bifurcation(s, **args)
+    remote = ballpass.bifurcation(s, client=client, **args)
+    assert [b["direction"] for b in remote["branches"]] == ["up", "down"]
+    assert same(local, remote)
+
+
+def test_a_worker_killed_mid_map_changes_nothing(client):
+    s = ballpass.Scenario()
+    # 64 rows of 40 points: 8 chunks of about a second each, so the kill lands mid-map.
+    args = dict(MAP, x=("operation.shaft_speed_rpm", 2000, 4000, 40),
+                y=("geometry.radial_clearance_m", 0.0, 8e-6, 64))
+    local = ballpass.map(s, **args)
+    first = threading.Event()
+    done_when_killed = []
+    result = {}
+
+    def run():
+        def progress(d, t):
+            first.set()
+            done_when_killed.append(d)
+
+        result["v"] = ballpass.map(s, client=client, progress=progress, **args)
+
+    t = threading.Thread(target=run)
+    t.start()
+    assert first.wait(120), "no chunk finished"
+    victim = list(client.scheduler_info()["workers"])[0]
+    try:
+        client.run(os._exit, 1, workers=[victim])
+    except Exception:  # the worker's connection drops as it exits: that is the point
+        pass
+    t.join(300)
+    assert not t.is_alive(), "the map did not finish after the worker died"
+    assert victim not in client.scheduler_info()["workers"], "the worker did not die"
+    assert done_when_killed[0] < 40 * 64, "the map had ended before the kill"
     assert same(local, result["v"])

@@ -67,3 +67,25 @@ def test_an_exception_from_progress_stops_the_job():
         ballpass.sweep(ballpass.Scenario(), 500, 6000, 10, settle=2.0, record=4.0, threads=1,
                        progress=fail)
     assert time.monotonic() - t0 < 2.0
+
+
+@pytest.mark.parametrize("job", ["map", "bifurcation", "simulate"])
+def test_ctrl_c_stops_the_lab_and_a_long_simulation_soon(job):
+    s = ballpass.Scenario()
+    run = {
+        # Each about a minute of work or more if it ran to the end.
+        "map": lambda: ballpass.map(s, x=("operation.shaft_speed_rpm", 1000, 5000, 100),
+                                    y=("shaft.load_x_n", 10, 40, 40), settle=1.0, record=1.0,
+                                    threads=1),
+        "bifurcation": lambda: ballpass.bifurcation(s, start=1000, stop=5000, steps=2000,
+                                                    periods=64),
+        "simulate": lambda: ballpass.simulate(s, duration=900, every=100_000),
+    }[job]
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    t0 = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        run()
+    elapsed = time.monotonic() - t0
+    timer.cancel()
+    assert elapsed < 0.3 + 1.5, elapsed

@@ -55,3 +55,27 @@ def test_errors_are_value_errors_naming_the_key_and_range(tmp_path):
         ballpass.spectrum(ballpass.Scenario(), 2000, envelope=True, band_lo_hz=3000, band_hi_hz=3000)
     with pytest.raises(ballpass.BallpassError, match="load_n = nan"):
         ballpass.contact(ballpass.Scenario(), load_n=float("nan"))
+
+
+def test_the_stubs_and_docstrings_cover_every_public_function():
+    import ast
+    import inspect
+    import pathlib
+
+    stub = ast.parse((pathlib.Path(ballpass.__file__).parent / "__init__.pyi").read_text())
+    declared = {
+        f.name: f for f in stub.body if isinstance(f, ast.FunctionDef)
+    }
+    for name in ballpass.__all__:
+        obj = getattr(ballpass, name)
+        assert obj.__doc__ and len(obj.__doc__) > 40, f"{name} has no docstring"
+        if not inspect.isfunction(obj):
+            continue
+        assert name in declared, f"{name} is not in __init__.pyi"
+        params = list(inspect.signature(obj).parameters.values())
+        f = declared[name]
+        stub_names = [a.arg for a in f.args.args]
+        assert stub_names == [p.name for p in params], name
+        stub_defaults = [ast.literal_eval(d) for d in f.args.defaults]
+        real_defaults = [p.default for p in params if p.default is not inspect.Parameter.empty]
+        assert stub_defaults == real_defaults, name

@@ -68,22 +68,9 @@ pub(super) fn run(s: &Scenario, a: &AudioArgs, allow_large: bool) -> Result<Exit
         &|f| progress.update((f * 100.0).round() as usize, 100),
         None,
     )?;
-    let spec = hound::WavSpec {
-        channels: 1,
-        sample_rate: cfg.rate_hz as u32,
-        bits_per_sample: 16,
-        sample_format: hound::SampleFormat::Int,
-    };
-    let mut cur = std::io::Cursor::new(Vec::with_capacity(44 + 2 * audio.samples.len()));
-    {
-        let mut w = hound::WavWriter::new(&mut cur, spec).context("encoding the WAV")?;
-        for v in &audio.samples {
-            w.write_sample((v * 32767.0).round().clamp(-32768.0, 32767.0) as i16)
-                .context("encoding the WAV")?;
-        }
-        w.finalize().context("encoding the WAV")?;
-    }
-    crate::export::write_atomic(&a.out, cur.get_ref())?;
+    let bytes =
+        crate::export::wav::encode_i16(cfg.rate_hz, &audio.samples).context("encoding the WAV")?;
+    crate::export::write_atomic(&a.out, &bytes)?;
     let what = if from == to {
         format!("{from} rpm")
     } else {

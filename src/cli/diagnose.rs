@@ -5,7 +5,6 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::Result;
-use serde_json::json;
 
 use super::args::{DiagnoseArgs, ScenarioArgs};
 use super::{check_out, check_range, check_rpm, print_json, usage};
@@ -14,8 +13,7 @@ use crate::export::write_atomic_with;
 use crate::physics::kinematics::Kinematics;
 use crate::scenario::Scenario;
 
-/// The preset `diagnose` uses when none is named: the CWRU records' bearing.
-pub const DIAGNOSE_PRESET: &str = "6205-2rs-steel";
+pub use crate::report::DIAGNOSE_PRESET;
 
 /// What was diagnosed.
 pub(crate) struct Source {
@@ -79,16 +77,13 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &DiagnoseArgs) -> Result<ExitCode> {
         super::render::diagnosis_png(png, &d, &source.label, &source.unit, &s.name)?;
     }
     if a.json {
-        let mut v = serde_json::to_value(&d)?;
-        v["band_hz"] = json!([d.band.lo_hz, d.band.hi_hz]);
-        v["record"] = json!({
-            "source": source.label,
-            "samples": source.samples.len(),
-            "unit": source.unit,
-            "note": source.note,
-        });
-        v["bearing"] = json!(s.name);
-        return print_json(&v);
+        let record = crate::report::RecordLabel {
+            source: &source.label,
+            samples: source.samples.len(),
+            unit: &source.unit,
+            note: source.note.as_deref(),
+        };
+        return print_json(&crate::report::diagnosis(&d, &record, &s.name)?);
     }
     print_text(&d, &source, &s.name);
     Ok(ExitCode::SUCCESS)

@@ -12,7 +12,8 @@ use super::cost::{self, Cost};
 use super::render::figure_png;
 use super::{Progress, ScenarioArgs, check_out, check_range, check_rpm, print_json, usage};
 use crate::analysis::lab::{
-    BifurcationConfig, MAX_GRID, MAX_VALUES, MapConfig, ParamSpace, run_bifurcation, run_map,
+    BifurcationConfig, MAX_GRID, MAX_VALUES, MapConfig, ParamSpace, grid_values, run_bifurcation,
+    run_map,
 };
 use crate::analysis::poincare::{SectionConfig, Strobe, section};
 use crate::analysis::sweep::{Direction, default_threads};
@@ -26,16 +27,6 @@ fn strobe(s: StrobeArg) -> Strobe {
         StrobeArg::BallPass => Strobe::BallPass,
         StrobeArg::Shaft => Strobe::Shaft,
     }
-}
-
-/// `n` values from `from` to `to`, both included.
-fn values(from: f64, to: f64, n: usize) -> Vec<f64> {
-    if n == 1 {
-        return vec![from];
-    }
-    (0..n)
-        .map(|i| from + (to - from) * i as f64 / (n - 1) as f64)
-        .collect()
 }
 
 /// Runs `job` under a progress line named `name`: its result and its wall time, s.
@@ -129,26 +120,9 @@ pub(super) fn poincare(s: &Scenario, a: &PoincareArgs, allow_large: bool) -> Res
         })?;
     }
     if a.json {
-        return print_json(&json!({
-            "scenario": s.name,
-            "rpm": rpm,
-            "strobe": sec.strobe,
-            "period_s": sec.period_s,
-            "periodicity": sec.periodicity.label(),
-            "period": match sec.periodicity {
-                crate::analysis::poincare::Periodicity::Period(n) => Some(n),
-                _ => None,
-            },
-            "peak_to_peak_m": sec.peak_to_peak_m,
-            "lyapunov": sec.lyapunov.as_ref().map(|l| json!({
-                "exponent_per_s": l.exponent_per_s,
-                "per_period": l.per_period,
-                "second_half_per_s": l.second_half_per_s,
-                "running_per_s": l.running_per_s,
-            })),
-            "points": sec.points,
-            "elapsed_s": elapsed,
-        }));
+        let mut v = crate::report::poincare(s, rpm, &sec);
+        v["elapsed_s"] = json!(elapsed);
+        return print_json(&v);
     }
     println!(
         "{} at {rpm:.0} rpm: {} points, one per {} ({:.3} ms), after {} s",
@@ -206,7 +180,7 @@ pub(super) fn bifurcation(
     let (file, origin) = sargs.load_file()?;
     let space = ParamSpace::new(file, &origin)?;
     let (lo, hi) = (a.from.min(a.to), a.from.max(a.to));
-    let vals = values(lo, hi, a.steps);
+    let vals = grid_values(lo, hi, a.steps);
     // Both ends validated before any work (the messages name the key).
     let (m_lo, rpm_lo) = space.at(&[(param, lo)])?;
     let (m_hi, rpm_hi) = space.at(&[(param, hi)])?;
@@ -277,11 +251,9 @@ pub(super) fn bifurcation(
         })?;
     }
     if a.json {
-        return print_json(&json!({
-            "param": a.param,
-            "branches": branches,
-            "elapsed_s": elapsed,
-        }));
+        let mut v = crate::report::bifurcation(&a.param, &branches);
+        v["elapsed_s"] = json!(elapsed);
+        return print_json(&v);
     }
     println!(
         "{origin}: bifurcation diagram against {} from {lo} to {hi} ({} values, {} points each after {} s)",
@@ -369,9 +341,9 @@ pub(super) fn map(sargs: &ScenarioArgs, a: &MapArgs, allow_large: bool) -> Resul
     )?;
     let cfg = MapConfig {
         x_key,
-        x_values: values(x0, x1, a.nx),
+        x_values: grid_values(x0, x1, a.nx),
         y_key,
-        y_values: values(y0, y1, a.ny),
+        y_values: grid_values(y0, y1, a.ny),
         settle_s: a.settle,
         record_s: a.record,
         threads,
@@ -418,22 +390,9 @@ pub(super) fn map(sargs: &ScenarioArgs, a: &MapArgs, allow_large: bool) -> Resul
         })?;
     }
     if a.json {
-        return print_json(&json!({
-            "x_key": r.x_key,
-            "y_key": r.y_key,
-            "x_values": r.x_values,
-            "y_values": r.y_values,
-            "points": r.points.iter().map(|p| json!({
-                "x": p.x,
-                "y": p.y,
-                "amplitude_at_bpf_m": p.amplitude_at_bpf_m,
-                "peak_to_peak_m": p.peak_to_peak_m,
-                "periodicity": p.periodicity.label(),
-                "lyapunov_per_period": p.lyapunov_per_period,
-            })).collect::<Vec<_>>(),
-            "steps": r.steps,
-            "elapsed_s": elapsed,
-        }));
+        let mut v = crate::report::map(&r);
+        v["elapsed_s"] = json!(elapsed);
+        return print_json(&v);
     }
     let mut counts: Vec<(String, usize)> = Vec::new();
     for p in &r.points {

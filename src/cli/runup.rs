@@ -80,20 +80,9 @@ pub(super) fn run(s: &Scenario, a: &RunupArgs, allow_large: bool) -> Result<Exit
         write_atomic_with(out, |w| csv::runup(w, &r.frames))?;
     }
     if json_out {
-        return print_json(&json!({
-            "scenario": s.name,
-            "time_s": r.frames.iter().map(|f| f.time_s).collect::<Vec<_>>(),
-            "rpm": r.frames.iter().map(|f| f.rpm).collect::<Vec<_>>(),
-            "bpf_hz": r.frames.iter().map(|f| f.bpf_hz).collect::<Vec<_>>(),
-            "amplitude_at_bpf_m": {
-                "x": r.frames.iter().map(|f| f.amplitude_at_bpf_m.x).collect::<Vec<_>>(),
-                "y": r.frames.iter().map(|f| f.amplitude_at_bpf_m.y).collect::<Vec<_>>(),
-            },
-            "ridge_rpm": r.ridge_rpm,
-            "ridge_amplitude_m": r.ridge_amplitude_m,
-            "resolution_rpm": r.resolution_rpm,
-            "elapsed_s": elapsed,
-        }));
+        let mut v = crate::report::runup(s, &r);
+        v["elapsed_s"] = json!(elapsed);
+        return print_json(&v);
     }
     println!(
         "{}: run-up {}–{} rpm in {} s ({} frames of {} s, {:.1} rpm apart)",

@@ -43,6 +43,17 @@ pub const MAX_VALUES: usize = 10_000;
 /// The most grid points of a map.
 pub const MAX_GRID: usize = 250_000;
 
+/// `n` values from `from` to `to`, both included (a bifurcation diagram's values, a map's
+/// axes): `from + (to − from)·i/(n − 1)`, as the command line and the Python package make them.
+pub fn grid_values(from: f64, to: f64, n: usize) -> Vec<f64> {
+    if n == 1 {
+        return vec![from];
+    }
+    (0..n)
+        .map(|i| from + (to - from) * i as f64 / (n - 1) as f64)
+        .collect()
+}
+
 /// Keys and the bits of their values (the speed left out).
 type Assignment = Vec<(ParamKey, u64)>;
 
@@ -288,7 +299,7 @@ pub struct MapConfig {
 }
 
 /// One grid point.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 pub struct MapPoint {
     /// x value.
     pub x: f64,

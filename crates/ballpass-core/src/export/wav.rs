@@ -32,6 +32,26 @@ pub fn encode_f32(rate_hz: f64, samples: &[f64]) -> hound::Result<Vec<u8>> {
     Ok(cur.into_inner())
 }
 
+/// The WAV file's bytes of a sound: mono, 16-bit PCM at `rate_hz` (rounded), each sample in
+/// [−1, 1] scaled by 32767 and rounded (values beyond full scale clipped).
+pub fn encode_i16(rate_hz: f64, samples: &[f64]) -> hound::Result<Vec<u8>> {
+    let spec = hound::WavSpec {
+        channels: 1,
+        sample_rate: rate_hz.round().clamp(1.0, u32::MAX as f64) as u32,
+        bits_per_sample: 16,
+        sample_format: hound::SampleFormat::Int,
+    };
+    let mut cur = std::io::Cursor::new(Vec::with_capacity(44 + 2 * samples.len()));
+    {
+        let mut w = hound::WavWriter::new(&mut cur, spec)?;
+        for &v in samples {
+            w.write_sample((v * 32767.0).round().clamp(-32768.0, 32767.0) as i16)?;
+        }
+        w.finalize()?;
+    }
+    Ok(cur.into_inner())
+}
+
 #[cfg(test)]
 mod tests {
     /// What is written reads back through ballpass's own reader: rate and samples (f32).

@@ -354,7 +354,16 @@ fn from_csv(text: &str) -> Result<Record, MeasuredError> {
                     )));
                 }
             }
-            Some(1.0 / dt)
+            // n/(t_n − t_0), and a rate within 10⁻⁹ of a whole number of hertz taken as that
+            // number: the time column's decimal rounding undone (a record written at
+            // 12 500 Hz reads back at 12 500 Hz, not 12 499.999 999 999 998).
+            let fs = n / (t1 - t0);
+            let whole = fs.round();
+            Some(if (fs - whole).abs() <= 1e-9 * fs {
+                whole
+            } else {
+                fs
+            })
         }
         _ => None,
     };
@@ -378,7 +387,10 @@ mod tests {
         assert_eq!(r.fs_hz, None);
         let r = parse(b"t,x\n0,1\n0.001,2\n0.002,3\n", None).expect("two columns");
         assert_eq!(r.samples, vec![1.0, 2.0, 3.0]);
-        assert!((r.fs_hz.expect("rate") - 1000.0).abs() < 1e-9);
+        assert_eq!(r.fs_hz, Some(1000.0));
+        // A rate that is not a whole number of hertz is kept as the time column gives it.
+        let r = parse(b"t,x\n0,1\n0.0003,2\n0.0006,3\n", None).expect("two columns");
+        assert!((r.fs_hz.expect("rate") - 1.0 / 0.0003).abs() < 1e-6);
     }
 
     #[test]

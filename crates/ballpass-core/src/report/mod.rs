@@ -346,3 +346,109 @@ pub fn spectrum(sp: &Spectrum) -> Value {
     }
     v
 }
+
+/// `runup --json`: the ramp's frames (time, speed, BPF and amplitude at the BPF) and the
+/// ridge's maximum.
+pub fn runup(s: &Scenario, r: &crate::analysis::runup::RunupResult) -> Value {
+    let f = &r.frames;
+    json!({
+        "scenario": s.name,
+        "time_s": f.iter().map(|f| f.time_s).collect::<Vec<_>>(),
+        "rpm": f.iter().map(|f| f.rpm).collect::<Vec<_>>(),
+        "bpf_hz": f.iter().map(|f| f.bpf_hz).collect::<Vec<_>>(),
+        "amplitude_at_bpf_m": {
+            "x": f.iter().map(|f| f.amplitude_at_bpf_m.x).collect::<Vec<_>>(),
+            "y": f.iter().map(|f| f.amplitude_at_bpf_m.y).collect::<Vec<_>>(),
+        },
+        "ridge_rpm": r.ridge_rpm,
+        "ridge_amplitude_m": r.ridge_amplitude_m,
+        "resolution_rpm": r.resolution_rpm,
+    })
+}
+
+/// `poincare --json`: the section at `rpm`, its class, peak-to-peak and λ₁.
+pub fn poincare(s: &Scenario, rpm: f64, sec: &crate::analysis::poincare::Section) -> Value {
+    use crate::analysis::poincare::Periodicity;
+    json!({
+        "scenario": s.name,
+        "rpm": rpm,
+        "strobe": sec.strobe,
+        "period_s": sec.period_s,
+        "periodicity": sec.periodicity.label(),
+        "period": match sec.periodicity {
+            Periodicity::Period(n) => Some(n),
+            _ => None,
+        },
+        "peak_to_peak_m": sec.peak_to_peak_m,
+        "lyapunov": sec.lyapunov.as_ref().map(|l| json!({
+            "exponent_per_s": l.exponent_per_s,
+            "per_period": l.per_period,
+            "second_half_per_s": l.second_half_per_s,
+            "running_per_s": l.running_per_s,
+        })),
+        "points": sec.points,
+    })
+}
+
+/// `bifurcation --json`: the key swept and its branches (each direction's points in ascending
+/// order of the value).
+pub fn bifurcation(param: &str, branches: &[crate::analysis::lab::Branch]) -> Value {
+    json!({
+        "param": param,
+        "branches": branches,
+    })
+}
+
+/// `map --json`: the grid's keys, values and points (`points[j * nx + i]` is (x_i, y_j)) and
+/// the RK4 steps taken.
+pub fn map(r: &crate::analysis::lab::MapResult) -> Value {
+    json!({
+        "x_key": r.x_key,
+        "y_key": r.y_key,
+        "x_values": r.x_values,
+        "y_values": r.y_values,
+        "points": r.points.iter().map(|p| json!({
+            "x": p.x,
+            "y": p.y,
+            "amplitude_at_bpf_m": p.amplitude_at_bpf_m,
+            "peak_to_peak_m": p.peak_to_peak_m,
+            "periodicity": p.periodicity.label(),
+            "lyapunov_per_period": p.lyapunov_per_period,
+        })).collect::<Vec<_>>(),
+        "steps": r.steps,
+    })
+}
+
+/// The preset `diagnose` uses when none is named: the CWRU records' bearing.
+pub const DIAGNOSE_PRESET: &str = "6205-2rs-steel";
+
+/// What a diagnosis read: its label ("file, channel" or "simulated …"), sample count, unit
+/// and what the diagnosis added to a simulated record.
+pub struct RecordLabel<'a> {
+    /// "file, channel" or "simulated …".
+    pub source: &'a str,
+    /// Samples read.
+    pub samples: usize,
+    /// Their unit.
+    pub unit: &'a str,
+    /// The default noise floor added to a noiseless simulated record, if any.
+    pub note: Option<&'a str>,
+}
+
+/// `diagnose --json`: the diagnosis, its band, the record and the bearing's name.
+pub fn diagnosis(
+    d: &crate::analysis::diagnose::Diagnosis,
+    record: &RecordLabel<'_>,
+    bearing: &str,
+) -> Result<Value, serde_json::Error> {
+    let mut v = serde_json::to_value(d)?;
+    v["band_hz"] = json!([d.band.lo_hz, d.band.hi_hz]);
+    v["record"] = json!({
+        "source": record.source,
+        "samples": record.samples,
+        "unit": record.unit,
+        "note": record.note,
+    });
+    v["bearing"] = json!(bearing);
+    Ok(v)
+}
