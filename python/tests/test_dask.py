@@ -48,10 +48,9 @@ def test_a_sweep_on_two_workers_is_the_local_sweep(client):
     assert len(local["rpm"]) == 61
 
 
-def test_a_worker_killed_mid_sweep_changes_nothing(client):
-    s = ballpass.Scenario()
-    args = dict(ARGS, step=20)  # 151 speeds, 19 chunks: the kill lands while most still run
-    local = ballpass.sweep(s, **args)
+def killed_mid_job(client, job, total):
+    """Runs ``job(progress)`` on the cluster, kills a worker once the first chunk is back, and
+    returns the job's answer (checking that the kill landed mid-job and the worker died)."""
     done_when_killed = []
     first = threading.Event()
     result = {}
@@ -61,22 +60,31 @@ def test_a_worker_killed_mid_sweep_changes_nothing(client):
             first.set()
             done_when_killed.append(d)
 
-        result["v"] = ballpass.sweep(s, client=client, progress=progress, **args)
+        result["v"] = job(progress)
 
     t = threading.Thread(target=run)
     t.start()
-    assert first.wait(60), "no chunk finished"
+    assert first.wait(120), "no chunk finished"
     victim = list(client.scheduler_info()["workers"])[0]
     try:
         client.run(os._exit, 1, workers=[victim])
     except Exception:  # the worker's connection drops as it exits: that is the point
         pass
-    t.join(180)
-    assert not t.is_alive(), "the sweep did not finish after the worker died"
+    t.join(300)
+    assert not t.is_alive(), "the job did not finish after the worker died"
     assert victim not in client.scheduler_info()["workers"], "the worker did not die"
-    assert done_when_killed[0] < 151, "the sweep had ended before the kill"
-    assert same(local, result["v"])
+    assert done_when_killed[0] < total, "the job had ended before the kill"
+    return result["v"]
 
+
+def test_a_worker_killed_mid_sweep_changes_nothing(client):
+    s = ballpass.Scenario()
+    args = dict(ARGS, step=20)  # 151 speeds, 19 chunks: the kill lands while most still run
+    local = ballpass.sweep(s, **args)
+    remote = killed_mid_job(
+        client, lambda p: ballpass.sweep(s, client=client, progress=p, **args), 151
+    )
+    assert same(local, remote)
 
 MAP = dict(
     x=("operation.shaft_speed_rpm", 2600, 3400, 12),
@@ -112,27 +120,7 @@ def test_a_worker_killed_mid_map_changes_nothing(client):
     args = dict(MAP, x=("operation.shaft_speed_rpm", 2000, 4000, 40),
                 y=("geometry.radial_clearance_m", 0.0, 8e-6, 64))
     local = ballpass.map(s, **args)
-    first = threading.Event()
-    done_when_killed = []
-    result = {}
-
-    def run():
-        def progress(d, t):
-            first.set()
-            done_when_killed.append(d)
-
-        result["v"] = ballpass.map(s, client=client, progress=progress, **args)
-
-    t = threading.Thread(target=run)
-    t.start()
-    assert first.wait(120), "no chunk finished"
-    victim = list(client.scheduler_info()["workers"])[0]
-    try:
-        client.run(os._exit, 1, workers=[victim])
-    except Exception:  # the worker's connection drops as it exits: that is the point
-        pass
-    t.join(300)
-    assert not t.is_alive(), "the map did not finish after the worker died"
-    assert victim not in client.scheduler_info()["workers"], "the worker did not die"
-    assert done_when_killed[0] < 40 * 64, "the map had ended before the kill"
-    assert same(local, result["v"])
+    remote = killed_mid_job(
+        client, lambda p: ballpass.map(s, client=client, progress=p, **args), 40 * 64
+    )
+    assert same(local, remote)
