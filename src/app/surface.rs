@@ -68,8 +68,9 @@ impl WindowSurface {
         let max = gpu.device.limits().max_texture_dimension_2d;
         // COPY_DST where the surface allows it: the kept panels are copied into each frame
         // (`frame::cache`); without it every panel is drawn every frame.
-        let usage =
-            wgpu::TextureUsages::RENDER_ATTACHMENT | (caps.usages & wgpu::TextureUsages::COPY_DST);
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT
+            | ((caps.usages | platform::surface_usages_beyond_caps(&gpu))
+                & wgpu::TextureUsages::COPY_DST);
         let config = wgpu::SurfaceConfiguration {
             usage,
             format,

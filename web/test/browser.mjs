@@ -1,6 +1,8 @@
 // The browser test of web/dist (run by .ci/run through `bash web/test.sh`): serves the bundle
 // on 127.0.0.1, drives Debian's Chromium with playwright-core, and checks what a student sees.
-// Gated: WebGL2 (SwiftShader). Tried and reported: WebGPU. Writes its figures to
+// Gated: WebGL2 (SwiftShader), WebGPU (SwiftShader's Vulkan, composited through Vulkan so that
+// its canvas reaches the screenshot), WebGL2 rasterised by Mesa's llvmpipe, and a browser with
+// neither WebGPU nor WebGL2 (the page says so in words). Writes its figures to
 // $OUT_DIR/report.json and its screenshots next to it; exit code 1 on a failed check.
 import http from 'node:http';
 import fs from 'node:fs';
@@ -35,8 +37,13 @@ const base = `http://127.0.0.1:${server.address().port}/`;
 const common = ['--no-sandbox', '--disable-quic', '--no-first-run', '--disable-background-networking',
   '--disable-component-update', '--disable-sync', '--disable-dev-shm-usage'];
 const webgl = [...common, '--enable-unsafe-swiftshader', '--use-angle=swiftshader'];
-const webgpu = [...common, '--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader',
-  '--use-webgpu-adapter=swiftshader', '--enable-unsafe-swiftshader'];
+// WebGPU on SwiftShader: without ANGLE and the compositor on Vulkan too, the WebGPU canvas
+// photographs as the page background (a uniform picture).
+const webgpu = [...common, '--enable-unsafe-webgpu', '--use-angle=vulkan', '--enable-features=Vulkan',
+  '--use-vulkan=swiftshader', '--enable-unsafe-swiftshader'];
+const llvmpipe = [...common, '--use-angle=gl-egl', '--ignore-gpu-blocklist'];
+// No WebGPU (off by default on Linux) and no WebGL at all.
+const noGraphics = [...common, '--disable-webgl', '--disable-webgl2', '--disable-3d-apis'];
 
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 async function waitFor(page, pred, timeoutMs, what) {
@@ -91,7 +98,7 @@ async function pixelStats(page, png, other) {
   }, [png.toString('base64'), other ? other.toString('base64') : null]);
 }
 
-async function session(args, query, gated) {
+async function session(name, args, expectErrors, gated) {
   const browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args, headless: true });
   const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, deviceScaleFactor: 1 });
   const page = await context.newPage();
@@ -102,67 +109,103 @@ async function session(args, query, gated) {
   });
   page.on('pageerror', (e) => errors.push(String(e)));
   try {
-    return await gated(page, errors);
+    const r = await gated(page, errors);
+    // Collected over every page the session loaded, checked once they all have.
+    if (!expectErrors) check(`${name}: no console errors`, errors.length === 0, errors.slice(0, 5));
+    return r;
   } finally {
     await browser.close();
   }
 }
 
+// The checks every drawing backend must pass: frames on `backend`, the speed by the link and
+// by the hook, an upright picture with loaded balls below, a full sweep in the worker while
+// the page draws, the PNG download, a link parameter's error; frame rate and first-frame time
+// measured alike for the report.
+async function backendChecks(page, backend) {
+  const r = report[backend] = {};
+  const t0 = Date.now();
+  await page.goto(base + `?rpm=2500&backend=${backend}`);
+  const s = await waitFor(page, (s) => s.frames_drawn >= 20 || (s.error && !s.backend), 60000, `20 frames on ${backend}`);
+  r.cold_load_s = (Date.now() - t0) / 1000;
+  r.first_frame_cold_ms = s.first_frame_ms;
+  r.adapter = s.adapter;
+  r.present = s.present;
+  check(`${backend}: the page draws frames`, s.frames_drawn >= 20 && s.backend === backend, { backend: s.backend, adapter: s.adapter, error: s.error });
+  check(`${backend}: ?rpm=2500 gives the BPF of 2500 rpm (174.2 Hz)`, Math.abs(s.bpf_hz - 174.2) < 0.1 && Math.abs(s.target_rpm - 2500) < 1e-9, { bpf_hz: s.bpf_hz, target_rpm: s.target_rpm });
+  check(`${backend}: the default preset runs`, s.preset === '6203-polymer-hybrid', s.preset);
+  await sleep(1500);
+  const shot1 = await page.screenshot();
+  fs.writeFileSync(path.join(outDir, `page-${backend}-2500rpm.png`), shot1);
+  const st1 = await pixelStats(page, shot1);
+  check(`${backend}: the canvas shows the bearing and the panels (many colours, loaded and unloaded balls)`,
+    st1.width === 1280 && st1.height === 720 && st1.colours > 300 && st1.green > 300 && st1.grey > 300, st1);
+  // Gravity loads the lower balls: upright, the green ones lie below the grey ones (a frame
+  // drawn into the canvas without its flip would be upside down).
+  check(`${backend}: the picture is upright (loaded balls below the unloaded ones)`, st1.green_mean_y > st1.grey_mean_y + 50, { green_mean_y: st1.green_mean_y, grey_mean_y: st1.grey_mean_y });
+  // Frame rate at 1280x720 with all panels, over 5 s.
+  const a = await page.evaluate(() => window.ballpass.state());
+  await sleep(5000);
+  const b = await page.evaluate(() => window.ballpass.state());
+  r.fps_1280x720 = (b.frames_drawn - a.frames_drawn) / 5;
+  // Where a frame's time goes (the page's own means over 60 frames): tick, acquire, panel
+  // data and input, layout, tessellate, encode and submit, present; and the panel cache.
+  r.stages_ms = b.stages_ms.map((x) => Math.round(x * 10) / 10);
+  r.panel_cache = b.panel_cache;
+  console.log(`${backend}: frames per second at 1280x720, all panels: ${r.fps_1280x720.toFixed(1)} (reported by the page: ${b.fps.toFixed(1)}); stages ${JSON.stringify(r.stages_ms)} ms, panel cache ${JSON.stringify(r.panel_cache)}`);
+  // Kept panels need COPY_DST on the frame's texture (WebGPU's canvas: added by the page, as
+  // wgpu does not report it); without them every panel is drawn every frame.
+  check(`${backend}: panels are kept between frames`, r.panel_cache[0] === true && r.panel_cache[1] < 6, r.panel_cache);
+  await page.evaluate(() => window.ballpass.set_target_rpm(3050));
+  const s2 = await waitFor(page, (s) => Math.abs(s.rpm - 3050) < 0.5, 60000, 'the speed to reach 3050 rpm');
+  check(`${backend}: set_target_rpm(3050) gives the BPF of 3050 rpm (212.5 Hz)`, Math.abs(s2.bpf_hz - 212.5) < 0.1, { bpf_hz: s2.bpf_hz, rpm: s2.rpm });
+  await sleep(1500);
+  const shot2 = await page.screenshot();
+  fs.writeFileSync(path.join(outDir, `page-${backend}-3050rpm.png`), shot2);
+  const st2 = await pixelStats(page, shot2, shot1);
+  check(`${backend}: the screenshot changed with the speed`, st2.changed_fraction > 0.01, st2);
+  // A full sweep in a Web Worker: the page keeps drawing.
+  const c = await page.evaluate(() => { window.ballpass.start_sweep(1000, 4000, 250); return window.ballpass.state(); });
+  const t1 = Date.now();
+  const s3 = await waitFor(page, (s) => s.job_progress === null && s.waterfall_rows >= 13 || (s.error && /sweep/.test(s.error)), 180000, 'the full sweep to end');
+  const sweepS = (Date.now() - t1) / 1000;
+  r.sweep = { speeds: 13, seconds: sweepS, fps_during: (s3.frames_drawn - c.frames_drawn) / sweepS, status: s3.status };
+  check(`${backend}: a full sweep runs in a Web Worker while the page draws`, s3.waterfall_rows >= 13 && r.sweep.fps_during > 1 && /resonance/.test(s3.status ?? ''), r.sweep);
+  // F12 downloads the canvas as a PNG (the browser's screenshot).
+  await page.mouse.click(30, 12);
+  const [download] = await Promise.all([
+    page.waitForEvent('download', { timeout: 30000 }),
+    page.keyboard.press('F12'),
+  ]);
+  const shotPath = path.join(outDir, `download-${backend}-` + download.suggestedFilename());
+  await download.saveAs(shotPath);
+  const png = fs.readFileSync(shotPath);
+  const stDl = await pixelStats(page, png);
+  check(`${backend}: F12 downloads the canvas as a PNG with the bearing in it, upright`, download.suggestedFilename() === 'ballpass.png'
+    && png.subarray(1, 4).toString() === 'PNG' && stDl.width === 1280 && stDl.colours > 300 && stDl.green > 300
+    && stDl.green_mean_y > stDl.grey_mean_y + 50, { name: download.suggestedFilename(), bytes: png.length, ...stDl });
+  // Time to first frame with a warm cache.
+  await page.reload();
+  const s4 = await waitFor(page, (s) => s.first_frame_ms !== null && s.frames_drawn > 0, 60000, 'the first frame after a reload');
+  r.first_frame_warm_ms = s4.first_frame_ms;
+  console.log(`${backend}: time to first frame (warm cache): ${s4.first_frame_ms.toFixed(0)} ms`);
+  // Invalid link parameters are shown with the validator's message.
+  await page.goto(base + `?set=shaft.mass_kg=-1&backend=${backend}`);
+  const s5 = await waitFor(page, (s) => s.frames_drawn > 2, 60000, 'frames');
+  check(`${backend}: an invalid link parameter is shown with its key and limit`, /shaft\.mass_kg/.test(s5.error ?? ''), s5.error);
+}
+
 try {
-  // 1. WebGL2 (gated).
-  await session(webgl, '', async (page, errors) => {
-    const t0 = Date.now();
-    await page.goto(base + '?rpm=2500&backend=webgl2');
-    const s = await waitFor(page, (s) => s.frames_drawn >= 20 || (s.error && !s.backend), 60000, '20 frames');
-    report.cold_load_s = (Date.now() - t0) / 1000;
-    check('the page draws frames on WebGL2', s.frames_drawn >= 20 && s.backend === 'webgl2', { backend: s.backend, adapter: s.adapter, error: s.error });
-    check('?rpm=2500 gives the BPF of 2500 rpm (174.2 Hz)', Math.abs(s.bpf_hz - 174.2) < 0.1 && Math.abs(s.target_rpm - 2500) < 1e-9, { bpf_hz: s.bpf_hz, target_rpm: s.target_rpm });
-    check('the default preset runs', s.preset === '6203-polymer-hybrid', s.preset);
-    await sleep(1500);
-    const shot1 = await page.screenshot();
-    fs.writeFileSync(path.join(outDir, 'page-2500rpm.png'), shot1);
-    const st1 = await pixelStats(page, shot1);
-    check('the canvas shows the bearing and the panels (many colours, loaded and unloaded balls)',
-      st1.width === 1280 && st1.height === 720 && st1.colours > 300 && st1.green > 300 && st1.grey > 300, st1);
-    // Gravity loads the lower balls: upright, the green ones lie below the grey ones (a frame
-    // drawn into the canvas without its flip would be upside down).
-    check('the picture is upright (loaded balls below the unloaded ones)', st1.green_mean_y > st1.grey_mean_y + 50, { green_mean_y: st1.green_mean_y, grey_mean_y: st1.grey_mean_y });
-    check('frames are drawn into the canvas directly on WebGL2', s.present === 'canvas', s.present);
-    // Frame rate at 1280x720 with all panels, over 5 s.
-    const a = await page.evaluate(() => window.ballpass.state());
-    await sleep(5000);
-    const b = await page.evaluate(() => window.ballpass.state());
-    report.fps_1280x720 = (b.frames_drawn - a.frames_drawn) / 5;
-    console.log(`frames per second at 1280x720, all panels: ${report.fps_1280x720.toFixed(1)} (reported by the page: ${b.fps.toFixed(1)})`);
-    // Speed change through the hook.
-    await page.evaluate(() => window.ballpass.set_target_rpm(3050));
-    const s2 = await waitFor(page, (s) => Math.abs(s.rpm - 3050) < 0.5, 60000, 'the speed to reach 3050 rpm');
-    check('set_target_rpm(3050) gives the BPF of 3050 rpm (212.5 Hz)', Math.abs(s2.bpf_hz - 212.5) < 0.1, { bpf_hz: s2.bpf_hz, rpm: s2.rpm });
-    await sleep(1500);
-    const shot2 = await page.screenshot();
-    fs.writeFileSync(path.join(outDir, 'page-3050rpm.png'), shot2);
-    const st2 = await pixelStats(page, shot2, shot1);
-    check('the screenshot changed with the speed', st2.changed_fraction > 0.01, st2);
-    // A full sweep in a Web Worker: the page keeps drawing.
-    const c = await page.evaluate(() => { window.ballpass.start_sweep(1000, 4000, 250); return window.ballpass.state(); });
-    const t1 = Date.now();
-    const s3 = await waitFor(page, (s) => s.job_progress === null && s.waterfall_rows >= 13 || (s.error && /sweep/.test(s.error)), 180000, 'the full sweep to end');
-    const sweepS = (Date.now() - t1) / 1000;
-    report.sweep = { speeds: 13, seconds: sweepS, fps_during: (s3.frames_drawn - c.frames_drawn) / sweepS, status: s3.status };
-    check('a full sweep runs in a Web Worker while the page draws', s3.waterfall_rows >= 13 && report.sweep.fps_during > 1 && /resonance/.test(s3.status ?? ''), report.sweep);
-    // F12 downloads the canvas as a PNG (the browser's screenshot).
+  // 1. WebGL2 on SwiftShader: the common checks, then what the page does beyond drawing.
+  await session('webgl2', webgl, false, async (page, errors) => {
+    await backendChecks(page, 'webgl2');
+    report.cold_load_s = report.webgl2.cold_load_s;
+    report.fps_1280x720 = report.webgl2.fps_1280x720;
+    report.first_frame_warm_ms = report.webgl2.first_frame_warm_ms;
+    await page.goto(base + '?rpm=3050&backend=webgl2');
+    await waitFor(page, (s) => s.frames_drawn > 2, 60000, 'frames');
+    check('webgl2: frames are drawn into the canvas directly', (await page.evaluate(() => window.ballpass.state())).present === 'canvas', report.webgl2.present);
     await page.mouse.click(30, 12);
-    const [download] = await Promise.all([
-      page.waitForEvent('download', { timeout: 30000 }),
-      page.keyboard.press('F12'),
-    ]);
-    const shotPath = path.join(outDir, 'download-' + download.suggestedFilename());
-    await download.saveAs(shotPath);
-    const png = fs.readFileSync(shotPath);
-    const stDl = await pixelStats(page, png);
-    check('F12 downloads the canvas as a PNG with the bearing in it, upright', download.suggestedFilename() === 'ballpass.png'
-      && png.subarray(1, 4).toString() === 'PNG' && stDl.width === 1280 && stDl.colours > 300 && stDl.green > 300
-      && stDl.green_mean_y > stDl.grey_mean_y + 50, { name: download.suggestedFilename(), bytes: png.length, ...stDl });
     // "listen": the live vibration through Web Audio (the clicks above gave the page the user
     // activation a browser asks for before it plays sound).
     await page.evaluate(() => window.ballpass.set_listen(true));
@@ -198,12 +241,6 @@ try {
     check('record clip downloads a video of the page (WebM or MP4, 3 s, more than 20 kB)',
       (webm && clipDl.suggestedFilename() === 'ballpass.webm' || mp4 && clipDl.suggestedFilename() === 'ballpass.mp4')
         && clip.length > 20000 && clip.length === sc.clip.bytes && sc.clip.seconds > 3 && /clip: ballpass/.test(sc.status ?? ''), report.clip);
-    check('no console errors', errors.length === 0, errors.slice(0, 5));
-    // Time to first frame with a warm cache.
-    await page.reload();
-    const s4 = await waitFor(page, (s) => s.first_frame_ms !== null && s.frames_drawn > 0, 60000, 'the first frame after a reload');
-    report.first_frame_warm_ms = s4.first_frame_ms;
-    console.log(`time to first frame (warm cache): ${s4.first_frame_ms.toFixed(0)} ms`);
     // The simulated diagnosis of a faulty bearing, in a Web Worker.
     await page.goto(base + '?preset=6203-outer-race-fault&rpm=3050&backend=webgl2');
     await waitFor(page, (s) => s.frames_drawn > 2, 60000, 'frames');
@@ -253,47 +290,43 @@ try {
         check('present=copy draws through the surface texture, upright', sp.present === 'copy' && sc.green > 300 && sc.green_mean_y > sc.grey_mean_y + 50, { present: sp.present, ...sc });
       }
     }
-    // Invalid link parameters are shown with the validator's message.
-    await page.goto(base + '?set=shaft.mass_kg=-1&backend=webgl2');
-    const s5 = await waitFor(page, (s) => s.frames_drawn > 2, 60000, 'frames');
-    check('an invalid link parameter is shown with its key and limit', /shaft\.mass_kg/.test(s5.error ?? ''), s5.error);
   });
-  // 2. WebGPU (best effort, reported).
-  try {
-    await session(webgpu, '', async (page, errors) => {
-      await page.goto(base + '?rpm=2500');
-      const s = await waitFor(page, (s) => s.frames_drawn >= 10 || (s.error && !s.backend), 30000, '10 frames on WebGPU');
-      const shot = await page.screenshot();
-      fs.writeFileSync(path.join(outDir, 'page-webgpu.png'), shot);
-      const st = await pixelStats(page, shot);
-      report.webgpu = { backend: s.backend, adapter: s.adapter, frames: s.frames_drawn, error: s.error, colours: st.colours, console_errors: errors.slice(0, 3) };
-    });
-  } catch (e) {
-    report.webgpu = { failed: String(e).slice(0, 300) };
-  }
-  console.log(`WebGPU (not gated): ${JSON.stringify(report.webgpu)}`);
+  // 2. WebGPU on SwiftShader's Vulkan: the same checks.
+  await session('webgpu', webgpu, false, async (page) => {
+    await backendChecks(page, 'webgpu');
+  });
   // 3. WebGL2 rasterised by Mesa's llvmpipe (ANGLE's GL-EGL backend over the Mesa that the
-  // native tests use) instead of Chromium's own SwiftShader: the frame rate of the same page,
-  // measured as the present=canvas figure above (reported, not gated: a browser setting).
-  try {
-    await session([...common, '--use-angle=gl-egl', '--ignore-gpu-blocklist'], '', async (page, errors) => {
-      await page.goto(base + '?rpm=2500&backend=webgl2');
-      const s = await waitFor(page, (s) => s.frames_drawn >= 20 || (s.error && !s.backend), 60000, '20 frames on llvmpipe');
-      await sleep(3000);
-      const pa = await page.evaluate(() => window.ballpass.state());
-      await sleep(5000);
-      const pb = await page.evaluate(() => window.ballpass.state());
-      const shot = await page.screenshot();
-      fs.writeFileSync(path.join(outDir, 'page-llvmpipe.png'), shot);
-      const st = await pixelStats(page, shot);
-      report.llvmpipe = { adapter: s.adapter, present: s.present, fps: (pb.frames_drawn - pa.frames_drawn) / 5,
-        upright_with_balls: st.green > 300 && st.grey > 300 && st.green_mean_y > st.grey_mean_y + 50,
-        colours: st.colours, console_errors: errors.slice(0, 3) };
-    });
-  } catch (e) {
-    report.llvmpipe = { failed: String(e).slice(0, 300) };
-  }
-  console.log(`WebGL2 on Mesa llvmpipe (not gated): ${JSON.stringify(report.llvmpipe)}`);
+  // native tests use) instead of Chromium's own SwiftShader: it draws, upright, and its frame
+  // rate is measured as above.
+  await session('llvmpipe', llvmpipe, false, async (page) => {
+    await page.goto(base + '?rpm=2500&backend=webgl2');
+    const s = await waitFor(page, (s) => s.frames_drawn >= 20 || (s.error && !s.backend), 60000, '20 frames on llvmpipe');
+    await sleep(3000);
+    const pa = await page.evaluate(() => window.ballpass.state());
+    await sleep(5000);
+    const pb = await page.evaluate(() => window.ballpass.state());
+    const shot = await page.screenshot();
+    fs.writeFileSync(path.join(outDir, 'page-llvmpipe.png'), shot);
+    const st = await pixelStats(page, shot);
+    report.llvmpipe = { adapter: s.adapter, present: s.present, fps: (pb.frames_drawn - pa.frames_drawn) / 5, ...st };
+    check('llvmpipe: the page draws on Mesa\'s llvmpipe, upright with loaded balls below',
+      s.backend === 'webgl2' && /llvmpipe/i.test(s.adapter ?? '') && st.green > 300 && st.grey > 300 && st.green_mean_y > st.grey_mean_y + 50, report.llvmpipe);
+    console.log(`llvmpipe: ${report.llvmpipe.fps.toFixed(1)} frames/s`);
+  });
+  // 4. Neither WebGPU nor WebGL2: the page says so in words, where the canvas would be.
+  await session('no graphics', noGraphics, true, async (page, errors) => {
+    await page.goto(base + '?rpm=2500');
+    const s = await waitFor(page, (s) => s.error !== null, 30000, 'the page to give up drawing');
+    await sleep(500);
+    const text = await page.evaluate(() => document.getElementById('loading')?.innerText ?? '');
+    const shot = await page.screenshot();
+    fs.writeFileSync(path.join(outDir, 'page-no-graphics.png'), shot);
+    const st = await pixelStats(page, shot);
+    report.no_graphics = { error: s.error, text: text.slice(0, 200), frames: s.frames_drawn, colours: st.colours, console_errors: errors.length };
+    check('no graphics: the page says in words that the browser offers neither WebGPU nor WebGL2, and what to do',
+      s.frames_drawn === 0 && /neither WebGPU nor WebGL2/.test(text) && /Chrome, Edge, Firefox or Safari/.test(text)
+        && /hardware \(graphics\) acceleration/.test(text) && st.colours > 2, report.no_graphics);
+  });
 } catch (e) {
   check('the browser test ran', false, String(e));
 } finally {

@@ -150,6 +150,12 @@ pub fn save_state(state: &UiState) {
 /// The native loop paces itself (the present mode decides).
 pub const BROWSER_PACES_FRAMES: bool = false;
 
+/// Usages a surface's texture takes beyond what its capabilities report: natively the
+/// capabilities are the whole truth.
+pub fn surface_usages_beyond_caps(_gpu: &crate::render::Gpu) -> egui_wgpu::wgpu::TextureUsages {
+    egui_wgpu::wgpu::TextureUsages::empty()
+}
+
 /// A window's frames go to its surface: there is no page canvas natively.
 pub fn canvas_texture(
     _gpu: &crate::render::Gpu,

@@ -197,6 +197,19 @@ pub fn save_state(state: &UiState) {
 /// The browser paces the canvas itself: the surface asks for vsync there.
 pub const BROWSER_PACES_FRAMES: bool = true;
 
+/// Usages a surface's texture takes beyond what its capabilities report: on WebGPU, COPY_DST.
+/// A WebGPU canvas texture takes any usage its format allows (the spec's
+/// `GPUCanvasConfiguration.usage`), but wgpu reports RENDER_ATTACHMENT alone for it; without
+/// COPY_DST the kept panels cannot be copied into the frame and every panel is drawn every
+/// frame (measured: 11.2 frames/s against WebGL2's 16.8 on SwiftShader, the panel cache off).
+pub fn surface_usages_beyond_caps(gpu: &crate::render::Gpu) -> wgpu::TextureUsages {
+    if gpu.adapter.get_info().backend == wgpu::Backend::BrowserWebGpu {
+        wgpu::TextureUsages::COPY_DST
+    } else {
+        wgpu::TextureUsages::empty()
+    }
+}
+
 /// The page's canvas as the frame's target, unless the page asked for the copy path
 /// (`present=copy`) or the backend is not WebGL; see [`canvas_texture_of`].
 pub fn canvas_texture(

@@ -139,7 +139,7 @@ impl App {
                 self.gfx = Some(g);
             }
             Err(e) => {
-                let msg = format!("ballpass cannot draw: {e:#}");
+                let msg = cannot_draw_message(&e);
                 web_sys::console::error_1(&msg.clone().into());
                 crate::web::hook::update(|h| h.error = Some(msg));
             }
@@ -271,3 +271,22 @@ pub fn run(app: App) -> anyhow::Result<()> {
     el.spawn_app(app);
     Ok(())
 }
+
+/// What the page says when it cannot draw: where the browser gives it neither WebGPU nor WebGL2
+/// (blocked, switched off, or too old), that in words with what a student can do, the details
+/// after; any other failure as it is.
+fn cannot_draw_message(e: &anyhow::Error) -> String {
+    match e.downcast_ref::<crate::render::RenderError>() {
+        Some(crate::render::RenderError::NoAdapter(details)) => {
+            format!("{NO_GRAPHICS_WORDS} (details: {details})")
+        }
+        _ => format!("ballpass cannot draw: {e:#}"),
+    }
+}
+
+/// The first sentences of the page's message when the browser offers no graphics.
+pub const NO_GRAPHICS_WORDS: &str = "ballpass cannot draw in this browser: it offers the page \
+     neither WebGPU nor WebGL2, and the bearing, its spectrum and the waterfall are drawn with \
+     one of them. Open the link in a current Chrome, Edge, Firefox or Safari; if that is what \
+     you use, turn on hardware (graphics) acceleration in its settings, or ask whoever looks \
+     after this computer whether WebGL is blocked.";
