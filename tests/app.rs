@@ -305,11 +305,19 @@ fn a_measured_record_opens_beside_the_simulation() {
     assert!(h.state().0.measured().is_none());
 }
 
-/// The "listen" toggle: on a machine with a sound card the sound starts and stops
-/// with it; without one (CI) it says so, switches itself off and the app goes on — never a
-/// panic, never a frozen frame.
+/// The "listen" toggle plays: with ALSA's default PCM set to its null device
+/// (`tests/support/alsa-null.conf`, set before anything in this process opens ALSA) the stream
+/// opens on any machine, the sound runs through a speed change and stops with the toggle; the
+/// toggle never blocks the frame. (Underruns are printed, not bounded: the null device asks for
+/// samples as fast as the callback returns; the sound's continuity through a speed change is
+/// tested on `LiveAudio` itself, in `analysis::audio`.) Without a sound card the toggle says
+/// why and switches itself off: `tests/audio.rs`.
 #[test]
-fn listen_toggle_plays_or_says_why_not() {
+fn listen_toggle_plays_through_the_null_device() {
+    let conf =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/support/alsa-null.conf");
+    // SAFETY: no other test of this binary reads the environment or opens ALSA.
+    unsafe { std::env::set_var("ALSA_CONFIG_PATH", &conf) };
     let mut c = Controller::new(UiState::default(), false);
     c.state.listen = true;
     let t0 = std::time::Instant::now();
@@ -318,26 +326,26 @@ fn listen_toggle_plays_or_says_why_not() {
         t0.elapsed() < std::time::Duration::from_secs(2),
         "the toggle blocks"
     );
-    if c.listening() {
-        // Half a second of playback through a speed change. (The underruns are printed, not
-        // bounded: ALSA's null device, the only output on a machine without a sound card, asks
-        // for samples as fast as the callback returns; the sound's continuity through a speed
-        // change is tested on `LiveAudio` itself, in `analysis::audio`.)
-        std::thread::sleep(std::time::Duration::from_millis(250));
-        c.state.scenario.operation.shaft_speed_rpm = 2000.0;
-        c.handle(ballpass::ui::UiAction::ScenarioEdited);
-        c.tick(0.01);
-        std::thread::sleep(std::time::Duration::from_millis(250));
-        let under = c.listen_underruns().unwrap();
-        eprintln!("listening: {under} underrun callbacks in 0.5 s");
-        c.state.listen = false;
-        c.tick(0.01);
-        assert!(!c.listening());
-    } else {
-        let e = c.error().unwrap_or_default().to_string();
-        assert!(e.contains("audio"), "{e}");
-        assert!(!c.state.listen, "the toggle switched itself off");
-    }
+    assert!(
+        c.listening(),
+        "no sound through the null device: {:?}",
+        c.error()
+    );
+    std::thread::sleep(std::time::Duration::from_millis(250));
+    c.state.scenario.operation.shaft_speed_rpm = 2000.0;
+    c.handle(ballpass::ui::UiAction::ScenarioEdited);
+    c.tick(0.01);
+    std::thread::sleep(std::time::Duration::from_millis(250));
+    let under = c.listen_underruns().expect("listening");
+    eprintln!("listening: {under} underrun callbacks in 0.5 s");
+    assert!(
+        c.listening(),
+        "the sound stopped at the speed change: {:?}",
+        c.error()
+    );
+    c.state.listen = false;
+    c.tick(0.01);
+    assert!(!c.listening());
     c.tick(0.01);
 }
 

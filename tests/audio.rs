@@ -133,3 +133,28 @@ fn a_faulty_bearing_knocks() {
     let _ = std::fs::remove_file(&out);
     assert!(kurtosis(&x) > 5.0, "kurtosis {}", kurtosis(&x));
 }
+
+/// The "listen" toggle without a sound card (`tests/support/alsa-none.conf`: no PCM at all,
+/// set before anything in this process opens ALSA): it says so in the app's error line, switches
+/// itself off and the app goes on — no panic, no frozen frame. (With one: `tests/app.rs`.)
+#[test]
+fn listen_without_a_sound_card_says_why() {
+    use ballpass::app::controller::Controller;
+    use ballpass::ui::UiState;
+    let conf = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/support/alsa-none.conf");
+    // SAFETY: no other test of this binary reads the environment or opens ALSA.
+    unsafe { std::env::set_var("ALSA_CONFIG_PATH", &conf) };
+    let mut c = Controller::new(UiState::default(), false);
+    c.state.listen = true;
+    let t0 = std::time::Instant::now();
+    c.tick(0.01);
+    assert!(
+        t0.elapsed() < std::time::Duration::from_secs(2),
+        "the toggle blocks"
+    );
+    assert!(!c.listening(), "playing with no PCM configured");
+    let e = c.error().unwrap_or_default().to_string();
+    assert!(e.contains("audio"), "{e}");
+    assert!(!c.state.listen, "the toggle switched itself off");
+    c.tick(0.01);
+}

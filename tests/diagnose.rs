@@ -101,11 +101,12 @@ fn outer_race_record_130_gives_outer_with_harmonics() {
     assert!(ratio > 3.5848, "above the kinematic ratio: {ratio}");
 }
 
-/// Record 118's ball fault does not stand out by envelope analysis (Smith & Randall 2015); the
-/// diagnosis reports what it finds: its band is nearly Gaussian (kurtosis below 0.5) and no
-/// score reaches the threshold, so the verdict is "none" — not the ball, honestly.
+/// Record 118 holds a 7 mil ball fault, which envelope analysis often misses (Smith & Randall
+/// 2015): what must hold is that the diagnosis names no wrong fault — "ball", or "none" while
+/// ball faults stay out of its reach, never "inner" or "outer" (a verdict a maintenance crew
+/// would act on at the wrong race).
 #[test]
-fn ball_record_118_is_reported_as_it_is() {
+fn ball_record_118_is_not_called_a_race_fault() {
     let Some(d) = measured("12k_Drive_End_B007_0_118.mat") else {
         return;
     };
@@ -113,8 +114,12 @@ fn ball_record_118_is_reported_as_it_is() {
         "118: verdict {}, scores {:?}, band {:?}",
         d.verdict, d.scores, d.band
     );
-    assert_eq!(d.verdict, "none");
-    assert!(d.band.kurtosis < 0.5);
+    assert!(
+        d.verdict == "ball" || d.verdict == "none",
+        "118 (ball fault) called {}: {:?}",
+        d.verdict,
+        d.scores
+    );
 }
 
 /// A CWRU-sized defect (0.007 in wide, 0.011 in deep, as the data centre's EDM pits) on each

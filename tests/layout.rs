@@ -288,14 +288,22 @@ fn line_labels_never_collide_on_the_faulty_presets() {
                         "{what}: label {t} at {r:?} outside the right panel {right:?}"
                     );
                 }
-                if key == SPECTRUM_LABELS {
-                    let names: Vec<&str> = placed.iter().map(|p| p.0.as_str()).collect();
-                    for needed in ["BPF", "f_x", "f_y", "BPFO", "BPFI", "2·BSF"] {
-                        assert!(
-                            names.contains(&needed),
-                            "{what}: the spectrum has no {needed} label: {names:?}"
-                        );
-                    }
+                // Labels that must be there, so that "no overlap" is not passed by having none.
+                let names: Vec<&str> = placed.iter().map(|p| p.0.as_str()).collect();
+                let needed: &[&str] = if key == SPECTRUM_LABELS {
+                    &["BPF", "f_x", "f_y", "BPFO", "BPFI", "2·BSF"]
+                } else {
+                    // The BPF lines, the x mode's frequency and the speed where they cross (3×BPF
+                    // gives way where the plot is short).
+                    &["BPF", "2×BPF", "f_x = ", "critical speed "]
+                };
+                for needed in needed {
+                    assert!(
+                        names
+                            .iter()
+                            .any(|n| n == needed || needed.ends_with(' ') && n.starts_with(needed)),
+                        "{what}: {key} has no {needed} label: {names:?}"
+                    );
                 }
             }
         }

@@ -150,7 +150,19 @@ fn every_lesson_step_holds() {
                     .simulated_diagnosis()
                     .cloned()
                     .expect("the window's");
-                assert_eq!(app.diagnosis.verdict, d.verdict, "{at}");
+                // The button's job diagnosed the lesson's own scenario at its speed (its label
+                // says so) and gives the step's stated verdict (the lesson file's, not the
+                // function's own answer again).
+                let c = &h.state().0;
+                let (name, rpm) = (c.scenario().name.clone(), c.state.target_rpm());
+                assert!(
+                    app.label.contains(&name) && app.label.contains(&format!("{rpm:.0} rpm")),
+                    "{at}: the job diagnosed {:?}, not {name} at {rpm:.0} rpm",
+                    app.label
+                );
+                if let Some(v) = &step.verdict {
+                    assert_eq!(&app.diagnosis.verdict, v, "{at}: the app's job");
+                }
                 h.run_steps(2);
             }
             // It renders headless (panels, the window when there is one): a frame of many
@@ -166,11 +178,30 @@ fn every_lesson_step_holds() {
                     std::path::PathBuf::from(dir).join(format!("lesson-{name}-{}.png", i + 1));
                 ballpass::export::png::write_png(&path, size, &px).unwrap();
             }
-            let colours: std::collections::HashSet<[u8; 3]> = px
-                .chunks(4)
-                .map(|p| [p[0] & 0xf0, p[1] & 0xf0, p[2] & 0xf0])
-                .collect();
-            assert!(colours.len() > 40, "{at}: {} colours", colours.len());
+            // What the frame must hold, by colour and place (1280×800): in the 3D view
+            // (x 285–845, y 40–570) the outer ring's beige over more than 20 000 pixels and the
+            // loaded balls' green over more than 300; in the live spectrum (x 850–1280, y
+            // 40–340) the x trace's blue and the y trace's orange over more than 200 each
+            // (measured: ring 28 000–86 000, green 600–3 900, blue 320–5 700, orange
+            // 320–3 200; a window over the view, as the diagnosis opens, hides part of it).
+            let in_view = [285, 845, 40, 570];
+            let in_spectrum = [850, 1280, 40, 340];
+            let ring = census(&px, size, in_view, |r, g, b| {
+                r > 200 && g > 195 && b > 170 && r - b > 10 && r - b < 50
+            });
+            let loaded = census(&px, size, in_view, |r, g, b| {
+                g > 140 && g > r + 60 && g > b + 50
+            });
+            let x_trace = census(&px, size, in_spectrum, |r, g, b| {
+                b > 180 && b > r + 80 && g > 100
+            });
+            let y_trace = census(&px, size, in_spectrum, |r, g, b| {
+                r > 200 && g > 90 && g < 190 && b < 110
+            });
+            assert!(
+                ring > 20_000 && loaded > 300 && x_trace > 200 && y_trace > 200,
+                "{at}: ring {ring}, loaded balls {loaded}, x trace {x_trace}, y trace {y_trace} pixels"
+            );
         }
         // Past the last step "next" stays there; "end lesson" ends it.
         h.state_mut().0.handle(UiAction::LessonStep(1));
@@ -181,6 +212,20 @@ fn every_lesson_step_holds() {
         h.state_mut().0.handle(UiAction::EndLesson);
         assert!(h.state().0.lesson().is_none());
     }
+}
+
+/// Pixels of the RGBA frame `px` (`size`) inside `[x0, x1, y0, y1]` whose colour passes `pred`.
+fn census(
+    px: &[u8],
+    size: [u32; 2],
+    [x0, x1, y0, y1]: [u32; 4],
+    pred: impl Fn(i32, i32, i32) -> bool,
+) -> usize {
+    let w = size[0] as usize;
+    (y0 as usize..y1 as usize)
+        .flat_map(|y| (x0 as usize..x1 as usize).map(move |x| (y * w + x) * 4))
+        .filter(|&i| pred(i32::from(px[i]), i32::from(px[i + 1]), i32::from(px[i + 2])))
+        .count()
 }
 
 /// The numbers the resonance lesson's text states, from the simulation: the y amplitude at the

@@ -347,9 +347,39 @@ mod tests {
         assert!(through == direct, "the diagnosis changed through JSON");
         assert_eq!(through.diagnosis.verdict, "outer");
         assert!(!through.diagnosis.envelope_spectrum.amplitude.is_empty());
+        // "outer" tells the fault from health: the healthy preset's job says "none".
+        let (mh, sh) = preset("6203-polymer-hybrid");
+        let healthy = run_job(
+            &mh,
+            &sh,
+            &Job::Diagnosis { rpm: 3050.0 },
+            1,
+            &|_, _| {},
+            &cancel,
+        )
+        .unwrap()
+        .into_diagnosis()
+        .unwrap();
+        assert_eq!(
+            healthy.diagnosis.verdict, "none",
+            "{:?}",
+            healthy.diagnosis.scores
+        );
         let record = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("../shared/data/cwru/12k_Drive_End_IR007_0_105.mat");
-        if let Ok(bytes) = std::fs::read(&record) {
+        let bytes = std::fs::read(&record);
+        if bytes.is_err() {
+            eprintln!(
+                "{} is absent: the measured job is not checked",
+                record.display()
+            );
+            assert!(
+                std::env::var_os("CI").is_none(),
+                "CI: the shared CWRU record {} is missing",
+                record.display()
+            );
+        }
+        if let Ok(bytes) = bytes {
             let (m6205, s6205) = preset("6205-2rs-steel");
             let measured = |source| {
                 let job = Job::Measured {

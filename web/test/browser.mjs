@@ -249,6 +249,13 @@ try {
     const sd = await waitFor(page, (s) => /simulated diagnosis|diagnosis:/.test((s.status ?? '') + (s.error ?? '')), 120000, 'the diagnosis');
     report.diagnosis = { seconds: (Date.now() - t2) / 1000, status: sd.status, error: sd.error };
     check('the simulated diagnosis of the outer-race fault runs in a worker and says outer', /simulated diagnosis: outer/.test(sd.status ?? ''), report.diagnosis);
+    // ... and it tells the fault from health: the healthy default preset says none.
+    await page.goto(base + '?rpm=3050&backend=webgl2');
+    await waitFor(page, (s) => s.frames_drawn > 2, 60000, 'frames');
+    await page.evaluate(() => window.ballpass.diagnose());
+    const sh = await waitFor(page, (s) => /simulated diagnosis|diagnosis:/.test((s.status ?? '') + (s.error ?? '')), 120000, 'the healthy diagnosis');
+    report.diagnosis_healthy = { status: sh.status, error: sh.error };
+    check('the simulated diagnosis of the healthy default preset says none', /simulated diagnosis: none/.test(sh.status ?? ''), report.diagnosis_healthy);
     // A measured CWRU record opened through the file dialog, compared in a worker.
     // As the native tests: the data set beside the repository, or BALLPASS_CWRU_DIR.
     const record = path.join(path.resolve(process.env.BALLPASS_CWRU_DIR ?? '../shared/data/cwru'), '12k_Drive_End_IR007_0_105.mat');

@@ -10,7 +10,10 @@ use std::sync::Arc;
 
 use ballpass_core::bearing::{DefectKind, DefectProfile};
 use ballpass_core::physics::{BearingModel, Simulation};
-use ballpass_core::scenario::{DefectFile, MaterialSpec, Scenario, ScenarioError, ScenarioFile};
+use ballpass_core::scenario::params::{Key, MaterialKey, ParamKey};
+use ballpass_core::scenario::{
+    DefectFile, MaterialSpec, Scenario, ScenarioError, ScenarioFile, fmt_num,
+};
 use ballpass_core::sim::ModalSummary;
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
@@ -187,6 +190,14 @@ fn scenario_with_signal() -> impl Strategy<Value = (ScenarioFile, u64)> {
     })
 }
 
+/// Why a run stopped: its message, and the state it stopped in (whether finite, and the
+/// largest ball deflection there by the balls' own readout, m).
+struct Stop {
+    message: String,
+    finite: bool,
+    max_deflection_m: f64,
+}
+
 /// Runs `model` from its static equilibrium at `rpm` for `duration_s` (at most `max_steps`).
 fn runs(
     model: Arc<BearingModel>,
@@ -194,36 +205,85 @@ fn runs(
     rpm: f64,
     duration_s: f64,
     max_steps: usize,
-) -> Result<(), String> {
+) -> Result<(), Stop> {
     let mut sim = Simulation::with_displacement(Arc::clone(&model), start[0], start[1]);
     sim.set_shaft_speed_rpm(rpm);
     let n = ((duration_s / model.time_step_s) as usize).clamp(1, max_steps);
-    sim.run(n, |_| {}).map_err(|e| e.to_string())
+    sim.run(n, |_| {}).map_err(|e| Stop {
+        message: e.to_string(),
+        finite: sim.state().iter().all(|v| v.is_finite()),
+        max_deflection_m: sim
+            .ball_contacts()
+            .iter()
+            .map(|b| b.deflection_m)
+            .fold(f64::NEG_INFINITY, f64::max),
+    })
 }
 
-/// Every violation names a key of the scenario.
-fn names_keys(e: &ScenarioError) -> Result<(), String> {
-    match e {
-        ScenarioError::Invalid { violations, .. } => {
-            for v in violations {
-                let known = [
-                    "geometry.",
-                    "materials.",
-                    "shaft.",
-                    "operation.",
-                    "solver.",
-                    "defect.",
-                    "contact.",
-                    "signal.",
-                ];
-                if !known.iter().any(|k| v.key.starts_with(k)) {
-                    return Err(format!("a refusal that names no key: {v}"));
-                }
-            }
-            Ok(())
-        }
-        other => Err(format!("not a validation refusal: {other}")),
+/// A physical stop is what its message says: the state is finite and a ball is deflected past
+/// the contact model's limit (2 % of the ball diameter) by the balls' own readout, and the
+/// message gives that deflection and the limit in µm, and the keys to change.
+fn physical_stop(stop: &Stop, model: &BearingModel) -> Result<(), String> {
+    let m = &stop.message;
+    if !stop.finite {
+        return Err(format!("a stop with a non-finite state: {m}"));
     }
+    if stop.max_deflection_m.is_nan() || stop.max_deflection_m <= model.max_deflection_m {
+        return Err(format!(
+            "stopped with every ball within the limit ({:.3} µm ≤ {:.3} µm): {m}",
+            stop.max_deflection_m * 1e6,
+            model.max_deflection_m * 1e6
+        ));
+    }
+    let on_ball = format!("puts {:.2} µm on a ball", stop.max_deflection_m * 1e6);
+    let limit = format!("limit of {:.2} µm", model.max_deflection_m * 1e6);
+    if !(m.contains(&on_ball) && m.contains(&limit)) {
+        return Err(format!(
+            "the message does not give \"{on_ball}\" and \"{limit}\": {m}"
+        ));
+    }
+    for key in [Key::LoadXN, Key::ShaftMassKg, Key::ShaftDampingNSPerM] {
+        if !m.contains(key.name()) {
+            return Err(format!("the message names no {key}: {m}"));
+        }
+    }
+    Ok(())
+}
+
+/// Every violation names a key of the parameter table that the file has (a numeric key, with
+/// the file's own value of it shown; a defect's ball index; a material by name or inline key).
+fn names_keys(e: &ScenarioError, file: &ScenarioFile) -> Result<(), String> {
+    let ScenarioError::Invalid { violations, .. } = e else {
+        return Err(format!("not a validation refusal: {e}"));
+    };
+    for v in violations {
+        if let Ok(k) = v.key.parse::<ParamKey>() {
+            let has = k.get(file).map(fmt_num);
+            let optional_absent = has.is_none() && v.value.is_empty();
+            if !(optional_absent || v.value.is_empty() || has.as_deref() == Some(v.value.as_str()))
+            {
+                return Err(format!(
+                    "a refusal of {} = {} where the file has {has:?}: {v}",
+                    v.key, v.value
+                ));
+            }
+            continue;
+        }
+        let parts: Vec<&str> = v.key.split('.').collect();
+        let known = match parts.as_slice() {
+            ["defect", n, "ball"] => n.parse::<usize>().is_ok_and(|n| n < file.defects.len()),
+            ["materials", which] => ["ball", "inner_race", "outer_race"].contains(which),
+            ["materials", which, key] => {
+                ["ball", "inner_race", "outer_race"].contains(which)
+                    && MaterialKey::parse(key).is_some()
+            }
+            _ => false,
+        };
+        if !known {
+            return Err(format!("a refusal that names no key of the table: {v}"));
+        }
+    }
+    Ok(())
 }
 
 proptest! {
@@ -237,7 +297,7 @@ proptest! {
     fn accepted_scenarios_run_and_refusals_name_keys((file, _seed) in scenario_with_signal()) {
         match Scenario::check(&file, "random") {
             Err(e) => {
-                if let Err(msg) = names_keys(&e) {
+                if let Err(msg) = names_keys(&e, &file) {
                     prop_assert!(false, "{msg}\n{file:#?}");
                 }
             }
@@ -258,15 +318,18 @@ proptest! {
                             "a sensor signal that is not finite\n{file:#?}"
                         ),
                         Err(e) => {
+                            // The same stop as the plain run's below, reached through the
+                            // sensor chain: its message is the divergence's own.
                             let e = e.to_string();
                             prop_assert!(
-                                e.contains("limit") && e.contains("shaft.load_x_n"),
+                                e.contains("beyond the contact model's limit") && e.contains(Key::LoadXN.name()),
                                 "the sensor run stopped naming no key: {e}\n{file:#?}"
                             );
                         }
                     }
                 }
-                if let Err(e) = runs(Arc::clone(&model), [eq.x, eq.y], rpm, 0.02, 20_000) {
+                if let Err(stop) = runs(Arc::clone(&model), [eq.x, eq.y], rpm, 0.02, 20_000) {
+                    let e = &stop.message;
                     let quarter = Arc::new(model.with_time_step_s(model.time_step_s / 4.0));
                     match runs(quarter, [eq.x, eq.y], rpm, 0.02, 80_000) {
                         Ok(()) => prop_assert!(
@@ -278,14 +341,66 @@ proptest! {
                             // Physical: the dynamics took a ball past the contact model's limit
                             // (impacts of a rattling shaft, a resonance, a deep defect), which no
                             // static check foresees; the run stops and says what to change.
-                            prop_assert!(
-                                e.contains("limit") && e.contains("shaft.load_x_n"),
-                                "a physical stop that names no key: {e}"
-                            );
+                            if let Err(msg) = physical_stop(&stop, &model) {
+                                prop_assert!(false, "{msg}\n{file:#?}");
+                            }
                         }
                     }
                 }
             }
+        }
+    }
+}
+
+prop_compose! {
+    /// A random scenario with a random `[signal]` and, half the time, one of its three
+    /// materials typed in (an inline table) instead of named.
+    fn scenario_for_save()(
+        (mut f, _seed) in scenario_with_signal(),
+        which in 0..6usize,
+        e in log_uniform(1e8, 1e12),
+        nu in 0.0..0.49f64,
+        sy in log_uniform(1e6, 1e10),
+        rho in log_uniform(500.0, 20_000.0),
+    ) -> ScenarioFile {
+        let inline = MaterialSpec::Inline(ballpass_core::bearing::MaterialProps {
+            youngs_modulus_pa: e,
+            poisson_ratio: nu,
+            yield_strength_pa: sy,
+            density_kg_m3: rho,
+        });
+        match which {
+            0 => f.materials.ball = inline,
+            1 => f.materials.inner_race = inline,
+            2 => f.materials.outer_race = inline,
+            _ => {}
+        }
+        f
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: std::env::var("BALLPASS_PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(400),
+        failure_persistence: None,
+        .. ProptestConfig::default()
+    })]
+
+    /// The app's Save and Open: every file whose fields validate — defects, `[signal]` and
+    /// inline materials included — written as TOML and read back is the same file, and still
+    /// validates (the fuzz target's round trip, here over generated accepted files, which
+    /// `cargo test` runs; the fuzz regressions are all refused before it).
+    #[test]
+    fn saved_files_read_back_the_same(file in scenario_for_save()) {
+        if Scenario::check_fields(&file, "random").is_ok() {
+            let saved = file.to_toml_string().expect("a valid file serialises");
+            let back = ScenarioFile::from_toml_str(&saved, "saved.toml", &[])
+                .map_err(|e| TestCaseError::fail(format!("the saved file does not parse: {e}\n{saved}")))?;
+            prop_assert_eq!(&back, &file, "Save changed the file:\n{}", saved);
+            prop_assert!(
+                Scenario::check_fields(&back, "saved.toml").is_ok(),
+                "the saved file no longer validates:\n{}", saved
+            );
         }
     }
 }
