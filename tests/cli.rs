@@ -424,6 +424,17 @@ fn sweep_compares_healthy_and_faulty() {
     }
 }
 
+/// The JSON `ballpass ARGS` prints (it must succeed).
+fn json_of(args: &[&str]) -> serde_json::Value {
+    let out = ballpass(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("json")
+}
+
 /// `runup` and `spectrum --envelope` run and print what the README shows.
 #[test]
 fn runup_and_envelope_commands() {
@@ -444,7 +455,24 @@ fn runup_and_envelope_commands() {
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
     let ridge = v["ridge_rpm"]["x"].as_f64().expect("ridge");
-    assert!((2950.0..3200.0).contains(&ridge), "ridge at {ridge}");
+    // Where the ridge must be: at the speed where the BPF meets f_x (from `modal`), give or
+    // take the frames' spacing (`resolution_rpm`), moved down by the damped peak's offset
+    // (r = √(1 − 2ζ²): ζ² of the speed) and up by the resonance's build-up time, about
+    // 2/(ζ ω_x) s, at the ramp's 250 rpm/s. (Measured: 3062.5 rpm in a 3034.9–3081.4 window.)
+    let modal = json_of(&["modal", "--json"]);
+    let crossing = modal["bpf_crossing_rpm"]["x"].as_f64().expect("crossing");
+    let zeta = modal["damping_ratio"]["x"].as_f64().expect("ζ");
+    let omega = std::f64::consts::TAU * modal["natural_frequencies_hz"]["x"].as_f64().expect("f_x");
+    let frames = v["resolution_rpm"].as_f64().expect("resolution");
+    let build_up = 2.0 / (zeta * omega) * (3300.0 - 2800.0) / 2.0;
+    let (lo, hi) = (
+        crossing * (1.0 - zeta * zeta) - frames,
+        crossing + frames + build_up,
+    );
+    assert!(
+        (lo..=hi).contains(&ridge),
+        "ridge at {ridge}, expected {lo:.1}–{hi:.1} rpm"
+    );
     let out = ballpass(&[
         "--preset",
         "6203-inner-race-fault",

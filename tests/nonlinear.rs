@@ -281,7 +281,18 @@ fn poincare_command_reports_class_and_exponent() {
     assert_eq!(v["period"], 1);
     assert_eq!(v["points"].as_array().map(Vec::len), Some(60));
     let l = v["lyapunov"]["exponent_per_s"].as_f64().expect("λ");
-    assert!(l < -20.0 && l > -30.0, "{l}");
+    // Theory: with the damping c·I on the mass M, x = e^{−ct/2M} y turns the variational
+    // equations about a stable periodic orbit into an undamped Hill system, whose exponents
+    // have zero real part: every Floquet exponent is −c/(2M) exactly (−24.41 1/s here). The
+    // Benettin estimate over 60 periods differs by the perturbation norm's swing within a
+    // period over the record's length; 2 % covers it (measured 0.27 %).
+    let s = ballpass::scenario::Scenario::from_preset("6203-polymer-hybrid", &[]).expect("preset");
+    let sh = &s.assembly.shaft;
+    let theory = -(sh.damping_n_s_per_m + sh.support_damping_n_s_per_m) / (2.0 * sh.mass_kg);
+    assert!(
+        (l / theory - 1.0).abs() < 0.02,
+        "λ₁ = {l}, −c/(2M) = {theory}"
+    );
 }
 
 /// `ballpass bifurcation --png`: both branches' colours are drawn, and the CSV holds both

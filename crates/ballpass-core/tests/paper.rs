@@ -59,13 +59,45 @@ fn y_natural_frequency_is_a_consequence() {
     let free = free_vibration(&m, 2.0).expect("free vibration");
     let free_y = free.y_hz.expect("a y line");
     assert!((free_y - fy).abs() < 0.1, "free f_y = {free_y}");
-    // Over one ball-pass period the y stiffness swings widely: 153.2–179.3 Hz.
+    // Over one ball-pass period the y stiffness swings widely: 153.2–179.3 Hz, between the
+    // two symmetric cage positions, a ball at the bottom (cage angle 0) and two balls
+    // straddling it (π/Z), both among the 72 sampled. At each the shaft sinks straight down
+    // and the balls within ±90° carry δ_j = δ₀ cos θ_j, so the frequencies have closed forms
+    // (as in `pinned_figures_match_closed_forms`, not through the program's solvers); 1e-6
+    // relative covers the Newton solver's residual.
     let (lo, hi) = range_over_ball_pass(&m, 72).expect("range");
+    let closed = |cage: f64| {
+        let z = m.ball_count;
+        let thetas: Vec<f64> = (0..z)
+            .map(|j| cage + std::f64::consts::TAU * j as f64 / z as f64)
+            .filter(|t| t.cos() > 0.0)
+            .collect();
+        let s52: f64 = thetas.iter().map(|t| t.cos().powf(2.5)).sum();
+        let s12: f64 = thetas
+            .iter()
+            .map(|t| t.cos().sqrt() * t.sin().powi(2))
+            .sum();
+        let k = m.law.radial_stiffness;
+        let delta0 = (m.force_x_n / (k * s52)).powf(2.0 / 3.0);
+        let f = |kk: f64| (kk / m.mass_kg).sqrt() / std::f64::consts::TAU;
+        (
+            f(1.5 * k * delta0.sqrt() * s52),
+            f(1.5 * k * delta0.sqrt() * s12),
+        )
+    };
+    let (fx0, fy0) = closed(0.0);
+    let (fx1, fy1) = closed(std::f64::consts::PI / m.ball_count as f64);
+    assert!((hi.y / fy0 - 1.0).abs() < 1e-6, "{hi:?}: closed form {fy0}");
+    assert!((lo.y / fy1 - 1.0).abs() < 1e-6, "{lo:?}: closed form {fy1}");
     assert!(
-        (lo.y - 153.2).abs() < 0.1 && (hi.y - 179.29).abs() < 0.05,
-        "{lo:?} {hi:?}"
+        (fy1 - 153.2).abs() < 0.05 && (fy0 - 179.29).abs() < 0.01,
+        "{fy1} {fy0}"
     );
-    assert!(hi.x - lo.x < 0.5, "x barely varies: {lo:?} {hi:?}");
+    // x barely varies: the closed forms' two x frequencies bound its range.
+    assert!(
+        (hi.x - lo.x - (fx0 - fx1).abs()).abs() < 1e-6 * fx0,
+        "x range {lo:?}–{hi:?}, closed forms {fx1}–{fx0}"
+    );
 }
 
 /// The mass was found by `calibrate`, not typed: calibration from another starting mass lands
