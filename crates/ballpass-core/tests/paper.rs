@@ -1,8 +1,10 @@
 //! The seed paper's headline results, reproduced by the default preset.
 //!
 //! Only the shaft mass was chosen (so that f_x = 212.40 Hz); f_y and both resonance speeds are
-//! consequences of the model. The pinned values below are what the model gives; their tolerances
-//! allow for floating-point differences between machines, not for modelling changes.
+//! consequences of the model. The figures the model gives (f_y, the ball-pass range, the static
+//! deflection, Stribeck's ratio) are checked against closed forms that do not go through the
+//! program's solvers, with tolerances set by the solver's residual; the published ones against
+//! the paper, with tolerances said beside them.
 
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
