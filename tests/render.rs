@@ -303,14 +303,85 @@ fn spectrum_panel_has_plot_pixels() {
     );
 }
 
+/// What the reference frame must show, checked on every render and before a reference may be
+/// rewritten (`UPDATE_SNAPSHOTS`): the outer ring's beige in the 3D view (its extent gives the
+/// bearing's centre and outer radius in pixels), the loaded balls' green below the centre and
+/// the unloaded balls' grey above it (gravity loads the lower balls), and the x and y traces
+/// of the live spectrum (blue, orange) in the right panel. Returns the ring's outer radius, px.
+fn reference_content(px: &[u8], size: [u32; 2]) -> Result<f64, String> {
+    let (w, h) = (size[0] as usize, size[1] as usize);
+    let at = |x: usize, y: usize| -> Rgba {
+        let i = 4 * (y * w + x);
+        [px[i], px[i + 1], px[i + 2], px[i + 3]]
+    };
+    let beige = |c: Rgba| {
+        let (r, g, b) = (c[0] as i32, c[1] as i32, c[2] as i32);
+        r > 200 && g > 195 && b > 170 && r - b > 10 && r - b < 50
+    };
+    // The 3D view lies between the side panels: x 22–66 % of the width.
+    let (vx0, vx1) = (w * 22 / 100, w * 66 / 100);
+    let (mut x_lo, mut x_hi, mut y_lo, mut y_hi, mut n) = (usize::MAX, 0, usize::MAX, 0, 0usize);
+    for y in 0..h * 3 / 4 {
+        for x in vx0..vx1 {
+            if beige(at(x, y)) {
+                (x_lo, x_hi, y_lo, y_hi) = (x_lo.min(x), x_hi.max(x), y_lo.min(y), y_hi.max(y));
+                n += 1;
+            }
+        }
+    }
+    if n < 2000 {
+        return Err(format!("no outer ring in the 3D view ({n} beige pixels)"));
+    }
+    let (cx, cy) = ((x_lo + x_hi) as f64 / 2.0, (y_lo + y_hi) as f64 / 2.0);
+    let radius = (x_hi - x_lo).max(y_hi - y_lo) as f64 / 2.0;
+    let (mut gy, mut gn, mut ey, mut en) = (0.0, 0usize, 0.0, 0usize);
+    for y in y_lo..=y_hi {
+        for x in x_lo..=x_hi {
+            let (dx, dy) = (x as f64 - cx, y as f64 - cy);
+            if dx.hypot(dy) > radius {
+                continue;
+            }
+            let c = at(x, y);
+            if is_green(c) {
+                gy += dy;
+                gn += 1;
+            } else if is_grey_ball(c) && !beige(c) {
+                ey += dy;
+                en += 1;
+            }
+        }
+    }
+    let (g_mean, e_mean) = (gy / gn.max(1) as f64, ey / en.max(1) as f64);
+    if gn < 300 || g_mean < 0.3 * radius || e_mean > g_mean - 0.3 * radius {
+        return Err(format!(
+            "loaded balls (green, {gn} px, mean {g_mean:.1} px below the centre) are not below \
+             the unloaded ones (grey, {en} px, mean {e_mean:.1} px) in a ring of radius {radius:.1} px"
+        ));
+    }
+    let near = |c: Rgba, t: [i32; 3]| (0..3).all(|k| (c[k] as i32 - t[k]).abs() < 30);
+    let (mut xs, mut ys) = (0, 0);
+    for y in h * 5 / 100..h * 45 / 100 {
+        for x in w * 67 / 100..w {
+            let c = at(x, y);
+            xs += usize::from(near(c, [80, 170, 255]));
+            ys += usize::from(near(c, [255, 150, 60]));
+        }
+    }
+    if xs < 100 || ys < 100 {
+        return Err(format!("the live spectrum's traces: x {xs}, y {ys} pixels"));
+    }
+    Ok(radius)
+}
+
 /// The default preset at t = 0.5 s, 960×540, 3D view and panels, against the reference image,
-/// and its ball colours counted.
+/// its content checked on its own ([`reference_content`]) and its ball colours counted.
 ///
-/// Tolerance: a pixel differs when a channel differs by more than 24 of 255, and up to 0.5 % of
-/// the pixels may differ. What limits it: llvmpipe's rasterisation varies with its SIMD width
-/// (the CPU) and LLVM version at triangle edges and in egui's anti-aliased text, a pixel or two
-/// wide, while the physics and the layout are deterministic. A real change (a moved ball, a
-/// missing panel, another colour) changes far more than 0.5 %.
+/// Tolerance: a pixel differs when a channel differs by more than 24 of 255, and the differing
+/// pixels must number less than half of one ball's disc (its radius in pixels from the ring's:
+/// r_ball = r_ring · D / outside diameter), so that a ball moved, recoloured or missing fails.
+/// What else differs: llvmpipe's rasterisation varies with its SIMD width (the CPU) and LLVM
+/// version at triangle edges and in egui's anti-aliased text, a pixel or two wide, while the
+/// physics and the layout are deterministic.
 #[test]
 fn reference_image() {
     let size = [960, 540];
@@ -321,6 +392,10 @@ fn reference_image() {
     let px = hl.render(&mut state, &data).expect("render");
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots");
     let reference = dir.join("default_preset_t0.5.png");
+    let ring_px = reference_content(&px, size).unwrap_or_else(|e| {
+        write_png(&dir.join("default_preset_t0.5-actual.png"), size, &px).expect("actual");
+        panic!("the frame does not show what it must ({e}); wrote -actual.png");
+    });
     if std::env::var("UPDATE_SNAPSHOTS").is_ok() {
         write_png(&reference, size, &px).expect("write reference");
         return;
@@ -353,11 +428,18 @@ fn reference_image() {
         }
     }
     let frac = differing as f64 / (size[0] * size[1]) as f64;
-    // The 0.5 % budget is larger than all the loaded balls together (about 0.39 % of this
-    // frame), so colours are also counted: the green of loaded balls (with the legend's and the
-    // table's dots and the spectrum's BPF lines, which are the same in both) and the grey of
-    // unloaded ones must be within 10 % of the reference's counts. Recolouring every ball
-    // moves the green count by about half.
+    let d = &s.geometry;
+    let od = d.outside_diameter_m.unwrap_or(0.04);
+    let ball_px = ring_px * d.ball_diameter_m / od;
+    let budget = 0.5 * std::f64::consts::PI * ball_px * ball_px;
+    eprintln!(
+        "reference: {differing} pixels differ (budget {budget:.0}: half a ball of radius \
+         {ball_px:.1} px in a ring of {ring_px:.1} px)"
+    );
+    // Colours are also counted: the green of loaded balls (with the legend's and the table's
+    // dots and the spectrum's BPF lines, which are the same in both) and the grey of unloaded
+    // ones must be within 10 % of the reference's counts. Recolouring every ball moves the
+    // green count by about half.
     let count = |px: &[u8], f: fn(Rgba) -> bool| {
         px.chunks_exact(4)
             .filter(|c| f([c[0], c[1], c[2], c[3]]))
@@ -367,12 +449,13 @@ fn reference_image() {
         .iter()
         .map(|f| count(&px, *f) / count(refimg.as_raw(), *f).max(1.0))
         .find(|r| (r - 1.0).abs() > 0.10);
-    if frac > 0.005 || colours_off.is_some() {
+    if differing as f64 >= budget || colours_off.is_some() {
         write_png(&dir.join("default_preset_t0.5-actual.png"), size, &px).expect("actual");
         write_png(&dir.join("default_preset_t0.5-difference.png"), size, &diff).expect("diff");
         panic!(
-            "{:.2} % of pixels differ from {} (tolerance 0.5 %), ball-colour count ratio {:?} \
-             (tolerance 10 %); wrote -actual.png and -difference.png beside it",
+            "{differing} pixels ({:.3} %) differ from {} (tolerance {budget:.0}, half a ball), \
+             ball-colour count ratio {:?} (tolerance 10 %); wrote -actual.png and \
+             -difference.png beside it",
             100.0 * frac,
             reference.display(),
             colours_off
