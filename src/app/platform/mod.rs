@@ -27,3 +27,45 @@ pub mod listen;
 
 /// The localStorage key of the browser build's settings.
 pub const STORAGE_KEY: &str = "ballpass.state";
+
+/// The settings saved in `text` (from `origin`: the file, or localStorage), or why they are
+/// not used: text that is not the settings' JSON (the parser's line and column). Keys missing
+/// from an older save take their defaults; a saved scenario is kept as it was, valid or not
+/// (the app validates it as any edit and shows what is wrong).
+pub fn parse_state(text: &str, origin: &str) -> Result<crate::ui::UiState, String> {
+    serde_json::from_str(text).map_err(|e| {
+        format!("{origin}: not ballpass's settings ({e}); the default settings are used")
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_state;
+    use crate::ui::UiState;
+
+    /// Saved settings come back as they were; an older save missing keys takes the defaults;
+    /// a corrupt save is refused with where and why, not dropped in silence.
+    #[test]
+    fn saved_settings_come_back_or_say_why_not() {
+        let mut s = UiState::default();
+        s.scenario.operation.shaft_speed_rpm = 2345.0;
+        s.scenario.shaft.mass_kg = 0.7;
+        let text = serde_json::to_string(&s).unwrap();
+        assert_eq!(parse_state(&text, "state.json").unwrap(), s);
+        assert_eq!(parse_state("{}", "state.json").unwrap(), UiState::default());
+        let e = parse_state(
+            &text[..text.len() / 2],
+            "/home/u/.config/ballpass/state.json",
+        )
+        .unwrap_err();
+        assert!(
+            e.contains("/home/u/.config/ballpass/state.json") && e.contains("line 1"),
+            "{e}"
+        );
+        let e = parse_state("{\"scenario\": 3}", "state.json").unwrap_err();
+        assert!(
+            e.contains("state.json") && e.contains("default settings"),
+            "{e}"
+        );
+    }
+}

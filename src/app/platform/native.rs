@@ -123,10 +123,24 @@ pub fn state_path() -> Option<PathBuf> {
     Some(base.join("ballpass").join("state.json"))
 }
 
-/// The saved settings, if there are readable ones.
+/// The saved settings, if there are usable ones; a file that cannot be read or used is said
+/// on stderr (the app then starts with the defaults and replaces it when it next saves).
 pub fn load_state() -> Option<UiState> {
-    let text = std::fs::read_to_string(state_path()?).ok()?;
-    serde_json::from_str(&text).ok()
+    let path = state_path()?;
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return None,
+        Err(e) => {
+            eprintln!(
+                "warning: {}: {e}; the default settings are used",
+                path.display()
+            );
+            return None;
+        }
+    };
+    super::parse_state(&text, &path.display().to_string())
+        .map_err(|e| eprintln!("warning: {e}"))
+        .ok()
 }
 
 /// Saves the settings, completely or not at all; failures are reported on stderr, not fatal.

@@ -175,10 +175,13 @@ fn storage() -> Option<web_sys::Storage> {
     web_sys::window()?.local_storage().ok()?
 }
 
-/// The saved settings, if there are readable ones.
+/// The saved settings, if there are usable ones; saved ones that cannot be used are said on
+/// the console (the page then starts with the defaults and replaces them when it next saves).
 pub fn load_state() -> Option<UiState> {
     let text = storage()?.get_item(super::STORAGE_KEY).ok()??;
-    serde_json::from_str(&text).ok()
+    super::parse_state(&text, &format!("localStorage[{:?}]", super::STORAGE_KEY))
+        .map_err(|e| web_sys::console::warn_1(&format!("ballpass: {e}").into()))
+        .ok()
 }
 
 /// Saves the settings; failures (storage full or disabled) are reported on the console.
