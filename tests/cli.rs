@@ -610,3 +610,106 @@ fn no_preload_means_no_natural_frequency_and_says_so() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
     assert!(v["free_vibration_hz"]["x"].is_null(), "{v}");
 }
+
+/// `calibrate --json`: the mass that puts f_x at the target, and the target reached; the
+/// preset's 0.61458 kg for the paper's 212.40 Hz, a lighter shaft for a higher target (the
+/// contact stiffens with the gravity load, so f ∝ 1/√M only roughly: the order is checked, not
+/// the ratio).
+#[test]
+fn calibrate_json_reaches_its_target() {
+    let paper = json_of(&["calibrate", "--json"]);
+    assert_eq!(paper["target_fx_hz"].as_f64(), Some(212.4));
+    let m = paper["mass_kg"].as_f64().expect("mass");
+    assert!((m - 0.61458).abs() < 5e-6, "{paper}");
+    let fx = paper["natural_frequencies_hz"]["x"].as_f64().expect("f_x");
+    assert!((fx / 212.4 - 1.0).abs() < 1e-9, "{paper}");
+    let high = json_of(&["calibrate", "--fx-hz", "230", "--json"]);
+    let fx = high["natural_frequencies_hz"]["x"].as_f64().expect("f_x");
+    assert!((fx / 230.0 - 1.0).abs() < 1e-9, "{high}");
+    assert!(high["mass_kg"].as_f64().expect("mass") < m, "{high}");
+}
+
+/// `bench --quick --json`: every figure consistent with the others it is made of (steps per
+/// second and nanoseconds per step, the sweep's steps over its seconds, the slowdowns against
+/// the healthy Hertz case, the ratio to the stated C reference).
+#[test]
+fn bench_json_is_consistent() {
+    let v = json_of(&["bench", "--quick", "--json"]);
+    let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-9;
+    let steps = v["step"].as_array().expect("step cases");
+    assert!(steps.len() >= 5, "{v}");
+    let ns: Vec<f64> = steps
+        .iter()
+        .map(|c| {
+            let ns = c["ns_per_step"].as_f64().expect("ns");
+            assert!(
+                close(c["steps_per_s"].as_f64().expect("rate"), 1e9 / ns),
+                "{c}"
+            );
+            ns
+        })
+        .collect();
+    assert_eq!(steps[0]["case"], "healthy, Hertz");
+    let slow = v["slowdown_vs_healthy_hertz"]
+        .as_array()
+        .expect("slowdowns");
+    assert_eq!(slow.len(), ns.len());
+    for (s, n) in slow.iter().zip(&ns) {
+        let s = s.as_f64().expect("slowdown");
+        assert!((s - (n / ns[0] - 1.0)).abs() < 1e-9, "{s} vs {n}/{}", ns[0]);
+    }
+    let c = v["reference_steps_per_s"]["c_scalar_one_core"]
+        .as_f64()
+        .expect("C reference");
+    assert!(
+        close(
+            v["ratio_to_c_reference"].as_f64().expect("ratio"),
+            1e9 / ns[0] / c
+        ),
+        "{v}"
+    );
+    let p = &v["paper_sweep"];
+    let rate = p["rk4_steps"].as_f64().expect("steps") / p["seconds"].as_f64().expect("s");
+    assert!(close(p["steps_per_s"].as_f64().expect("rate"), rate), "{p}");
+}
+
+/// `soak --json` over two seconds: no panic, frames drawn, actions taken, the growth the
+/// settled memory's final over its baseline, the peak at least every sample, samples in time
+/// order.
+#[test]
+fn soak_json_is_consistent() {
+    let v = json_of(&["soak", "--duration-s", "2", "--seed", "3", "--json"]);
+    assert_eq!(v["panics"], 0, "{v}");
+    assert!(v["frames"].as_u64().expect("frames") > 10, "{v}");
+    let actions: u64 = v["actions"]
+        .as_object()
+        .expect("actions")
+        .values()
+        .map(|n| n.as_u64().expect("count"))
+        .sum();
+    assert!(actions > 0, "{v}");
+    let (base, fin, peak) = (
+        v["baseline_rss_mb"].as_f64().expect("baseline"),
+        v["final_rss_mb"].as_f64().expect("final"),
+        v["peak_rss_mb"].as_f64().expect("peak"),
+    );
+    assert!(
+        (v["growth"].as_f64().expect("growth") - fin / base).abs() < 1e-9,
+        "{v}"
+    );
+    let samples = v["memory"].as_array().expect("memory");
+    let mut last = -1.0;
+    for s in samples {
+        let t = s["time_s"].as_f64().expect("time");
+        assert!(t > last, "{samples:?}");
+        last = t;
+        assert!(
+            s["rss_mb"].as_f64().expect("rss") <= peak + 1e-9,
+            "{s} above the peak {peak}"
+        );
+    }
+    assert!(
+        v["max_frame_ms"].as_f64() >= v["p99_frame_ms"].as_f64(),
+        "{v}"
+    );
+}
