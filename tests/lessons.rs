@@ -271,3 +271,67 @@ fn the_resonance_lesson_says_what_the_model_does() {
     let (x2, _) = at(1500.0, 2.0);
     assert!(x2 > x1, "2×BPF {x2} over BPF {x1} at 1500 rpm");
 }
+
+/// Every frequency a lesson's text states, against the textbook kinematics (Harris, contact
+/// angle 0, outer race still) computed here from the preset file's D, d_m and Z — not through
+/// the program's `Kinematics` — and printed to the text's own decimals: f_c = (f_s/2)(1 − D/d_m),
+/// BPF = BPFO = Z f_c, BPFI = Z (f_s − f_c), 2·BSF = (d_m/D) f_s (1 − (D/d_m)²), FTF = f_c.
+#[test]
+fn the_lessons_figures_are_the_textbook_kinematics() {
+    let text_of = |lesson: &str| -> (String, f64, f64, f64) {
+        let l = Lesson::load(lesson).unwrap();
+        let f = ballpass::scenario::ScenarioFile::from_preset(&l.preset, &[]).unwrap();
+        let g = &f.geometry;
+        let text: String = l.steps.iter().map(|s| s.text.replace('\n', " ")).collect();
+        (
+            text,
+            g.ball_diameter_m / g.pitch_diameter_m,
+            g.ball_count as f64,
+            g.pitch_diameter_m / g.ball_diameter_m,
+        )
+    };
+    let has = |text: &str, s: String| assert!(text.contains(&s), "the lesson does not say {s:?}");
+    // The ball-pass lesson: the default preset at 1000 and 2000 rpm.
+    let (t, gamma, z, _) = text_of("ball-pass");
+    let fs = 1000.0 / 60.0;
+    let fc = fs / 2.0 * (1.0 - gamma);
+    has(&t, format!("f_s = 1000/60 = {fs:.2} Hz"));
+    has(&t, format!("f_c = (f_s/2)(1 − D/d_m) = {fc:.2} Hz"));
+    has(&t, format!("BPF = {:.2} Hz", z * fc));
+    has(&t, format!("BPF = {:.1} Hz", z * fc));
+    has(&t, format!("BPF = {:.2} Hz", 2.0 * z * fc));
+    has(&t, format!("BPF = {:.2} f_s", z / 2.0 * (1.0 - gamma)));
+    // The spalls lesson: the CWRU 6205 at 1797 rpm.
+    let (t, gamma, z, ratio) = text_of("spalls");
+    let fs = 1797.0 / 60.0;
+    let fc = fs / 2.0 * (1.0 - gamma);
+    has(
+        &t,
+        format!("BPFO = Z f_c = {:.1} Hz ({:.3} f_s)", z * fc, z * fc / fs),
+    );
+    has(
+        &t,
+        format!(
+            "BPFI = Z (f_s − f_c) = {:.1} Hz ({:.3} f_s)",
+            z * (fs - fc),
+            z * (fs - fc) / fs
+        ),
+    );
+    has(&t, format!("± f_s = ± {fs:.2} Hz"));
+    has(
+        &t,
+        format!("2·BSF = {:.1} Hz", ratio * fs * (1.0 - gamma * gamma)),
+    );
+    has(&t, format!("FTF = {fc:.1} Hz"));
+    // The resonance lesson: the BPF at its speeds, and the speed where the BPF meets f_y.
+    let (t, gamma, z, _) = text_of("resonance");
+    let bpf = |rpm: f64| z / 2.0 * (1.0 - gamma) * rpm / 60.0;
+    has(&t, format!("At 2500 rpm the BPF is {:.1} Hz", bpf(2500.0)));
+    has(&t, format!("At 3050 rpm the BPF is {:.1} Hz", bpf(3050.0)));
+    has(&t, format!("At 1500 rpm the BPF ({:.1} Hz)", bpf(1500.0)));
+    has(&t, format!("2×BPF = {:.0} Hz", 2.0 * bpf(1500.0)));
+    has(
+        &t,
+        format!("{:.0} rpm where the BPF equals 179.3 Hz", 179.3 / bpf(1.0)),
+    );
+}
