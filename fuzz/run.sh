@@ -35,16 +35,18 @@ printf 'shaft.mass_kg=-5\ncontact.model=kogut-etsion\nsolver.time_step_s=1e-12\n
 printf 't,x\n0,0.1\n0.0001,0.2\n0.0002,-0.1\n' > corpus/measured/seed-csv2
 printf '0.1\n0.2\n-0.3\n' > corpus/measured/seed-csv1
 python3 -c "import wave; w = wave.open('corpus/measured/seed-wav', 'wb'); w.setnchannels(2); w.setsampwidth(2); w.setframerate(12000); w.writeframes(bytes(range(64))); w.close()" 2>/dev/null || true
+# MAT v7 (compressed), structs, cells and a matrix, as SciPy's MATLAB writer writes them.
+cp ../crates/ballpass-core/tests/data/mat/seed_*.mat corpus/measured/
 if [ -f ../../shared/data/cwru/normal_0_97.mat ]; then
   head -c 4096 ../../shared/data/cwru/12k_Drive_End_IR007_0_105.mat > corpus/measured/seed-mat
   tail -c 256 ../../shared/data/cwru/12k_Drive_End_IR007_0_105.mat >> corpus/measured/seed-mat-tail
 fi
 
-# A dictionary of the format's words: every key and table name in the presets and the README's
-# key table, the material names, the defect kinds and the contact laws.
+# A dictionary of the format's words: every key and table name in the presets and the
+# key table (docs/scenario.md), the material names, the defect kinds and the contact laws.
 {
   grep -ohE '^[a-z_]+ *=|^\[+[a-z_]+\]+' ../assets/presets/*.toml | sed -E 's/ *=$//' | sort -u
-  grep -oE '^\| `[a-z_.0-9]+`' ../README.md | sed -E 's/^\| `//; s/`$//' | sort -u
+  { grep -ohE '^\| `[a-z_.0-9]+`' ../docs/scenario.md || true; } | sed -E 's/^\| `//; s/`$//' | sort -u
   grep -oE '^\[[A-Za-z0-9_-]+\]' ../assets/materials.toml | tr -d '[]'
   printf '%s\n' outer inner ball rectangular half-sine hertz jackson-green kogut-etsion \
     indentation flattening seed-paper '[[defect]]' '=' '.' '{' '}' '"'

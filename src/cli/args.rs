@@ -195,7 +195,7 @@ pub struct SpectrumArgs {
     /// same speed (default preset then: 6205-2rs-steel, the CWRU bearing).
     #[arg(long, value_name = "FILE")]
     pub measured: Option<PathBuf>,
-    /// Channel of the measured record: DE, FE, BA, a variable's name or a WAV channel.
+    /// Channel of the measured record: DE, FE, BA, a variable's name or path (rec.acc, c{1}, data(:,2)), or a WAV channel.
     #[arg(long, requires = "measured")]
     pub channel: Option<String>,
     /// Sampling rate of the measured record, Hz (where the file does not hold it).
@@ -233,12 +233,13 @@ pub struct SpectrumArgs {
 /// `ballpass diagnose`.
 #[derive(Debug, Clone, Args)]
 pub struct DiagnoseArgs {
-    /// A measured record: MATLAB v5 `.mat` (the CWRU files), WAV or CSV. Without it the
+    /// A measured record: a MATLAB `.mat` (v6 or v7, as `save` writes it), WAV or CSV. Without it the
     /// scenario is simulated at --rpm and its sensor signal diagnosed.
     #[arg(long, value_name = "FILE")]
     pub measured: Option<PathBuf>,
     /// Channel of the record: DE, FE or BA (a CWRU file's drive end, fan end, base), a
-    /// variable's name, or a WAV channel number. Default: DE (MAT), 0 (WAV).
+    /// variable's name or path (rec.acc, runs(2).acc, c{1}, data(:,2)), or a WAV channel
+    /// number. Default: DE, else the file's one long vector (MAT); 0 (WAV).
     #[arg(long)]
     pub channel: Option<String>,
     /// Sampling rate, Hz (needed where the file does not hold it; CWRU: 12000).

@@ -1,16 +1,22 @@
-//! MATLAB level-5 MAT-files (the CWRU bearing data's format), read without a dependency.
+//! MATLAB MAT-files as MATLAB writes them: level 5 (`save -v6`) and v7 (`save`'s default: the
+//! same format with each variable zlib-compressed), read by this module with `miniz_oxide` for
+//! the compression. v7.3 files are HDF5 and are refused with a message that says so.
 //!
 //! The format (MathWorks, "MAT-File Format", level 5): a 128-byte header (text, subsystem
 //! offset, version 0x0100, endian indicator "IM" for little-endian, "MI" for big-endian), then
 //! data elements, each an 8-byte tag (type, byte count) and its data padded to 8 bytes, or a
 //! "small" element whose tag's upper 16 bits hold the count and whose 4 data bytes follow in
-//! the tag. A variable is a `miMATRIX` element: array flags (its class), dimensions, name and
-//! the real part, in any numeric storage type. Compressed elements (`miCOMPRESSED`, MAT v7) and
-//! non-numeric classes (cells, structs, strings, sparse) are reported, not read.
+//! the tag. A variable is a `miMATRIX` element: array flags (its class), dimensions, name and,
+//! for a numeric class, the real part in any numeric storage type; a `miCOMPRESSED` element
+//! holds one `miMATRIX` element, zlib-compressed. Numeric arrays inside structs and cell arrays
+//! are read too and named by their path: `rec.acc` (a field of a 1×1 struct), `runs(2).acc` (of
+//! a struct array), `c{1}` (a cell's element), 1-based as in MATLAB. Strings, sparse arrays,
+//! objects and function handles are skipped.
 //!
-//! Every length is checked against what is left of the file before anything is allocated, so a
-//! truncated or hostile file is an error, never a panic or a huge allocation (fuzzed:
-//! `fuzz/fuzz_targets/measured.rs`).
+//! Every length is checked against what is left of the file before anything is allocated, a
+//! compressed variable is inflated to at most [`MAX_INFLATED_BYTES`], and nesting stops at
+//! [`MAX_DEPTH`] levels, so a truncated or hostile file is an error, never a panic or a huge
+//! allocation (fuzzed: `fuzz/fuzz_targets/measured.rs`).
 
 use super::MeasuredError;
 
@@ -25,6 +31,11 @@ pub struct Variable {
     /// Its values.
     pub values: Vec<f64>,
 }
+
+/// The most bytes one compressed variable may inflate to (1 GiB).
+pub const MAX_INFLATED_BYTES: usize = 1 << 30;
+/// The deepest nesting of structs and cells read.
+pub const MAX_DEPTH: usize = 16;
 
 const MI_INT8: u32 = 1;
 const MI_INT32: u32 = 5;
@@ -42,10 +53,20 @@ pub fn parse(bytes: &[u8]) -> Result<Vec<Variable>, MeasuredError> {
             bytes.len()
         )));
     }
+    // v7.3: an HDF5 file behind a MAT-style text header (the HDF5 signature at byte 512).
+    if bytes.starts_with(b"MATLAB 7.3 MAT-file")
+        || bytes.get(512..520) == Some(b"\x89HDF\r\n\x1a\n".as_slice())
+    {
+        return Err(bad(
+            "a MAT v7.3 file (HDF5), which this reader does not read: save it with -v7 or -v6 \
+             (MATLAB: save(file, vars, '-v7')), or export the channel to CSV"
+                .into(),
+        ));
+    }
     if !bytes.starts_with(b"MATLAB 5.0 MAT-file") {
         return Err(bad(
-            "not a MATLAB level-5 MAT-file (its header does not start with \"MATLAB 5.0 \
-             MAT-file\"; MAT v7.3 files are HDF5: save with -v7 or -v6)"
+            "not a MATLAB MAT-file (its header does not start with \"MATLAB 5.0 MAT-file\", \
+             as level 5 and v7 files do)"
                 .into(),
         ));
     }
@@ -67,18 +88,30 @@ pub fn parse(bytes: &[u8]) -> Result<Vec<Variable>, MeasuredError> {
     while r.pos + 8 <= bytes.len() {
         let at = r.pos;
         let (ty, data) = r.element()?;
+        let located = |e: String| bad(format!("{e} (element at byte {at})"));
         match ty {
-            MI_MATRIX => {
-                if let Some(v) =
-                    matrix(data, big).map_err(|e| bad(format!("{e} (element at byte {at})")))?
-                {
-                    out.push(v);
-                }
-            }
+            MI_MATRIX => matrix(data, big, None, 0, &mut out).map_err(located)?,
             MI_COMPRESSED => {
-                return Err(bad(
-                    "a compressed variable (MAT v7): save the file with -v6 to read it here".into(),
-                ));
+                let inflated = miniz_oxide::inflate::decompress_to_vec_zlib_with_limit(
+                    data,
+                    MAX_INFLATED_BYTES,
+                )
+                .map_err(|e| {
+                    located(format!(
+                        "a compressed variable that does not inflate ({:?}; at most {} \
+                                 bytes are read)",
+                        e.status, MAX_INFLATED_BYTES
+                    ))
+                })?;
+                let mut inner = Reader {
+                    bytes: &inflated,
+                    pos: 0,
+                    big,
+                };
+                let (ty, data) = inner.element().map_err(|e| located(e.to_string()))?;
+                if ty == MI_MATRIX {
+                    matrix(data, big, None, 0, &mut out).map_err(located)?;
+                }
             }
             _ => {}
         }
@@ -137,14 +170,37 @@ impl<'a> Reader<'a> {
             )));
         }
         let data = &self.bytes[start..start + n];
-        // Elements are padded to 8 bytes; the file's last one may end without its padding.
-        self.pos = (start + n.div_ceil(8) * 8).min(self.bytes.len().max(start + n));
+        // Elements are padded to 8 bytes (the file's last one may end without its padding),
+        // except compressed ones, which MATLAB writes back to back.
+        let padded = if first == MI_COMPRESSED {
+            n
+        } else {
+            n.div_ceil(8) * 8
+        };
+        self.pos = (start + padded).min(self.bytes.len().max(start + n));
         Ok((first, data))
     }
 }
 
-/// A `miMATRIX` element's variable, or `None` for a class that is not numeric.
-fn matrix(data: &[u8], big: bool) -> Result<Option<Variable>, String> {
+/// The numeric arrays of a `miMATRIX` element, appended to `out`: the element itself where its
+/// class is numeric, the fields of a struct and the elements of a cell array (recursively, to
+/// [`MAX_DEPTH`]); other classes add nothing. `path` names it where it is inside another (a
+/// field's or a cell's element's own name is empty).
+fn matrix(
+    data: &[u8],
+    big: bool,
+    path: Option<&str>,
+    depth: usize,
+    out: &mut Vec<Variable>,
+) -> Result<(), String> {
+    if data.is_empty() {
+        return Ok(()); // an empty field or cell
+    }
+    if depth > MAX_DEPTH {
+        return Err(format!(
+            "structs or cells nested deeper than {MAX_DEPTH} levels"
+        ));
+    }
     let mut r = Reader {
         bytes: data,
         pos: 0,
@@ -156,12 +212,6 @@ fn matrix(data: &[u8], big: bool) -> Result<Option<Variable>, String> {
         return Err("a variable without its array flags".into());
     }
     let class = r.u32_at_of(flags, 0) & 0xff;
-    let complex = r.u32_at_of(flags, 0) & 0x0800 != 0;
-    // mxDOUBLE_CLASS (6) … mxUINT64_CLASS (15) are numeric; cells, structs, objects, chars and
-    // sparse arrays are not read.
-    if !(6..=15).contains(&class) {
-        return Ok(None);
-    }
     let (ty, dims_b) = r.element().map_err(e)?;
     if ty != MI_INT32 || dims_b.len() < 8 {
         return Err("a variable without its dimensions".into());
@@ -178,23 +228,84 @@ fn matrix(data: &[u8], big: bool) -> Result<Option<Variable>, String> {
     if ty != MI_INT8 {
         return Err("a variable without its name".into());
     }
-    let name = String::from_utf8_lossy(name_b).into_owned();
-    let (ty, real) = r.element().map_err(e)?;
-    let values = numbers(ty, real, big).ok_or_else(|| {
-        format!("variable {name}: its values are stored as type {ty}, which is not numeric")
-    })?;
+    let own = String::from_utf8_lossy(name_b).into_owned();
+    let name = path.map_or(own, str::to_string);
     let count = dims
         .iter()
         .try_fold(1usize, |a, d| a.checked_mul(*d))
         .ok_or_else(|| format!("variable {name}: dimensions {dims:?} overflow"))?;
-    if values.len() != count {
-        return Err(format!(
-            "variable {name}: {} values for dimensions {dims:?}",
-            values.len()
-        ));
+    match class {
+        // mxCELL_CLASS: `count` miMATRIX elements, column-major.
+        1 => {
+            for k in 0..count {
+                let (ty, d) = r.element().map_err(e)?;
+                if ty == MI_MATRIX {
+                    matrix(
+                        d,
+                        big,
+                        Some(&format!("{name}{{{}}}", k + 1)),
+                        depth + 1,
+                        out,
+                    )?;
+                }
+            }
+            Ok(())
+        }
+        // mxSTRUCT_CLASS: the field names' length, the names, then each element's fields.
+        2 => {
+            let (ty, len_b) = r.element().map_err(e)?;
+            if ty != MI_INT32 || len_b.len() < 4 {
+                return Err(format!("struct {name} without its field-name length"));
+            }
+            let len = r.u32_at_of(len_b, 0) as usize;
+            let (ty, names_b) = r.element().map_err(e)?;
+            if ty != MI_INT8 || len == 0 || names_b.len() % len != 0 {
+                return Err(format!("struct {name} without its field names"));
+            }
+            if names_b.is_empty() {
+                return Ok(()); // a struct without fields holds nothing
+            }
+            let fields: Vec<String> = names_b
+                .chunks(len)
+                .map(|c| {
+                    let end = c.iter().position(|&b| b == 0).unwrap_or(c.len());
+                    String::from_utf8_lossy(&c[..end]).into_owned()
+                })
+                .collect();
+            for k in 0..count {
+                for f in &fields {
+                    let (ty, d) = r.element().map_err(e)?;
+                    let at = if count == 1 {
+                        format!("{name}.{f}")
+                    } else {
+                        format!("{name}({}).{f}", k + 1)
+                    };
+                    if ty == MI_MATRIX {
+                        matrix(d, big, Some(&at), depth + 1, out)?;
+                    }
+                }
+            }
+            Ok(())
+        }
+        // mxDOUBLE_CLASS (6) … mxUINT64_CLASS (15); chars, sparse arrays, objects and
+        // function handles are not read.
+        6..=15 => {
+            let (ty, real) = r.element().map_err(e)?;
+            let values = numbers(ty, real, big).ok_or_else(|| {
+                format!("variable {name}: its values are stored as type {ty}, which is not numeric")
+            })?;
+            if values.len() != count {
+                return Err(format!(
+                    "variable {name}: {} values for dimensions {dims:?}",
+                    values.len()
+                ));
+            }
+            // The imaginary part of a complex array, if any, follows: the real part is used.
+            out.push(Variable { name, dims, values });
+            Ok(())
+        }
+        _ => Ok(()),
     }
-    let _ = complex; // the imaginary part, if any, follows; the real part is what is used
-    Ok(Some(Variable { name, dims, values }))
 }
 
 impl Reader<'_> {

@@ -129,44 +129,155 @@ pub fn parse(bytes: &[u8], channel: Option<&str>) -> Result<Record, MeasuredErro
     }
 }
 
-/// The record's channel from a MAT-file's variables.
+/// Shortest vector the default channel choice takes for a signal.
+const MIN_SIGNAL_SAMPLES: usize = 100;
+
+/// "3000×2".
+fn dims_text(dims: &[usize]) -> String {
+    dims.iter()
+        .map(usize::to_string)
+        .collect::<Vec<_>>()
+        .join("×")
+}
+
+/// Whether `v` is a vector (at most one dimension above 1).
+fn is_vector(v: &mat::Variable) -> bool {
+    v.dims.iter().filter(|&&d| d > 1).count() <= 1
+}
+
+/// Column `k` (1-based) of a 2-D variable, `(:, k)`, or row `k`, `(k, :)`, as a variable of its
+/// own named as asked.
+fn slice_of(vars: &[mat::Variable], spec: &str) -> Option<Result<mat::Variable, MeasuredError>> {
+    let (name, rest) = spec.split_once('(')?;
+    let inner = rest.strip_suffix(')')?;
+    let v = vars.iter().find(|v| v.name == name)?;
+    let (a, b) = inner.split_once(',')?;
+    let (a, b) = (a.trim(), b.trim());
+    let bad = |w: String| Some(Err(MeasuredError::Format(w)));
+    let [rows, cols] = v.dims[..] else {
+        return bad(format!(
+            "{name} is {}: (:, k) and (k, :) pick from a 2-D matrix",
+            dims_text(&v.dims)
+        ));
+    };
+    let (column, k) = match (a, b) {
+        (":", k) => (true, k),
+        (k, ":") => (false, k),
+        _ => {
+            return bad(format!(
+                "channel {spec}: name a column, {name}(:,k), or a row, {name}(k,:)"
+            ));
+        }
+    };
+    let n = if column { cols } else { rows };
+    let Some(k) = k.parse::<usize>().ok().filter(|k| (1..=n).contains(k)) else {
+        return bad(format!(
+            "channel {spec}: {name} is {}; k must be in [1, {n}]",
+            dims_text(&v.dims)
+        ));
+    };
+    // Column-major: element (i, j) is values[j * rows + i].
+    let values: Vec<f64> = if column {
+        v.values[(k - 1) * rows..k * rows].to_vec()
+    } else {
+        (0..cols).map(|j| v.values[j * rows + k - 1]).collect()
+    };
+    Some(Ok(mat::Variable {
+        name: spec.to_string(),
+        dims: vec![values.len(), 1],
+        values,
+    }))
+}
+
+/// The record's channel from a MAT-file's variables: `channel` (DE, FE or BA of a CWRU file,
+/// a variable's name or path such as `rec.acc`, or a column `data(:,2)` of a matrix), or by
+/// default the CWRU drive end, else the one numeric vector of at least 100 samples.
 fn from_mat(vars: &[mat::Variable], channel: Option<&str>) -> Result<Record, MeasuredError> {
-    let names = || {
+    let candidates = || {
         vars.iter()
-            .map(|v| v.name.as_str())
+            .map(|v| format!("{} ({})", v.name, dims_text(&v.dims)))
             .collect::<Vec<_>>()
             .join(", ")
     };
     // The record number: from the RPM variable ("X105RPM" → "X105").
     let rpm_var = vars.iter().find(|v| v.name.ends_with("RPM"));
     let record = rpm_var.map(|v| v.name.trim_end_matches("RPM").to_string());
-    let channel = channel.unwrap_or("DE");
+    let cwru = |channel: &str| {
+        let suffix = format!("_{channel}_time");
+        let by_record = record
+            .as_ref()
+            .and_then(|r| vars.iter().find(|v| v.name == format!("{r}{suffix}")));
+        by_record.or_else(|| {
+            let mut all = vars.iter().filter(|v| v.name.ends_with(&suffix));
+            match (all.next(), all.next()) {
+                (Some(v), None) => Some(v),
+                _ => None,
+            }
+        })
+    };
+    let sliced;
     let var = match channel {
-        "DE" | "FE" | "BA" => {
-            let suffix = format!("_{channel}_time");
-            let by_record = record
-                .as_ref()
-                .and_then(|r| vars.iter().find(|v| v.name == format!("{r}{suffix}")));
-            by_record.or_else(|| {
-                let mut all = vars.iter().filter(|v| v.name.ends_with(&suffix));
-                match (all.next(), all.next()) {
-                    (Some(v), None) => Some(v),
-                    _ => None,
+        Some(c @ ("DE" | "FE" | "BA")) => cwru(c).ok_or_else(|| {
+            MeasuredError::Format(format!(
+                "no channel {c}{} (variables: {})",
+                record
+                    .as_ref()
+                    .map(|r| format!(" of record {r}"))
+                    .unwrap_or_default(),
+                candidates()
+            ))
+        })?,
+        Some(name) => match vars.iter().find(|v| v.name == name) {
+            Some(v) => v,
+            None => match slice_of(vars, name) {
+                Some(r) => {
+                    sliced = r?;
+                    &sliced
                 }
-            })
-        }
-        name => vars.iter().find(|v| v.name == name),
+                None => {
+                    return Err(MeasuredError::Format(format!(
+                        "no variable {name} (variables: {})",
+                        candidates()
+                    )));
+                }
+            },
+        },
+        None => match cwru("DE") {
+            Some(v) => v,
+            None => {
+                let long: Vec<&mat::Variable> = vars
+                    .iter()
+                    .filter(|v| is_vector(v) && v.values.len() >= MIN_SIGNAL_SAMPLES)
+                    .collect();
+                match long[..] {
+                    [v] => v,
+                    _ => {
+                        return Err(MeasuredError::Format(format!(
+                            "{} numeric vectors of at least {MIN_SIGNAL_SAMPLES} samples and no \
+                             CWRU drive-end channel: name the channel (--channel NAME, a path \
+                             such as rec.acc, or a column such as data(:,1)); variables: {}",
+                            long.len(),
+                            candidates()
+                        )));
+                    }
+                }
+            }
+        },
+    };
+    if !is_vector(var) {
+        let [rows, cols] = var.dims[..] else {
+            return Err(MeasuredError::Format(format!(
+                "variable {} is {}: a channel is a vector",
+                var.name,
+                dims_text(&var.dims)
+            )));
+        };
+        return Err(MeasuredError::Format(format!(
+            "variable {} is a {rows}×{cols} matrix, not one channel: name a column, {0}(:,1) … \
+             {0}(:,{cols}), or a row, {0}(1,:) … {0}({rows},:)",
+            var.name
+        )));
     }
-    .ok_or_else(|| {
-        MeasuredError::Format(format!(
-            "no channel {channel}{} (variables: {})",
-            record
-                .as_ref()
-                .map(|r| format!(" of record {r}"))
-                .unwrap_or_default(),
-            names()
-        ))
-    })?;
     if var.values.is_empty() {
         return Err(MeasuredError::Format(format!(
             "variable {} is empty",
