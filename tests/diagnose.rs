@@ -371,10 +371,18 @@ fn simulated_presets_get_truthful_verdicts_at_every_speed() {
         ("6201-polymer-hybrid", None),
         ("6205-polymer-hybrid", None),
         ("6205-2rs-steel", None),
+        ("6203-2rs-steel", None),
         ("6203-outer-race-fault", Some("outer")),
         ("6203-inner-race-fault", Some("inner")),
         ("6203-ball-fault", Some("ball")),
     ];
+    // Every shipped preset, so that a new one is not left out.
+    for (name, _) in ballpass::scenario::PRESETS {
+        assert!(
+            presets.iter().any(|(p, _)| p == name),
+            "{name} is not checked here"
+        );
+    }
     let speeds = [600.0, 1000.0, 1800.0, 2500.0, 3050.0, 4000.0];
     let cases: Vec<(&str, Option<&str>, f64)> = presets
         .iter()
@@ -428,7 +436,7 @@ fn simulated_presets_get_truthful_verdicts_at_every_speed() {
         }
         // The healthy presets without a [signal] noise say that a floor was added.
         let note = v["record"]["note"].as_str();
-        if *p != "6205-2rs-steel" {
+        if !p.ends_with("2rs-steel") {
             assert!(
                 note.is_some_and(|n| n.contains("0.05 m/s²")),
                 "{p}: {:?}",

@@ -170,3 +170,31 @@ fn run_up_ridge_matches_the_stepped_resonance() {
         r.resolution_rpm
     );
 }
+
+/// The CWRU bearings' fault frequencies as the data centre publishes them (multiples of the
+/// shaft speed): 6205-2RS JEM (drive end) BPFI 5.4152, BPFO 3.5848, FTF 0.39828, rolling
+/// element (2·BSF) 4.7135; 6203-2RS JEM (fan end) 4.9469, 3.0530, 0.3817, 3.9874. The presets'
+/// kinematics give them within 5·10⁻⁴ (the published ratios come from four-figure inch
+/// dimensions; measured: at most 3.4·10⁻⁴, the fan end's 2·BSF).
+#[test]
+fn cwru_presets_give_the_published_fault_frequencies() {
+    for (preset, [bpfi, bpfo, ftf, two_bsf]) in [
+        ("6205-2rs-steel", [5.4152, 3.5848, 0.39828, 4.7135]),
+        ("6203-2rs-steel", [4.9469, 3.0530, 0.3817, 3.9874]),
+    ] {
+        let s = Scenario::from_preset(preset, &[]).expect("preset");
+        let k = ballpass_core::physics::kinematics::Kinematics::new(&s.assembly.geometry);
+        let f = k.frequencies(60.0, 0.0); // 1 Hz shaft: the ratios themselves
+        for (name, got, published) in [
+            ("BPFI", f.bpfi_hz, bpfi),
+            ("BPFO", f.bpfo_hz, bpfo),
+            ("FTF", f.ftf_hz, ftf),
+            ("2·BSF", 2.0 * f.bsf_hz, two_bsf),
+        ] {
+            assert!(
+                (got - published).abs() < 5e-4,
+                "{preset} {name}: {got} against the published {published}"
+            );
+        }
+    }
+}

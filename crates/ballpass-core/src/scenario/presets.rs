@@ -48,6 +48,10 @@ pub const PRESETS: &[(&str, &str)] = &[
         "6205-2rs-steel",
         include_str!("../../../../assets/presets/6205-2rs-steel.toml"),
     ),
+    (
+        "6203-2rs-steel",
+        include_str!("../../../../assets/presets/6203-2rs-steel.toml"),
+    ),
 ];
 
 /// Looks up a preset's TOML text by name (case-insensitive).
