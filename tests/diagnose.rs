@@ -492,3 +492,65 @@ fn coinciding_fault_lines_are_named_together() {
     assert_eq!(v["verdict"], "inner", "{}", v["scores"]);
     assert_eq!(v["ambiguous_with"], serde_json::json!([]));
 }
+
+/// `diagnose --measured DIR`: the shared folder's four records at once (in parallel, the same
+/// settings as one at a time), one line each with its CWRU label from the file name, and the
+/// confusion table: 97 none, 105 inner, 130 outer, 118 (ball) not called a race fault, no wrong
+/// label; `--json` gives the array, each entry as the single record's answer plus file and label.
+#[test]
+fn a_folder_of_records_is_diagnosed_at_once() {
+    let Some(dir) = dir() else {
+        return;
+    };
+    let d = dir.to_str().expect("utf-8");
+    let out = ballpass(&["diagnose", "--measured", d, "--fs", "12000"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.starts_with("4 records, bearing 6205-2RS steel"),
+        "{text}"
+    );
+    assert!(text.contains("normal_0_97.mat: none"), "{text}");
+    assert!(text.contains("IR007_0_105.mat: inner"), "{text}");
+    assert!(text.contains("OR007@6_0_130.mat: outer"), "{text}");
+    assert!(text.contains("wrong labels: 0"), "{text}");
+    let v = json(&["diagnose", "--measured", d, "--fs", "12000", "--json"]);
+    let all = v.as_array().expect("an array");
+    assert_eq!(all.len(), 4);
+    for r in all {
+        let file = r["file"].as_str().expect("file");
+        let one = json(&["diagnose", "--measured", file, "--fs", "12000", "--json"]);
+        assert_eq!(r["verdict"], one["verdict"], "{file}");
+        assert_eq!(r["scores"], one["scores"], "{file}");
+        let label = r["label"].as_str().expect("label");
+        let verdict = r["verdict"].as_str().expect("verdict");
+        assert!(
+            verdict == label || verdict == "none",
+            "{file}: {label} called {verdict}"
+        );
+    }
+    // A record that cannot be read is said in its line, the others still run, and the exit
+    // code says that one failed.
+    let bad = std::env::temp_dir().join(format!("ballpass-bad-{}.mat", std::process::id()));
+    std::fs::write(&bad, b"MATLAB 5.0 MAT-file, broken").unwrap();
+    let normal = dir.join("normal_0_97.mat");
+    let out = ballpass(&[
+        "diagnose",
+        "--measured",
+        normal.to_str().unwrap(),
+        bad.to_str().unwrap(),
+        "--fs",
+        "12000",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(2), "{text}");
+    assert!(
+        text.contains("normal_0_97.mat: none") && text.contains("error:"),
+        "{text}"
+    );
+    std::fs::remove_file(&bad).ok();
+}

@@ -233,10 +233,13 @@ pub struct SpectrumArgs {
 /// `ballpass diagnose`.
 #[derive(Debug, Clone, Args)]
 pub struct DiagnoseArgs {
-    /// A measured record: a MATLAB `.mat` (v6 or v7, as `save` writes it), WAV or CSV. Without it the
-    /// scenario is simulated at --rpm and its sensor signal diagnosed.
-    #[arg(long, value_name = "FILE")]
-    pub measured: Option<PathBuf>,
+    /// A measured record: a MATLAB `.mat` (v6 or v7, as `save` writes it), WAV or CSV; or
+    /// several, and folders (their .mat, .wav and .csv files): each diagnosed, in parallel, one
+    /// line a record, with a confusion table where the file names carry CWRU labels (normal,
+    /// IR, OR, B). Without it the scenario is simulated at --rpm and its sensor signal
+    /// diagnosed.
+    #[arg(long, value_name = "FILE", num_args = 1..)]
+    pub measured: Vec<PathBuf>,
     /// Channel of the record: DE, FE or BA (a CWRU file's drive end, fan end, base), a
     /// variable's name or path (rec.acc, runs(2).acc, c{1}, data(:,2)), or a WAV channel
     /// number. Default: DE, else the file's one long vector (MAT); 0 (WAV).

@@ -47,16 +47,19 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &DiagnoseArgs) -> Result<ExitCode> {
     check_range("--slip-tolerance", a.slip_tolerance, 0.0, 0.1, "")?;
     check_range("--min-kurtosis", a.min_kurtosis, -2.0, 1000.0, "")?;
     let s = scenario_for_measured(sargs)?;
-    let source = match &a.measured {
-        Some(path) => measured_source(path, a.channel.as_deref(), a.fs, a.rpm, &s)?,
-        None => simulated_source(&s, a)?,
-    };
     let cfg = DiagnoseConfig {
         band_hz: a.band_lo_hz.zip(a.band_hi_hz),
         threshold_db: a.threshold_db,
         slip_tolerance: a.slip_tolerance,
         min_kurtosis: a.min_kurtosis,
         ..Default::default()
+    };
+    if a.measured.len() > 1 || a.measured.first().is_some_and(|p| p.is_dir()) {
+        return super::diagnose_many::run(&s, a, &cfg);
+    }
+    let source = match a.measured.first() {
+        Some(path) => measured_source(path, a.channel.as_deref(), a.fs, a.rpm, &s)?,
+        None => simulated_source(&s, a)?,
     };
     let d = diagnosis_of(&s, &source, &cfg)?;
     if let Some(out) = &a.out {

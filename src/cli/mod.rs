@@ -7,6 +7,7 @@ mod audio;
 mod bench;
 mod cost;
 mod diagnose;
+mod diagnose_many;
 mod info;
 mod kinematics;
 mod lab;
