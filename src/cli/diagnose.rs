@@ -31,7 +31,11 @@ pub(crate) struct Source {
     pub note: Option<String>,
 }
 
-pub(super) fn run(sargs: &ScenarioArgs, a: &DiagnoseArgs) -> Result<ExitCode> {
+/// The checked flags of `diagnose`: its scenario (the CWRU bearing by default) and settings.
+pub(super) fn checked(
+    sargs: &ScenarioArgs,
+    a: &DiagnoseArgs,
+) -> Result<(Scenario, DiagnoseConfig)> {
     for (flag, p) in [("--png", &a.png), ("--out", &a.out)] {
         if let Some(p) = p {
             check_out(flag, p)?;
@@ -54,9 +58,17 @@ pub(super) fn run(sargs: &ScenarioArgs, a: &DiagnoseArgs) -> Result<ExitCode> {
         min_kurtosis: a.min_kurtosis,
         ..Default::default()
     };
-    if a.measured.len() > 1 || a.measured.first().is_some_and(|p| p.is_dir()) {
-        return super::diagnose_many::run(&s, a, &cfg);
-    }
+    Ok((s, cfg))
+}
+
+/// Whether `diagnose` is given several records (files, or a folder).
+pub(super) fn many(a: &DiagnoseArgs) -> bool {
+    a.measured.len() > 1 || a.measured.first().is_some_and(|p| p.is_dir())
+}
+
+/// `diagnose` of one record, or of the simulated scenario.
+pub(super) fn run(sargs: &ScenarioArgs, a: &DiagnoseArgs) -> Result<ExitCode> {
+    let (s, cfg) = checked(sargs, a)?;
     let source = match a.measured.first() {
         Some(path) => measured_source(path, a.channel.as_deref(), a.fs, a.rpm, &s)?,
         None => simulated_source(&s, a)?,

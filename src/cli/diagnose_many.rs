@@ -8,8 +8,8 @@ use std::process::ExitCode;
 use anyhow::Result;
 use serde_json::json;
 
-use super::args::DiagnoseArgs;
-use super::diagnose::{diagnosis_of, measured_source};
+use super::args::{DiagnoseArgs, ScenarioArgs};
+use super::diagnose::{checked, diagnosis_of, measured_source};
 use super::{print_json, usage};
 use crate::analysis::diagnose::{DiagnoseConfig, Diagnosis};
 use crate::scenario::Scenario;
@@ -75,7 +75,9 @@ struct Outcome {
     result: Result<(Diagnosis, super::diagnose::Source), String>,
 }
 
-pub(super) fn run(s: &Scenario, a: &DiagnoseArgs, cfg: &DiagnoseConfig) -> Result<ExitCode> {
+pub(super) fn run(sargs: &ScenarioArgs, a: &DiagnoseArgs) -> Result<ExitCode> {
+    let (s, cfg) = checked(sargs, a)?;
+    let (s, cfg): (&Scenario, &DiagnoseConfig) = (&s, &cfg);
     if a.png.is_some() || a.out.is_some() {
         return usage("--png and --out are for one record; several were given");
     }

@@ -159,6 +159,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
                 spectrum::run(&sargs.load()?, &a, big)
             }
         }
+        Some(Command::Diagnose(a)) if diagnose::many(&a) => diagnose_many::run(sargs, &a),
         Some(Command::Diagnose(a)) => diagnose::run(sargs, &a),
         Some(Command::Simulate(a)) => simulate::run(&sargs.load()?, &a, big),
         Some(Command::Sweep(a)) => sweep::run(sargs, &a, big),
