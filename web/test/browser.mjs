@@ -249,9 +249,11 @@ try {
     const sd = await waitFor(page, (s) => /simulated diagnosis|diagnosis:/.test((s.status ?? '') + (s.error ?? '')), 120000, 'the diagnosis');
     report.diagnosis = { seconds: (Date.now() - t2) / 1000, status: sd.status, error: sd.error };
     check('the simulated diagnosis of the outer-race fault runs in a worker and says outer', /simulated diagnosis: outer/.test(sd.status ?? ''), report.diagnosis);
-    // ... and it tells the fault from health: the healthy default preset says none.
-    await page.goto(base + '?rpm=3050&backend=webgl2');
-    await waitFor(page, (s) => s.frames_drawn > 2, 60000, 'frames');
+    // ... and it tells the fault from health: the healthy default preset says none. (Named in
+    // the link: the page would otherwise restore the fault preset it saved a moment ago.)
+    await page.goto(base + '?preset=6203-polymer-hybrid&rpm=3050&backend=webgl2');
+    const sp = await waitFor(page, (s) => s.frames_drawn > 2, 60000, 'frames');
+    check('the link names the healthy preset it runs', sp.preset === '6203-polymer-hybrid', sp.preset);
     await page.evaluate(() => window.ballpass.diagnose());
     const sh = await waitFor(page, (s) => /simulated diagnosis|diagnosis:/.test((s.status ?? '') + (s.error ?? '')), 120000, 'the healthy diagnosis');
     report.diagnosis_healthy = { status: sh.status, error: sh.error };
