@@ -182,8 +182,8 @@ fn every_lesson_step_holds() {
             // (x 285–845, y 40–570) the outer ring's beige over more than 20 000 pixels and the
             // loaded balls' green over more than 300; in the live spectrum (x 850–1280, y
             // 40–340) the x trace's blue and the y trace's orange over more than 200 each
-            // (measured: ring 28 000–86 000, green 600–3 900, blue 320–5 700, orange
-            // 320–3 200; a window over the view, as the diagnosis opens, hides part of it).
+            // (measured: ring 28 000–86 000, green 600–3 900 without the diagnosis window,
+            // blue 320–7 400, orange 320–3 200).
             let in_view = [285, 845, 40, 570];
             let in_spectrum = [850, 1280, 40, 340];
             let ring = census(&px, size, in_view, |r, g, b| {
@@ -198,8 +198,12 @@ fn every_lesson_step_holds() {
             let y_trace = census(&px, size, in_spectrum, |r, g, b| {
                 r > 200 && g > 90 && g < 190 && b < 110
             });
+            // Where the step opened the diagnosis window it lies over the lower half of the
+            // view, where the loaded balls are (how much of them shows depends on the cage
+            // angle when the job ends: 80–600 pixels seen), so they are required elsewhere.
+            let loaded_needed = if step.diagnose { 0 } else { 300 };
             assert!(
-                ring > 20_000 && loaded > 300 && x_trace > 200 && y_trace > 200,
+                ring > 20_000 && loaded >= loaded_needed && x_trace > 200 && y_trace > 200,
                 "{at}: ring {ring}, loaded balls {loaded}, x trace {x_trace}, y trace {y_trace} pixels"
             );
         }

@@ -18,6 +18,46 @@ use ballpass_core::scenario::Scenario;
 const PAPER_FX_HZ: f64 = 212.40;
 const PAPER_FY_HZ: f64 = 179.95;
 
+/// The closed forms of a symmetric cage position `cage` (a ball at the bottom at 0, two
+/// straddling it at π/Z), zero clearance: the balls within ±90° carry δ_j = δ₀ cos θ_j, so
+/// F = K δ₀^{3/2} Σ cos^{5/2}θ_j, k_xx = (3/2) K δ₀^{1/2} Σ cos^{5/2}θ_j and
+/// k_yy = (3/2) K δ₀^{1/2} Σ cos^{1/2}θ_j sin²θ_j.
+struct ClosedForm {
+    /// Σ cos^{5/2}θ_j over the loaded balls.
+    s52: f64,
+    /// Σ cos^{1/2}θ_j sin²θ_j.
+    s12: f64,
+    /// The static deflection δ₀, m.
+    delta0: f64,
+    /// The tangent stiffnesses, N/m.
+    kxx: f64,
+    kyy: f64,
+}
+
+impl ClosedForm {
+    fn at(m: &BearingModel, cage: f64) -> Self {
+        let z = m.ball_count;
+        let thetas: Vec<f64> = (0..z)
+            .map(|j| cage + std::f64::consts::TAU * j as f64 / z as f64)
+            .filter(|t| t.cos() > 0.0)
+            .collect();
+        let s52: f64 = thetas.iter().map(|t| t.cos().powf(2.5)).sum();
+        let s12: f64 = thetas
+            .iter()
+            .map(|t| t.cos().sqrt() * t.sin().powi(2))
+            .sum();
+        let k = m.law.radial_stiffness;
+        let delta0 = (m.force_x_n / (k * s52)).powf(2.0 / 3.0);
+        Self {
+            s52,
+            s12,
+            delta0,
+            kxx: 1.5 * k * delta0.sqrt() * s52,
+            kyy: 1.5 * k * delta0.sqrt() * s12,
+        }
+    }
+}
+
 fn default_model() -> Arc<BearingModel> {
     let s = Scenario::from_preset("6203-polymer-hybrid", &[]).expect("default preset");
     Arc::new(BearingModel::new(&s.assembly).expect("model"))
@@ -69,23 +109,9 @@ fn y_natural_frequency_is_a_consequence() {
     // relative covers the Newton solver's residual.
     let (lo, hi) = range_over_ball_pass(&m, 72).expect("range");
     let closed = |cage: f64| {
-        let z = m.ball_count;
-        let thetas: Vec<f64> = (0..z)
-            .map(|j| cage + std::f64::consts::TAU * j as f64 / z as f64)
-            .filter(|t| t.cos() > 0.0)
-            .collect();
-        let s52: f64 = thetas.iter().map(|t| t.cos().powf(2.5)).sum();
-        let s12: f64 = thetas
-            .iter()
-            .map(|t| t.cos().sqrt() * t.sin().powi(2))
-            .sum();
-        let k = m.law.radial_stiffness;
-        let delta0 = (m.force_x_n / (k * s52)).powf(2.0 / 3.0);
+        let c = ClosedForm::at(&m, cage);
         let f = |kk: f64| (kk / m.mass_kg).sqrt() / std::f64::consts::TAU;
-        (
-            f(1.5 * k * delta0.sqrt() * s52),
-            f(1.5 * k * delta0.sqrt() * s12),
-        )
+        (f(c.kxx), f(c.kyy))
     };
     let (fx0, fy0) = closed(0.0);
     let (fx1, fy1) = closed(std::f64::consts::PI / m.ball_count as f64);
@@ -218,18 +244,14 @@ fn bpf_lines_match_the_quasi_static_prediction() {
 fn pinned_figures_match_closed_forms() {
     let m = default_model();
     let z = m.ball_count;
-    let thetas: Vec<f64> = (0..z)
-        .map(|j| std::f64::consts::TAU * j as f64 / z as f64)
-        .filter(|t| t.cos() > 0.0)
-        .collect();
-    let s52: f64 = thetas.iter().map(|t| t.cos().powf(2.5)).sum();
-    let s12: f64 = thetas
-        .iter()
-        .map(|t| t.cos().sqrt() * t.sin().powi(2))
-        .sum();
-    let k = m.law.radial_stiffness;
+    let ClosedForm {
+        s52,
+        s12,
+        delta0,
+        kxx,
+        ..
+    } = ClosedForm::at(&m, 0.0);
     let f = m.force_x_n;
-    let delta0 = (f / (k * s52)).powf(2.0 / 3.0);
     let p = analyse_at(&m, 0.0).expect("modal");
     assert!(
         (p.static_deflection_m.x / delta0 - 1.0).abs() < 1e-9,
@@ -241,7 +263,6 @@ fn pinned_figures_match_closed_forms() {
         (stribeck - z as f64 / s52).abs() < 1e-9 && (stribeck - 4.379).abs() < 1e-3,
         "{stribeck}"
     );
-    let kxx = 1.5 * k * delta0.sqrt() * s52;
     let fx = (kxx / m.mass_kg).sqrt() / std::f64::consts::TAU;
     assert!((p.natural_frequencies_hz.x / fx - 1.0).abs() < 1e-9, "{fx}");
     let ratio = (s52 / s12).sqrt();
