@@ -310,8 +310,14 @@ pub fn run_job(
     }
 }
 
+/// The shared CWRU records, found as every test finds them.
+#[cfg(test)]
+#[path = "../../tests/support/cwru.rs"]
+mod cwru;
+
 #[cfg(test)]
 mod tests {
+    use super::cwru;
     use super::*;
 
     fn preset(name: &str) -> (Arc<BearingModel>, Scenario) {
@@ -365,21 +371,10 @@ mod tests {
             "{:?}",
             healthy.diagnosis.scores
         );
-        let record = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../shared/data/cwru/12k_Drive_End_IR007_0_105.mat");
-        let bytes = std::fs::read(&record);
-        if bytes.is_err() {
-            eprintln!(
-                "{} is absent: the measured job is not checked",
-                record.display()
-            );
-            assert!(
-                std::env::var_os("CI").is_none(),
-                "CI: the shared CWRU record {} is missing",
-                record.display()
-            );
-        }
-        if let Ok(bytes) = bytes {
+        // The shared record (or $BALLPASS_CWRU_DIR's); absent, nothing is checked, and CI fails.
+        let record = cwru::record("12k_Drive_End_IR007_0_105.mat");
+        let bytes = record.as_deref().map(std::fs::read).transpose().unwrap();
+        if let (Some(record), Some(bytes)) = (record, bytes) {
             let (m6205, s6205) = preset("6205-2rs-steel");
             let measured = |source| {
                 let job = Job::Measured {

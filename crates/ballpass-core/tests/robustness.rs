@@ -182,6 +182,18 @@ prop_compose! {
     }
 }
 
+/// The property tests' settings: `$BALLPASS_PROPTEST_CASES` cases (400), no failure files.
+fn config() -> ProptestConfig {
+    ProptestConfig {
+        cases: std::env::var("BALLPASS_PROPTEST_CASES")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(400),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    }
+}
+
 /// A random scenario with a random `[signal]` table.
 fn scenario_with_signal() -> impl Strategy<Value = (ScenarioFile, u64)> {
     (scenario(), signal()).prop_map(|((mut f, seed), sg)| {
@@ -287,11 +299,7 @@ fn names_keys(e: &ScenarioError, file: &ScenarioFile) -> Result<(), String> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: std::env::var("BALLPASS_PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(400),
-        failure_persistence: None,
-        .. ProptestConfig::default()
-    })]
+    #![proptest_config(config())]
 
     #[test]
     fn accepted_scenarios_run_and_refusals_name_keys((file, _seed) in scenario_with_signal()) {
@@ -380,11 +388,7 @@ prop_compose! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: std::env::var("BALLPASS_PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(400),
-        failure_persistence: None,
-        .. ProptestConfig::default()
-    })]
+    #![proptest_config(config())]
 
     /// The app's Save and Open: every file whose fields validate — defects, `[signal]` and
     /// inline materials included — written as TOML and read back is the same file, and still

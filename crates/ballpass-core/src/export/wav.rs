@@ -15,37 +15,39 @@ pub fn write_f32(path: &Path, rate_hz: f64, samples: &[f64]) -> Result<()> {
 
 /// The WAV file's bytes: mono, 32-bit float, `rate_hz` rounded to a whole number of hertz.
 pub fn encode_f32(rate_hz: f64, samples: &[f64]) -> hound::Result<Vec<u8>> {
-    let spec = hound::WavSpec {
-        channels: 1,
-        sample_rate: rate_hz.round().clamp(1.0, u32::MAX as f64) as u32,
-        bits_per_sample: 32,
-        sample_format: hound::SampleFormat::Float,
-    };
-    let mut cur = std::io::Cursor::new(Vec::with_capacity(44 + 4 * samples.len()));
-    {
-        let mut w = hound::WavWriter::new(&mut cur, spec)?;
-        for &v in samples {
-            w.write_sample(v as f32)?;
-        }
-        w.finalize()?;
-    }
-    Ok(cur.into_inner())
+    encode(rate_hz, 32, hound::SampleFormat::Float, samples, |v| {
+        v as f32
+    })
 }
 
 /// The WAV file's bytes of a sound: mono, 16-bit PCM at `rate_hz` (rounded), each sample in
 /// [−1, 1] scaled by 32767 and rounded (values beyond full scale clipped).
 pub fn encode_i16(rate_hz: f64, samples: &[f64]) -> hound::Result<Vec<u8>> {
+    encode(rate_hz, 16, hound::SampleFormat::Int, samples, |v| {
+        (v * 32767.0).round().clamp(-32768.0, 32767.0) as i16
+    })
+}
+
+/// A mono WAV of `samples`, each written as `to_sample` makes it.
+fn encode<S: hound::Sample>(
+    rate_hz: f64,
+    bits_per_sample: u16,
+    sample_format: hound::SampleFormat,
+    samples: &[f64],
+    to_sample: impl Fn(f64) -> S,
+) -> hound::Result<Vec<u8>> {
     let spec = hound::WavSpec {
         channels: 1,
         sample_rate: rate_hz.round().clamp(1.0, u32::MAX as f64) as u32,
-        bits_per_sample: 16,
-        sample_format: hound::SampleFormat::Int,
+        bits_per_sample,
+        sample_format,
     };
-    let mut cur = std::io::Cursor::new(Vec::with_capacity(44 + 2 * samples.len()));
+    let bytes = usize::from(bits_per_sample / 8);
+    let mut cur = std::io::Cursor::new(Vec::with_capacity(44 + bytes * samples.len()));
     {
         let mut w = hound::WavWriter::new(&mut cur, spec)?;
         for &v in samples {
-            w.write_sample((v * 32767.0).round().clamp(-32768.0, 32767.0) as i16)?;
+            w.write_sample(to_sample(v))?;
         }
         w.finalize()?;
     }
