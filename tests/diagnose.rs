@@ -449,29 +449,31 @@ fn simulated_presets_get_truthful_verdicts_at_every_speed() {
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
 
-/// Where two faults' lines lie within the slip tolerance of each other (the 6203's BPFI and
-/// 2·BSF, 2 % apart), the text output names both instead of a winner by a fraction of a dB; for
-/// the 6205 (BPFI 5.415 f_s, 2·BSF 4.713 f_s) there is no such pair.
+/// Where two faults' rates lie within the slip tolerance of each other (the 6203's BPFI and
+/// 2·BSF, 2 % apart), each fault's fundamental is searched on its own side of the midpoint, and
+/// a window's highest bin on the flank of a line outside it is no line: the simulated ball fault
+/// is "ball" and the simulated inner-race fault "inner", each alone (before, both were "inner or
+/// ball"); for the 6205 (BPFI 5.415 f_s, 2·BSF 4.713 f_s) there is no such pair.
 #[test]
-fn coinciding_fault_lines_are_named_together() {
-    let out = ballpass(&[
-        "--preset",
-        "6203-ball-fault",
-        "diagnose",
-        "--rpm",
-        "1800",
-        "--record",
-        "5",
-    ]);
-    let text = String::from_utf8_lossy(&out.stdout);
-    let verdict = text
-        .lines()
-        .find(|l| l.starts_with("verdict:"))
-        .expect("a verdict line");
-    assert!(
-        verdict.contains("inner") && verdict.contains("ball") && verdict.contains("slip tolerance"),
-        "{verdict}"
-    );
+fn coinciding_fault_rates_are_told_apart() {
+    for (preset, fault) in [
+        ("6203-ball-fault", "ball"),
+        ("6203-inner-race-fault", "inner"),
+    ] {
+        let out = ballpass(&[
+            "--preset", preset, "diagnose", "--rpm", "1800", "--record", "5", "--json",
+        ]);
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+        assert_eq!(v["verdict"], fault, "{preset}: {}", v["scores"]);
+        assert_eq!(v["ambiguous_with"], serde_json::json!([]), "{preset}");
+        // The rival's score stays below the threshold: its window holds no line of its own.
+        let rival = if fault == "ball" { "inner" } else { "ball" };
+        let (s, r) = (
+            v["scores"][fault].as_f64().expect("score"),
+            v["scores"][rival].as_f64().expect("score"),
+        );
+        assert!(s - r >= 6.0, "{preset}: {fault} {s} dB, {rival} {r} dB");
+    }
     let out = ballpass(&[
         "--preset",
         "6205-2rs-steel",

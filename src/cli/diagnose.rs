@@ -236,11 +236,7 @@ fn print_text(d: &Diagnosis, src: &Source, bearing: &str) {
         2.0 * f.bsf_hz,
         f.ftf_hz
     );
-    let how = if d.band_from_kurtogram {
-        format!("kurtogram level {}, ", d.band.level)
-    } else {
-        "given, ".into()
-    };
+    let how = d.route.words(&d.band);
     println!(
         "band: {:.0}–{:.0} Hz ({how}spectral kurtosis {:.2})",
         d.band.lo_hz, d.band.hi_hz, d.band.kurtosis
@@ -290,8 +286,53 @@ fn print_text(d: &Diagnosis, src: &Source, bearing: &str) {
         m.ball / f.shaft_hz,
         2.0 * f.bsf_hz / f.shaft_hz
     );
+    let sp = &d.speed;
+    if sp.prominence_db != 0.0 {
+        println!(
+            "speed: {:.0} rpm given (shaft-harmonic comb {:.1} dB there); the comb is strongest at \
+             {:.1} rpm ({:.1} dB){}",
+            sp.given_rpm,
+            sp.given_prominence_db,
+            sp.from_signal_rpm,
+            sp.prominence_db,
+            if sp.used {
+                ": the speed given has no comb, the fault frequencies follow the record's"
+            } else {
+                ""
+            }
+        );
+    }
+    if d.trials.len() > 1 {
+        println!("bands tried (each fault's score is its best over the impulsive ones):");
+        for t in &d.trials {
+            println!(
+                "  {:>5.0}–{:<5.0} Hz  {:<44} kurtosis {:>7.2}   inner {:>5.1}  outer {:>5.1}  ball {:>5.1} dB",
+                t.band.lo_hz,
+                t.band.hi_hz,
+                t.route.words(&t.band).trim_end_matches(", "),
+                t.band.kurtosis,
+                t.scores.inner,
+                t.scores.outer,
+                t.scores.ball
+            );
+        }
+    }
+    for e in &d.explained_away {
+        println!(
+            "set aside: {e} (its fundamental is a line of the {} fault's harmonics or sidebands)",
+            d.verdict
+        );
+    }
+    let confidence = if d.fault().is_some() {
+        format!(
+            " (confidence {:.1} dB: its score's margin over the next fault)",
+            d.confidence_db
+        )
+    } else {
+        String::new()
+    };
     match d.ambiguous_with.as_slice() {
-        [] => println!("verdict: {}", d.verdict),
+        [] => println!("verdict: {}{confidence}", d.verdict),
         others => println!(
             "verdict: {} or {} (their lines lie within the slip tolerance of each other: the \
              envelope spectrum cannot tell them apart)",

@@ -155,9 +155,14 @@ fn print_text(outcomes: &[Outcome], bearing: &str) {
                 } else {
                     format!(" (or {})", d.ambiguous_with.join(" or "))
                 };
+                let also = if d.fault().is_some() {
+                    format!("{also}, confidence {:.1} dB", d.confidence_db)
+                } else {
+                    also
+                };
                 println!(
                     "  {name}: {}{also} — scores inner {:.1}, outer {:.1}, ball {:.1} dB; band \
-                     {:.0}–{:.0} Hz; {} rpm{}",
+                     {:.0}–{:.0} Hz; {:.0} rpm{}",
                     d.verdict,
                     d.scores.inner,
                     d.scores.outer,

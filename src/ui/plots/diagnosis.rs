@@ -179,11 +179,7 @@ pub fn diagnosis_figure(
         f.ftf_hz,
         d.band.lo_hz,
         d.band.hi_hz,
-        if d.band_from_kurtogram {
-            format!("kurtogram level {}, ", d.band.level)
-        } else {
-            "given, ".into()
-        },
+        d.route.words(&d.band),
         d.band.kurtosis,
         d.fs_hz,
         d.duration_s

@@ -149,3 +149,50 @@ pub fn welch(
             .collect(),
     }
 }
+
+/// The `n` eligible bands of highest kurtosis, none overlapping a band of higher kurtosis by
+/// more than half of the narrower.
+pub(super) fn ranked_bands(levels: &[Level], n: usize) -> Vec<Band> {
+    let mut all: Vec<Band> = levels
+        .iter()
+        .filter(|l| l.eligible)
+        .flat_map(|l| {
+            l.kurtosis.iter().enumerate().map(move |(b, &k)| Band {
+                level: l.level,
+                lo_hz: b as f64 * l.band_width_hz,
+                hi_hz: (b + 1) as f64 * l.band_width_hz,
+                kurtosis: k,
+            })
+        })
+        .collect();
+    all.sort_by(|a, b| b.kurtosis.total_cmp(&a.kurtosis));
+    let mut out: Vec<Band> = Vec::new();
+    for b in all {
+        if out.len() >= n {
+            break;
+        }
+        let clash = out.iter().any(|o| {
+            let overlap = (o.hi_hz.min(b.hi_hz) - o.lo_hz.max(b.lo_hz)).max(0.0);
+            overlap > 0.5 * (o.hi_hz - o.lo_hz).min(b.hi_hz - b.lo_hz)
+        });
+        if !clash {
+            out.push(b);
+        }
+    }
+    out
+}
+
+/// The spectrum with every bin's magnitude set to one (cepstral pre-whitening: the real
+/// cepstrum's every quefrency but zero removed: Randall & Sawalhi 2011; Borghesani et al. 2013), the phase kept.
+pub(super) fn whiten(spec: &[Complex<f64>]) -> Vec<Complex<f64>> {
+    spec.iter()
+        .map(|z| {
+            let m = z.norm();
+            if m > 0.0 {
+                z / m
+            } else {
+                Complex::new(0.0, 0.0)
+            }
+        })
+        .collect()
+}

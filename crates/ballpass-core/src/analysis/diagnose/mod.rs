@@ -21,28 +21,55 @@
 //! for a 10 s record, nine averages, which keeps the noise's maxima within about 4 dB of its
 //! median). Unit: the record's unit squared (g² for the CWRU accelerometers).
 //!
+//! **Bands tried.** One band cannot serve every record: the most impulsive band may hold a
+//! neighbouring machine's impacts or electrical spikes, and a spall's lines can stand out best
+//! in a band of lower kurtosis (Smith & Randall 2015 found no one band right for the whole CWRU
+//! set). So the [`DiagnoseConfig::candidate_bands`] most impulsive bands of the kurtogram (default
+//! 5, none overlapping a more impulsive one by more than half the narrower's width) are tried,
+//! and, as a second route, the whole band of the cepstrally pre-whitened record (every bin's
+//! magnitude set to one, the phase kept: the real cepstrum's every quefrency but zero removed,
+//! Randall & Sawalhi 2011; Borghesani et al. 2013, MSSP 36:370; [`DiagnoseConfig::whiten`]). Each fault's evidence is its best score
+//! over the tried bands whose kurtosis reaches the gate — the band that maximises the fault
+//! indicator itself, as the protrugram does (Barszcz & Jabłoński 2011).
+//!
 //! **Lines.** For each fault rate f (BPFO, BPFI, 2·BSF — a ball defect strikes both races once
 //! per spin revolution — and FTF for reference) the fundamental is the highest line within
 //! ±[`DiagnoseConfig::slip_tolerance`] (default 2 %: rolling elements slip by 1–2 %, Randall &
-//! Antoni 2011) of f; harmonic h is then searched at h times the fundamental found, within
-//! ±(0.5 % + one line). Sidebands are marked at ±f_s around the inner-race lines (the defect
-//! turns with the shaft through the load zone) and at ±FTF around the ball lines (the ball
-//! turns with the cage). A line's prominence is its height over the local floor, the median of
-//! the envelope spectrum within ±f/2 of it, in dB (20 log₁₀ of the amplitude ratio).
+//! Antoni 2011) of f, the window cut half-way to another scored fault's rate inside it (a line is
+//! the nearer rate's); a window's highest bin on its edge, below its neighbour outside, is the
+//! flank of a line outside the window and counts 0 dB. Harmonic h is then searched at h times
+//! the fundamental found, within ±(0.5 % + one line). Sidebands are marked at ±f_s around the
+//! inner-race lines (the defect turns with the shaft through the load zone) and at ±FTF around
+//! the ball lines (the ball turns with the cage). A line's prominence is its height over the
+//! local floor, the median of the envelope spectrum within ±f/2 of it, in dB (20 log₁₀ of the
+//! amplitude ratio).
 //!
 //! **Score and verdict.** A fault's score is the mean over its first
 //! [`DiagnoseConfig::harmonics`] harmonics of the prominence, negative values counted as 0, dB.
-//! The verdict is the fault (inner, outer, ball) of highest score when that score and the
-//! prominence of its fundamental both reach [`DiagnoseConfig::threshold_db`] (default 15 dB)
-//! and the band is impulsive, its spectral kurtosis at least [`DiagnoseConfig::min_kurtosis`]
-//! (default 0.5); "none" otherwise. Where another fault passes too and its fundamental's search
-//! window overlaps the verdict's (the 6203's BPFI and 2·BSF are 2 % apart), the method cannot
-//! tell the two apart: the diagnosis names it in [`Diagnosis::ambiguous_with`] rather than
-//! letting a fraction of a dB decide. Both defaults were set on the four shared CWRU records and
-//! the simulated 6205 (docs/diagnosis.md): the healthy record's best score is 13 dB, in a band
-//! of kurtosis 0.24, against 29–34 dB and kurtosis 1.6–3.9 for the inner and outer race faults.
-//! A localised defect makes its band impulsive; lines in a nearly Gaussian band are reported,
-//! with their scores, but give no verdict.
+//! A fault passes when, in its best band, that score and the prominence of its fundamental both
+//! reach [`DiagnoseConfig::threshold_db`] (default 15 dB) and the band is impulsive, its spectral
+//! kurtosis at least [`DiagnoseConfig::min_kurtosis`] (default 0.5). A passing fault whose
+//! fundamental is a line of another passing fault's family (a harmonic or a sideband, within
+//! 0.5 % + one line) while the other's fundamental is no line of its own is set aside
+//! ([`Diagnosis::explained_away`]): the 6203's BPFI − f_s lies 1.1 % from its 2·BSF, so an
+//! inner-race fault's lower sideband scores as a ball line. The verdict is the remaining fault of
+//! highest score, "none" where none passes; its [`Diagnosis::confidence_db`] is the margin of its
+//! score over the best other fault not set aside. Where another fault passes too and its
+//! fundamental's search window overlaps the verdict's, the method cannot tell the two apart: the
+//! diagnosis names it in [`Diagnosis::ambiguous_with`] rather than letting a fraction of a dB
+//! decide. Both thresholds were set on the four shared CWRU records and the simulated 6205
+//! (docs/diagnosis.md): the healthy record's best score is 13 dB, in a band of kurtosis 0.24,
+//! against 29–34 dB and kurtosis 1.6–3.9 for the inner and outer race faults. A localised defect
+//! makes its band impulsive; lines in a nearly Gaussian band are reported, with their scores,
+//! but give no verdict.
+//!
+//! **Speed.** The shaft speed given (a file's RPM variable) can be wrong: the CWRU fan-end
+//! record 279 says 1732 rpm where its shaft harmonics and its BPFI lines both say 1772. The
+//! speed is read from the record too, as the strongest comb of eight shaft harmonics within
+//! ±5 % of the speed given ([`SpeedEstimate`]); where the comb is clear
+//! ([`DiagnoseConfig::speed_comb_db`]) and disagrees by more than half the slip tolerance, the
+//! fault frequencies are scaled to it (all are proportional to f_s when the outer race stands
+//! still).
 //!
 //! **Measured rates.** Each fault's rate is also estimated from the lines found, the
 //! least-squares slope Σ h f_h / Σ h² of the harmonics' frequencies (each refined by a parabola
@@ -60,6 +87,8 @@ use crate::physics::kinematics::CharacteristicFrequencies;
 
 mod kurtogram;
 pub use kurtogram::*;
+mod speed;
+pub use speed::SpeedEstimate;
 
 /// The choices of a diagnosis; [`Default`] gives the documented defaults.
 #[derive(Debug, Clone, PartialEq)]
@@ -83,6 +112,19 @@ pub struct DiagnoseConfig {
     pub max_freq_hz: Option<f64>,
     /// Welch segment length, s (default 2; at most a quarter of the record).
     pub segment_s: f64,
+    /// How many of the kurtogram's most impulsive bands are tried (default 5; at least 1),
+    /// none overlapping a more impulsive one by more than half the narrower's width.
+    pub candidate_bands: usize,
+    /// Whether the whole band of the cepstrally pre-whitened record is tried too (default
+    /// true).
+    pub whiten: bool,
+    /// Whether the shaft speed is read from the record's shaft harmonics too (default true).
+    pub speed_from_signal: bool,
+    /// The shaft-harmonic comb's prominence for its speed to replace the speed given, dB
+    /// (default 15), where the speed given has less than half of it. On the 98 CWRU 12 kHz
+    /// records the comb at the speed found has 18.8–39.9 dB; at the speed given 16.7 dB or more
+    /// on all but two, whose RPM variables are wrong (records 158 and 279: 1.9 and −0.3 dB).
+    pub speed_comb_db: f64,
 }
 
 impl Default for DiagnoseConfig {
@@ -97,6 +139,10 @@ impl Default for DiagnoseConfig {
             min_kurtosis: 0.5,
             max_freq_hz: None,
             segment_s: 2.0,
+            candidate_bands: 5,
+            whiten: true,
+            speed_from_signal: true,
+            speed_comb_db: 15.0,
         }
     }
 }
@@ -170,7 +216,9 @@ pub struct Scores {
 /// A band of the kurtogram.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Band {
-    /// Kurtogram level (0, 1, 1.6, 2, 2.6, …).
+    /// Kurtogram level (0, 1, 1.6, 2, 2.6, …; 0 for the pre-whitened record's whole band, NaN
+    /// for a band given, which JSON writes as null).
+    #[serde(deserialize_with = "null_as_nan")]
     pub level: f64,
     /// Low edge, Hz.
     pub lo_hz: f64,
@@ -178,6 +226,11 @@ pub struct Band {
     pub hi_hz: f64,
     /// Spectral kurtosis of the band (0 for Gaussian noise).
     pub kurtosis: f64,
+}
+
+/// A number that JSON may hold as null (serde_json writes NaN so), null read as NaN.
+fn null_as_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 /// A kurtogram level: its bands' kurtosis, low to high frequency.
@@ -203,18 +256,28 @@ pub struct Diagnosis {
     /// BPFI and 2·BSF do for the 6203 (174.6 and 178.1 Hz at 1800 rpm). Empty when the verdict
     /// stands alone.
     pub ambiguous_with: Vec<&'static str>,
-    /// Per-fault scores, dB.
+    /// The passing faults set aside because their fundamental is a line of another passing
+    /// fault's family (a harmonic or a sideband) and not the other way round.
+    pub explained_away: Vec<&'static str>,
+    /// How many dB the verdict's score beats the best other fault not explained away by (at
+    /// most the score itself); 0 for "none".
+    pub confidence_db: f64,
+    /// Each fault's score, dB: its best over the impulsive bands tried.
     pub scores: Scores,
-    /// The demodulation band.
+    /// The demodulation band reported: the verdict's, or for "none" the most impulsive.
     pub band: Band,
-    /// Whether the band was chosen by the kurtogram (false: given).
+    /// How that band was found.
+    pub route: Route,
+    /// Whether the bands were chosen by the method (false: given).
     pub band_from_kurtogram: bool,
     /// The kurtogram (empty when the band was given).
     pub kurtogram: Vec<Level>,
     /// Sampling rate, Hz.
     pub fs_hz: f64,
-    /// Shaft speed, rpm.
+    /// Shaft speed the fault frequencies are computed at, rpm.
     pub rpm: f64,
+    /// The speed given and the speed read from the record.
+    pub speed: SpeedEstimate,
     /// The fault frequencies used, Hz.
     pub frequencies_hz: CharacteristicFrequencies,
     /// The lines found (fault harmonics and sidebands).
@@ -230,6 +293,89 @@ pub struct Diagnosis {
     pub min_kurtosis: f64,
     /// Each fault's rate estimated from its harmonics found, Hz.
     pub measured_rates_hz: Rates,
+    /// Every band tried, in order (the kurtogram's by kurtosis, then the pre-whitened one).
+    pub trials: Vec<TrialSummary>,
+}
+
+/// How a trial's band was found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Route {
+    /// One of the kurtogram's most impulsive bands.
+    #[default]
+    Kurtogram,
+    /// The whole band of the cepstrally pre-whitened record.
+    Whitened,
+    /// The band the user gave.
+    Given,
+}
+
+impl Route {
+    /// "kurtogram level 2, ", "pre-whitened, ", "given, ": how the band was chosen, for a
+    /// sentence about it.
+    pub fn words(self, band: &Band) -> String {
+        match self {
+            Route::Kurtogram => format!("kurtogram level {}, ", band.level),
+            Route::Whitened => "the whole band of the pre-whitened record, ".into(),
+            Route::Given => "given, ".into(),
+        }
+    }
+}
+
+/// One candidate band and what its envelope spectrum says.
+struct Trial {
+    route: Route,
+    band: Band,
+    scores: Scores,
+    fundamental_db: Scores,
+    lines: Vec<Line>,
+    envelope_spectrum: Spectrum,
+    measured_rates_hz: Rates,
+}
+
+/// One candidate band tried, as reported.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrialSummary {
+    /// How the band was found.
+    pub route: Route,
+    /// The band.
+    pub band: Band,
+    /// Each fault's score in it, dB.
+    pub scores: Scores,
+    /// Each fault's fundamental's prominence in it, dB.
+    pub fundamental_db: Scores,
+}
+
+impl TrialSummary {
+    fn of(t: &Trial) -> Self {
+        Self {
+            route: t.route,
+            band: t.band,
+            scores: t.scores,
+            fundamental_db: t.fundamental_db,
+        }
+    }
+}
+
+impl Scores {
+    /// `fault`'s score (0 for the cage, which is not scored).
+    pub fn get(&self, fault: Fault) -> f64 {
+        match fault {
+            Fault::Inner => self.inner,
+            Fault::Outer => self.outer,
+            Fault::Ball => self.ball,
+            Fault::Cage => 0.0,
+        }
+    }
+
+    fn set(&mut self, fault: Fault, v: f64) {
+        match fault {
+            Fault::Inner => self.inner = v,
+            Fault::Outer => self.outer = v,
+            Fault::Ball => self.ball = v,
+            Fault::Cage => {}
+        }
+    }
 }
 
 /// [`Diagnosis`] as read back (a Web Worker's result): the verdict as text.
@@ -238,12 +384,20 @@ struct DiagnosisRead {
     verdict: String,
     #[serde(default)]
     ambiguous_with: Vec<String>,
+    #[serde(default)]
+    explained_away: Vec<String>,
+    #[serde(default)]
+    confidence_db: f64,
     scores: Scores,
     band: Band,
+    #[serde(default)]
+    route: Route,
     band_from_kurtogram: bool,
     kurtogram: Vec<Level>,
     fs_hz: f64,
     rpm: f64,
+    #[serde(default)]
+    speed: SpeedEstimate,
     frequencies_hz: CharacteristicFrequencies,
     lines: Vec<Line>,
     #[serde(skip)]
@@ -252,6 +406,8 @@ struct DiagnosisRead {
     threshold_db: f64,
     min_kurtosis: f64,
     measured_rates_hz: Rates,
+    #[serde(default)]
+    trials: Vec<TrialSummary>,
 }
 
 // By hand: a derived impl would borrow the `&'static str` verdict from the input.
@@ -279,15 +435,24 @@ impl TryFrom<DiagnosisRead> for Diagnosis {
             .iter()
             .map(|a| name(a))
             .collect::<Result<_, _>>()?;
+        let explained_away = r
+            .explained_away
+            .iter()
+            .map(|a| name(a))
+            .collect::<Result<_, _>>()?;
         Ok(Self {
             verdict,
             ambiguous_with,
+            explained_away,
+            confidence_db: r.confidence_db,
             scores: r.scores,
             band: r.band,
+            route: r.route,
             band_from_kurtogram: r.band_from_kurtogram,
             kurtogram: r.kurtogram,
             fs_hz: r.fs_hz,
             rpm: r.rpm,
+            speed: r.speed,
             frequencies_hz: r.frequencies_hz,
             lines: r.lines,
             envelope_spectrum: r.envelope_spectrum,
@@ -295,6 +460,7 @@ impl TryFrom<DiagnosisRead> for Diagnosis {
             threshold_db: r.threshold_db,
             min_kurtosis: r.min_kurtosis,
             measured_rates_hz: r.measured_rates_hz,
+            trials: r.trials,
         })
     }
 }
@@ -394,6 +560,48 @@ pub fn diagnose(
     planner.plan_fft_forward(n).process(&mut spec);
     let df = fs_hz / n as f64;
 
+    // The shaft speed from the record's own shaft harmonics; where it is clear and disagrees
+    // with the speed given, the fault frequencies follow it (all scale with f_s when the outer
+    // race stands still).
+    let mut speed = SpeedEstimate {
+        given_rpm: rpm,
+        from_signal_rpm: rpm,
+        prominence_db: 0.0,
+        given_prominence_db: 0.0,
+        used: false,
+    };
+    let scaled;
+    let freqs = if cfg.speed_from_signal && freqs.shaft_hz > 0.0 {
+        let (f, db, at_given) = speed::estimate(samples, mean, df, freqs.shaft_hz, &mut planner);
+        speed.from_signal_rpm = 60.0 * f;
+        speed.prominence_db = db;
+        speed.given_prominence_db = at_given;
+        let ratio = f / freqs.shaft_hz;
+        speed.used = db >= cfg.speed_comb_db
+            && at_given < 0.5 * cfg.speed_comb_db
+            && (ratio - 1.0).abs() > 0.5 * cfg.slip_tolerance;
+        if speed.used {
+            scaled = CharacteristicFrequencies {
+                shaft_hz: freqs.shaft_hz * ratio,
+                ftf_hz: freqs.ftf_hz * ratio,
+                bpf_hz: freqs.bpf_hz * ratio,
+                bpfo_hz: freqs.bpfo_hz * ratio,
+                bpfi_hz: freqs.bpfi_hz * ratio,
+                bsf_hz: freqs.bsf_hz * ratio,
+            };
+            &scaled
+        } else {
+            freqs
+        }
+    } else {
+        freqs
+    };
+    let rpm = if speed.used {
+        speed.from_signal_rpm
+    } else {
+        rpm
+    };
+
     let min_band = cfg
         .min_band_hz
         .unwrap_or(3.0 * highest + freqs.shaft_hz)
@@ -427,8 +635,219 @@ pub fn diagnose(
         }
     };
 
+    // The trials: the given band, or the kurtogram's most impulsive bands and the pre-whitened
+    // record's whole band, each with its envelope spectrum's lines and scores.
+    let mut trials = Vec::new();
+    let mut trial = |route, band, spec: &[Complex<f64>], planner: &mut FftPlanner<f64>| {
+        let e = evaluate(spec, df, band, duration_s, freqs, cfg, planner);
+        trials.push(Trial {
+            route,
+            band,
+            scores: e.scores,
+            fundamental_db: e.fundamental_db,
+            lines: e.lines,
+            envelope_spectrum: e.ses,
+            measured_rates_hz: e.measured,
+        });
+    };
+    if from_kurtogram {
+        // The most impulsive band first (the "none" verdict reports it).
+        for b in ranked_bands(&kurtogram, cfg.candidate_bands.max(1)) {
+            trial(Route::Kurtogram, b, &spec, &mut planner);
+        }
+        if cfg.whiten {
+            let w = whiten(&spec);
+            let c = complex_envelope(&w, df, 0.0, nyquist, 1, &mut planner);
+            let b = Band {
+                level: 0.0,
+                lo_hz: 0.0,
+                hi_hz: nyquist,
+                kurtosis: kurtosis(&c),
+            };
+            trial(Route::Whitened, b, &w, &mut planner);
+        }
+    } else {
+        trial(Route::Given, band, &spec, &mut planner);
+    }
+    let decision = decide(&trials, freqs, cfg);
+    let chosen = trials.remove(decision.trial);
+    let mut summaries: Vec<TrialSummary> = trials.iter().map(TrialSummary::of).collect();
+    summaries.insert(
+        decision.trial.min(summaries.len()),
+        TrialSummary::of(&chosen),
+    );
+    Ok(Diagnosis {
+        verdict: decision.verdict,
+        ambiguous_with: decision.ambiguous_with,
+        explained_away: decision.explained_away,
+        confidence_db: decision.confidence_db,
+        scores: decision.scores,
+        band: chosen.band,
+        route: chosen.route,
+        band_from_kurtogram: from_kurtogram,
+        kurtogram,
+        fs_hz,
+        rpm,
+        speed,
+        frequencies_hz: *freqs,
+        lines: chosen.lines,
+        envelope_spectrum: chosen.envelope_spectrum,
+        duration_s,
+        threshold_db: cfg.threshold_db,
+        min_kurtosis: cfg.min_kurtosis,
+        measured_rates_hz: chosen.measured_rates_hz,
+        trials: summaries,
+    })
+}
+
+/// The verdict drawn from the trials.
+struct Decision {
+    verdict: &'static str,
+    ambiguous_with: Vec<&'static str>,
+    explained_away: Vec<&'static str>,
+    confidence_db: f64,
+    scores: Scores,
+    /// The trial reported: the verdict's, or the first (the most impulsive band) for "none".
+    trial: usize,
+}
+
+/// Each fault's evidence is its best trial among the impulsive bands (band kurtosis at least
+/// the gate; all trials where none is). A fault passes when its score and its fundamental's
+/// prominence there reach the threshold. A passing fault whose fundamental is a line of a
+/// passing rival's family (a harmonic or a sideband, within 0.5 % + one line) while the
+/// rival's fundamental is not one of its own is explained away: the 6203's BPFI − f_s lies
+/// 1.1 % from its 2·BSF, so an inner-race fault's lower sideband looks like a ball line. The
+/// verdict is the remaining fault of highest score; its confidence the margin over the best
+/// other fault not explained away.
+fn decide(trials: &[Trial], freqs: &CharacteristicFrequencies, cfg: &DiagnoseConfig) -> Decision {
+    let faults = [Fault::Inner, Fault::Outer, Fault::Ball];
+    let gated = |t: &Trial| t.band.kurtosis >= cfg.min_kurtosis;
+    let any_gated = trials.iter().any(gated);
+    let best: Vec<Option<usize>> = faults
+        .iter()
+        .map(|&f| {
+            (0..trials.len())
+                .filter(|&i| !any_gated || gated(&trials[i]))
+                .max_by(|&i, &j| trials[i].scores.get(f).total_cmp(&trials[j].scores.get(f)))
+        })
+        .collect();
+    let mut scores = Scores::default();
+    for (k, &f) in faults.iter().enumerate() {
+        if let Some(i) = best[k] {
+            scores.set(f, trials[i].scores.get(f));
+        }
+    }
+    let passes = |k: usize| {
+        best[k].is_some_and(|i| {
+            let t = &trials[i];
+            gated(t)
+                && t.scores.get(faults[k]) >= cfg.threshold_db
+                && t.fundamental_db.get(faults[k]) >= cfg.threshold_db
+        })
+    };
+    let passing: Vec<usize> = (0..3).filter(|&k| passes(k)).collect();
+    // Whether fault k's fundamental, in its best trial, is a line of fault j's family there.
+    let explained = |k: usize, j: usize| {
+        let Some(t) = best[k].map(|i| &trials[i]) else {
+            return false;
+        };
+        let res = t.envelope_spectrum.resolution_hz();
+        let Some(f1) = t
+            .lines
+            .iter()
+            .find(|l| l.fault == faults[k] && l.harmonic == 1 && l.sideband == 0)
+            .map(|l| l.freq_hz)
+        else {
+            return false;
+        };
+        t.lines
+            .iter()
+            .any(|l| l.fault == faults[j] && (l.freq_hz - f1).abs() <= 0.005 * f1 + res)
+    };
+    let explained_away: Vec<usize> = passing
+        .iter()
+        .copied()
+        .filter(|&k| {
+            passing
+                .iter()
+                .any(|&j| j != k && explained(k, j) && !explained(j, k))
+        })
+        .collect();
+    let kept: Vec<usize> = passing
+        .iter()
+        .copied()
+        .filter(|k| !explained_away.contains(k))
+        .collect();
+    let Some(&v) = kept
+        .iter()
+        .max_by(|&&a, &&b| scores.get(faults[a]).total_cmp(&scores.get(faults[b])))
+    else {
+        return Decision {
+            verdict: "none",
+            ambiguous_with: Vec::new(),
+            explained_away: Vec::new(),
+            confidence_db: 0.0,
+            scores,
+            trial: 0,
+        };
+    };
+    // A kept rival with a fundamental whose search window overlaps the verdict's:
+    // |f₁ − f₂| ≤ tol·(f₁ + f₂). Its lines may be the verdict's own, so the scores cannot tell
+    // the two apart, whatever their difference.
+    let rate = |f: Fault| {
+        rates(freqs)
+            .into_iter()
+            .find(|r| r.0 == f)
+            .map_or(f64::NAN, |r| r.1)
+    };
+    let (fv, sv) = (faults[v], scores.get(faults[v]));
+    let ambiguous_with = kept
+        .iter()
+        .filter(|&&k| k != v)
+        .filter(|&&k| {
+            (rate(faults[k]) - rate(fv)).abs() <= cfg.slip_tolerance * (rate(faults[k]) + rate(fv))
+        })
+        .map(|&k| faults[k].name())
+        .collect();
+    let confidence_db = (0..3)
+        .filter(|&k| k != v && !explained_away.contains(&k))
+        .map(|k| sv - scores.get(faults[k]))
+        .fold(f64::INFINITY, f64::min)
+        .min(sv);
+    Decision {
+        verdict: fv.name(),
+        ambiguous_with,
+        explained_away: explained_away.iter().map(|&k| faults[k].name()).collect(),
+        confidence_db,
+        scores,
+        trial: best[v].unwrap_or(0),
+    }
+}
+
+/// What one band's envelope spectrum says: the spectrum, the lines found, each fault's score,
+/// its fundamental's prominence and its rate measured from the harmonics found.
+struct Evaluation {
+    ses: Spectrum,
+    lines: Vec<Line>,
+    scores: Scores,
+    fundamental_db: Scores,
+    measured: Rates,
+}
+
+/// The squared envelope spectrum of `band` cut from `spec`, and the fault lines in it.
+fn evaluate(
+    spec: &[Complex<f64>],
+    df: f64,
+    band: Band,
+    duration_s: f64,
+    freqs: &CharacteristicFrequencies,
+    cfg: &DiagnoseConfig,
+    planner: &mut FftPlanner<f64>,
+) -> Evaluation {
+    let highest = freqs.bpfo_hz.max(freqs.bpfi_hz).max(2.0 * freqs.bsf_hz);
+    let slowest = freqs.bpfo_hz.min(freqs.bpfi_hz).min(2.0 * freqs.bsf_hz);
     // The squared envelope at twice the band's width, and its averaged spectrum.
-    let c = complex_envelope(&spec, df, band.lo_hz, band.hi_hz, 2, &mut planner);
+    let c = complex_envelope(spec, df, band.lo_hz, band.hi_hz, 2, planner);
     let env_rate_hz = c.len() as f64 / duration_s;
     let sq: Vec<f64> = c.iter().map(|z| z.norm_sqr()).collect();
     let width = band.hi_hz - band.lo_hz;
@@ -442,7 +861,7 @@ pub fn diagnose(
         .min(duration_s / 4.0)
         .max(4.0 / slowest.max(1e-9))
         .min(duration_s);
-    let ses = welch(&sq, 1.0 / env_rate_hz, segment_s, max_freq, &mut planner);
+    let ses = welch(&sq, 1.0 / env_rate_hz, segment_s, max_freq, planner);
 
     // Lines and scores.
     let res = ses.resolution_hz();
@@ -456,7 +875,22 @@ pub fn diagnose(
         let mut f1 = rate;
         for h in 1..=cfg.harmonics.max(1) {
             let (centre, half) = if h == 1 {
-                (rate, (cfg.slip_tolerance * rate).max(1.5 * res))
+                // ± the slip tolerance, cut half-way to another fault's rate inside it: a
+                // line is the nearer rate's (the 6203's BPFI and 2·BSF are 2 % apart).
+                let half = (cfg.slip_tolerance * rate).max(1.5 * res);
+                let (mut lo, mut hi) = (rate - half, rate + half);
+                for (other, r2, _) in rates(freqs) {
+                    if other == fault || other == Fault::Cage || fault == Fault::Cage {
+                        continue;
+                    }
+                    let mid = 0.5 * (rate + r2);
+                    if r2 > rate && mid < hi {
+                        hi = mid.max(rate + res);
+                    } else if r2 < rate && mid > lo {
+                        lo = mid.min(rate - res);
+                    }
+                }
+                (0.5 * (lo + hi), 0.5 * (hi - lo))
             } else {
                 let c = h as f64 * f1;
                 (c, 0.005 * c + h as f64 * res)
@@ -512,54 +946,13 @@ pub fn diagnose(
             Fault::Cage => {}
         }
     }
-    let candidates = [
-        ("inner", scores.inner, fundamental_db.inner),
-        ("outer", scores.outer, fundamental_db.outer),
-        ("ball", scores.ball, fundamental_db.ball),
-    ];
-    let passes = |(_, s, p): &(&str, f64, f64)| {
-        *s >= cfg.threshold_db && *p >= cfg.threshold_db && band.kurtosis >= cfg.min_kurtosis
-    };
-    let best = candidates
-        .iter()
-        .copied()
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-        .filter(passes);
-    // A rival that passes too, with a fundamental whose search window overlaps the verdict's:
-    // |f₁ − f₂| ≤ tol·(f₁ + f₂). Its lines may be the verdict's own, so the scores cannot tell
-    // the two apart, whatever their difference.
-    let rate = |name: &str| {
-        rates(freqs)
-            .into_iter()
-            .find(|r| r.0.name() == name)
-            .map_or(f64::NAN, |r| r.1)
-    };
-    let ambiguous_with = match best {
-        Some((v, _, _)) => candidates
-            .iter()
-            .filter(|c| c.0 != v && passes(c))
-            .filter(|c| (rate(c.0) - rate(v)).abs() <= cfg.slip_tolerance * (rate(c.0) + rate(v)))
-            .map(|c| c.0)
-            .collect(),
-        None => Vec::new(),
-    };
-    Ok(Diagnosis {
-        verdict: best.map_or("none", |b| b.0),
-        ambiguous_with,
-        scores,
-        band,
-        band_from_kurtogram: from_kurtogram,
-        kurtogram,
-        fs_hz,
-        rpm,
-        frequencies_hz: *freqs,
+    Evaluation {
+        ses,
         lines,
-        envelope_spectrum: ses,
-        duration_s,
-        threshold_db: cfg.threshold_db,
-        min_kurtosis: cfg.min_kurtosis,
-        measured_rates_hz: measured,
-    })
+        scores,
+        fundamental_db,
+        measured,
+    }
 }
 
 /// The highest line of `ses` within `centre ± half`, with its prominence over the median within
@@ -599,7 +992,14 @@ fn find_line(
             freq_hz += (0.5 * (l - r) / den).clamp(-0.5, 0.5) * res;
         }
     }
-    let prominence_db = if floor > 0.0 && amplitude > 0.0 {
+    // The window's highest bin on its edge, below its neighbour outside: the flank of a line
+    // outside the window (a neighbouring fault's, or this one's beyond the slip allowed), not
+    // a line of its own.
+    let flank = (k == a && k > 0 && ses.amplitude[k - 1] > amplitude)
+        || (k == b && k + 1 < ses.amplitude.len() && ses.amplitude[k + 1] > amplitude);
+    let prominence_db = if flank {
+        0.0
+    } else if floor > 0.0 && amplitude > 0.0 {
         20.0 * (amplitude / floor).log10()
     } else {
         0.0
@@ -652,6 +1052,13 @@ mod tests {
     /// white noise: the textbook signal of a localised fault (Randall & Antoni 2011, Fig. 3),
     /// 12 kHz, 10 s.
     fn impacts(rate_hz: f64, amp: f64, modulation_hz: f64, seed: u64) -> Vec<f64> {
+        impacts_with(rate_hz, seed, |t| {
+            amp * (1.0 + 0.5 * (TAU * modulation_hz * t).cos())
+        })
+    }
+
+    /// [`impacts`] with each impact's amplitude `amp(t)` at its time t, s.
+    fn impacts_with(rate_hz: f64, seed: u64, amp: impl Fn(f64) -> f64) -> Vec<f64> {
         let fs = 12_000.0;
         let n = 120_000;
         let mut noise = Noise(seed);
@@ -660,7 +1067,7 @@ mod tests {
         let wr = TAU * fr;
         let mut t_imp = 0.013;
         while t_imp < n as f64 / fs {
-            let a = amp * (1.0 + 0.5 * (TAU * modulation_hz * t_imp).cos());
+            let a = amp(t_imp);
             let k0 = (t_imp * fs).ceil() as usize;
             for (k, v) in x.iter_mut().enumerate().skip(k0).take(120) {
                 let t = k as f64 / fs - t_imp;
@@ -725,6 +1132,97 @@ mod tests {
         let x = impacts(f.bpfo_hz * 0.985, 6.0, 0.0, 9);
         let d = diagnose(&x, 12_000.0, 1797.0, &f, &DiagnoseConfig::default()).unwrap();
         assert_eq!(d.verdict, "outer", "{:?}", d.scores);
+    }
+
+    /// Impacts at two rates 2 % apart (a compound fault of a 6203, BPFI and 2·BSF): both
+    /// pass, their windows overlap within the slip tolerance, so the verdict names both.
+    #[test]
+    fn two_faults_within_the_tolerance_are_named_together() {
+        let mut f = freqs();
+        f.bsf_hz = 0.5 * f.bpfi_hz * 1.02;
+        let a = impacts(f.bpfi_hz, 6.0, 0.0, 11);
+        let b = impacts(2.0 * f.bsf_hz, 6.0, 0.0, 12);
+        let x: Vec<f64> = a.iter().zip(&b).map(|(p, q)| p + q).collect();
+        let d = diagnose(&x, 12_000.0, 1797.0, &f, &DiagnoseConfig::default()).unwrap();
+        let mut named = d.ambiguous_with.clone();
+        named.push(d.verdict);
+        named.sort();
+        assert_eq!(named, ["ball", "inner"], "{:?}", d.scores);
+    }
+
+    /// An inner-race fault whose lower shaft sideband BPFI − f_s falls on 2·BSF (the 6203's
+    /// are 1.1 % apart): the ball "fundamental" is the inner fault's sideband, the inner
+    /// fundamental no ball line, so ball is set aside and the verdict is inner alone.
+    #[test]
+    fn a_sideband_on_another_rate_is_explained_away() {
+        let mut f = freqs();
+        f.bsf_hz = 0.5 * (f.bpfi_hz - f.shaft_hz);
+        // The defect passes through the load zone once a shaft turn: impacts weighted by the
+        // Stribeck load distribution's shape max(0, cos θ)^1.5, whose harmonics put lines at
+        // h·BPFI ± k·f_s for several k (2·(BPFI − f_s) among them).
+        let fs_hz = f.shaft_hz;
+        let x = impacts_with(f.bpfi_hz, 13, |t| {
+            1.0 + 8.0 * (TAU * fs_hz * t).cos().max(0.0).powf(1.5)
+        });
+        let d = diagnose(&x, 12_000.0, 1797.0, &f, &DiagnoseConfig::default()).unwrap();
+        assert_eq!(d.verdict, "inner", "{:?}", d.scores);
+        assert!(d.ambiguous_with.is_empty());
+        assert!(
+            d.scores.ball >= 15.0,
+            "the sideband scores as ball: {:?}",
+            d.scores
+        );
+        assert_eq!(d.explained_away, ["ball"]);
+    }
+
+    /// Impacts at a BPFO 3 % above the kinematics of the speed given (a wrong RPM variable,
+    /// beyond the 2 % slip tolerance), with the shaft's harmonics at the true speed: the
+    /// comb gives the speed within 0.05 %, the fault frequencies follow, "outer"; without
+    /// reading the speed the fault is missed, since the window's top bin is the flank of the
+    /// line outside it.
+    #[test]
+    fn the_speed_is_read_from_the_shaft_harmonics() {
+        let f = freqs();
+        let true_rpm = 1797.0 * 1.03;
+        let fs_true = true_rpm / 60.0;
+        let mut x = impacts(f.bpfo_hz * 1.03, 6.0, 0.0, 15);
+        for (k, v) in x.iter_mut().enumerate() {
+            let t = k as f64 / 12_000.0;
+            for h in 1..=8 {
+                *v += 0.3 / h as f64 * (TAU * h as f64 * fs_true * t + h as f64).sin();
+            }
+        }
+        let d = diagnose(&x, 12_000.0, 1797.0, &f, &DiagnoseConfig::default()).unwrap();
+        assert!(d.speed.used, "{:?}", d.speed);
+        assert!(
+            (d.speed.from_signal_rpm / true_rpm - 1.0).abs() < 5e-4,
+            "{:?}",
+            d.speed
+        );
+        assert_eq!(d.speed.given_rpm, 1797.0);
+        assert!((d.frequencies_hz.bpfo_hz / (f.bpfo_hz * 1.03) - 1.0).abs() < 5e-4);
+        assert_eq!(d.verdict, "outer", "{:?}", d.scores);
+        let cfg = DiagnoseConfig {
+            speed_from_signal: false,
+            ..Default::default()
+        };
+        let d = diagnose(&x, 12_000.0, 1797.0, &f, &cfg).unwrap();
+        assert!(!d.speed.used);
+        assert_eq!(d.verdict, "none", "{:?}", d.scores);
+    }
+
+    /// Gaussian noise has no shaft comb: the speed given is kept.
+    #[test]
+    fn no_comb_keeps_the_speed_given() {
+        let mut noise = Noise(21);
+        let x: Vec<f64> = (0..120_000).map(|_| noise.gauss()).collect();
+        let d = diagnose(&x, 12_000.0, 1797.0, &freqs(), &DiagnoseConfig::default()).unwrap();
+        assert!(
+            !d.speed.used && d.speed.prominence_db < 10.0,
+            "{:?}",
+            d.speed
+        );
+        assert_eq!(d.rpm, 1797.0);
     }
 
     #[test]
