@@ -152,3 +152,24 @@ fn damaged_compressed_files_are_errors() {
         let _ = measured::parse(&b, Some("bearing.gs"));
     }
 }
+
+/// A big-endian file ("MI": MATLAB on SPARC or PowerPC; `make.py` converts SciPy's output and
+/// checks the result with SciPy's reader): every tag and number byte-swapped, doubles, singles
+/// and 16-bit integers inside a struct, the CWRU channels and speed found as in a native file.
+#[test]
+fn a_big_endian_file_reads_like_a_native_one() {
+    let r = read("cwru_big_endian_v6.mat", None).unwrap();
+    assert_eq!(r.channel, "X200_DE_time");
+    assert!(same(&r.samples, &tone(3000)));
+    assert_eq!(r.rpm, Some(1750.0));
+    let fe = read("cwru_big_endian_v6.mat", Some("FE")).unwrap();
+    assert!(same(&fe.samples, &ramp(3000)));
+    let gs = read("cwru_big_endian_v6.mat", Some("bearing.gs")).unwrap();
+    let single: Vec<f64> = tone(3000).iter().map(|&v| v as f32 as f64).collect();
+    assert!(same(&gs.samples, &single));
+    let counts = read("cwru_big_endian_v6.mat", Some("bearing.counts")).unwrap();
+    assert_eq!(
+        counts.samples,
+        (0..3000).map(f64::from).collect::<Vec<f64>>()
+    );
+}
