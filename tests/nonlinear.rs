@@ -446,6 +446,9 @@ fn map_lyapunov_splits_the_aperiodic_points() {
     };
     let plain = run(false);
     assert_eq!(plain.len(), 12);
+    // Coverage, not a physics figure: the split below is checked point by point against λ₁'s
+    // criterion, and needs aperiodic points to check (9 of 12 measured; at least 5 keeps the
+    // window in the regime it was chosen for).
     let aperiodic = plain.iter().filter(|(c, _)| c == "aperiodic").count();
     assert!(aperiodic >= 5, "{plain:?}");
     assert!(plain.iter().all(|(_, l)| l.is_none()));

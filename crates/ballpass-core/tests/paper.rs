@@ -175,8 +175,9 @@ fn sweep_resonances_are_the_papers() {
 /// the lines of a linear system. Tolerances: the BPF line within 10 % (measured: 2 %; at
 /// resonance ζ and the mode's shape matter most); the 2×BPF line within −20 % / +60 % (measured
 /// +25 %: the contact law's δ^{3/2} nonlinearity, acting on the resonant BPF motion, adds a
-/// second harmonic that a linear model leaves out, so the line is larger than the prediction,
-/// never smaller by much).
+/// second harmonic that a linear model leaves out, so the line is larger than the prediction).
+/// This is a plausibility check of the linear part only; both lines are held to 0.1 % by the
+/// harmonic-balance orbit in `bpf_lines_match_the_harmonic_balance_orbit`.
 #[test]
 fn bpf_lines_match_the_quasi_static_prediction() {
     use ballpass_core::analysis::spectrum::{Window, amplitude_at};
@@ -269,4 +270,102 @@ fn pinned_figures_match_closed_forms() {
     assert!((ratio - 1.1847).abs() < 1e-4, "{ratio}");
     let got = p.natural_frequencies_hz.x / p.natural_frequencies_hz.y;
     assert!((got / ratio - 1.0).abs() < 1e-9, "{got} vs {ratio}");
+}
+
+/// The periodic response over one ball pass, found without time stepping: Fourier collocation
+/// (harmonic balance in the time domain). x(t), y(t) at `n` equally spaced instants of the
+/// forcing period T = 1/BPF (the ball pattern repeats every ball pass) satisfy
+/// M ẍ + c ẋ + F_r(x, y, θ(t)) = W with θ(t) = ω_c t, the derivatives by the exact
+/// differentiation matrix of a trigonometric interpolant. Newton on the 2n equations, the
+/// Jacobian from the tangent stiffness, from the static equilibria. Returns the amplitude of
+/// harmonic k of x, m.
+fn harmonic_balance_x_amplitude(m: &BearingModel, rpm: f64, n: usize, k: usize) -> f64 {
+    use ballpass_core::physics::modal::static_equilibrium;
+    use nalgebra::{DMatrix, DVector};
+    let f = m.kinematics.frequencies(rpm, 0.0);
+    let period = 1.0 / f.bpf_hz;
+    let w_cage = std::f64::consts::TAU * f.ftf_hz;
+    let h = std::f64::consts::TAU / n as f64;
+    // d/dt of the interpolant through n points of a T-periodic function (n even).
+    let d1 = DMatrix::from_fn(n, n, |i, j| {
+        if i == j {
+            0.0
+        } else {
+            let s = if (i + n - j) % 2 == 0 { 1.0 } else { -1.0 };
+            let a = (i as f64 - j as f64) * h / 2.0;
+            0.5 * s / a.tan() * std::f64::consts::TAU / period
+        }
+    });
+    let d2 = &d1 * &d1;
+    let theta: Vec<f64> = (0..n).map(|i| w_cage * period * i as f64 / n as f64).collect();
+    let mut u = DVector::zeros(2 * n);
+    for (i, &th) in theta.iter().enumerate() {
+        let (xs, _) = static_equilibrium(m, th).expect("equilibrium");
+        u[2 * i] = xs[0];
+        u[2 * i + 1] = xs[1];
+    }
+    let (mass, c) = (m.mass_kg, m.total_damping_n_s_per_m);
+    for _ in 0..50 {
+        let mut r = DVector::zeros(2 * n);
+        let mut jac = DMatrix::zeros(2 * n, 2 * n);
+        for i in 0..n {
+            let (fr, kt) = m.restoring_force_and_stiffness(u[2 * i], u[2 * i + 1], theta[i]);
+            for a in 0..2 {
+                let mut acc = 0.0;
+                for j in 0..n {
+                    acc += (mass * d2[(i, j)] + c * d1[(i, j)]) * u[2 * j + a];
+                    jac[(2 * i + a, 2 * j + a)] += mass * d2[(i, j)] + c * d1[(i, j)];
+                }
+                let w = if a == 0 { m.force_x_n } else { m.force_y_n };
+                r[2 * i + a] = acc + fr[a] - w;
+                for b in 0..2 {
+                    jac[(2 * i + a, 2 * i + b)] += kt[a][b];
+                }
+            }
+        }
+        let step = jac.lu().solve(&r).expect("a regular Jacobian");
+        u -= &step;
+        if step.amax() < 1e-15 {
+            break;
+        }
+    }
+    let (mut re, mut im) = (0.0, 0.0);
+    for i in 0..n {
+        let a = (k * i) as f64 * h;
+        re += u[2 * i] * a.cos();
+        im += u[2 * i] * a.sin();
+    }
+    2.0 * re.hypot(im) / n as f64
+}
+
+/// The BPF and 2×BPF lines against a second method: the periodic orbit by harmonic balance
+/// (above), which keeps the contact law's nonlinearity and the coupling of x and y that the
+/// quasi-static prediction of `bpf_lines_match_the_quasi_static_prediction` leaves out. The RK4
+/// record's lines at 3050 rpm (at resonance in x) must equal the orbit's within 0.1 %. What
+/// the two may differ by: the orbit's truncation, bounded by its change from 32 to 64
+/// collocation points (measured 6e-6 and 7e-6 of the lines; required below 1e-4); RK4's error
+/// at (ω_x h)⁴ ≈ 1e-11 per step; the free transient after 0.5 s of settling, e^{−ζ ω_x t} ≈
+/// e^{−13} (ζ = 0.02 at 212 Hz); and the 1 s Hann line measure's leakage from the BPF line into
+/// the 2×BPF one 212 bins away, under 1e-4 of the weaker line. Measured: 3.4e-6 (BPF) and
+/// 2.4e-5 (2×BPF); the quasi-static prediction is 25 % off the 2×BPF line.
+#[test]
+fn bpf_lines_match_the_harmonic_balance_orbit() {
+    use ballpass_core::analysis::spectrum::{Window, amplitude_at};
+    use ballpass_core::analysis::{RecordSpec, steady_record};
+    let m = default_model();
+    let rpm = 3050.0;
+    let rec = steady_record(&m, rpm, 0.5, 1.0, RecordSpec::displacement(1000.0), None)
+        .expect("record");
+    let bpf = m.kinematics.frequencies(rpm, 0.0).bpf_hz;
+    for k in [1usize, 2] {
+        let a = amplitude_at(&rec.x_m, rec.dt_s, k as f64 * bpf, Window::Hann);
+        let hb64 = harmonic_balance_x_amplitude(&m, rpm, 64, k);
+        let hb32 = harmonic_balance_x_amplitude(&m, rpm, 32, k);
+        let truncation = (hb64 / hb32 - 1.0).abs();
+        assert!(truncation < 1e-4, "{k}×BPF: 32 vs 64 points {hb32:e} {hb64:e}");
+        assert!(
+            (a / hb64 - 1.0).abs() < 1e-3,
+            "{k}×BPF line {a:e} m, harmonic balance {hb64:e} m"
+        );
+    }
 }
