@@ -297,7 +297,9 @@ fn harmonic_balance_x_amplitude(m: &BearingModel, rpm: f64, n: usize, k: usize) 
         }
     });
     let d2 = &d1 * &d1;
-    let theta: Vec<f64> = (0..n).map(|i| w_cage * period * i as f64 / n as f64).collect();
+    let theta: Vec<f64> = (0..n)
+        .map(|i| w_cage * period * i as f64 / n as f64)
+        .collect();
     let mut u = DVector::zeros(2 * n);
     for (i, &th) in theta.iter().enumerate() {
         let (xs, _) = static_equilibrium(m, th).expect("equilibrium");
@@ -354,15 +356,18 @@ fn bpf_lines_match_the_harmonic_balance_orbit() {
     use ballpass_core::analysis::{RecordSpec, steady_record};
     let m = default_model();
     let rpm = 3050.0;
-    let rec = steady_record(&m, rpm, 0.5, 1.0, RecordSpec::displacement(1000.0), None)
-        .expect("record");
+    let rec =
+        steady_record(&m, rpm, 0.5, 1.0, RecordSpec::displacement(1000.0), None).expect("record");
     let bpf = m.kinematics.frequencies(rpm, 0.0).bpf_hz;
     for k in [1usize, 2] {
         let a = amplitude_at(&rec.x_m, rec.dt_s, k as f64 * bpf, Window::Hann);
         let hb64 = harmonic_balance_x_amplitude(&m, rpm, 64, k);
         let hb32 = harmonic_balance_x_amplitude(&m, rpm, 32, k);
         let truncation = (hb64 / hb32 - 1.0).abs();
-        assert!(truncation < 1e-4, "{k}×BPF: 32 vs 64 points {hb32:e} {hb64:e}");
+        assert!(
+            truncation < 1e-4,
+            "{k}×BPF: 32 vs 64 points {hb32:e} {hb64:e}"
+        );
         assert!(
             (a / hb64 - 1.0).abs() < 1e-3,
             "{k}×BPF line {a:e} m, harmonic balance {hb64:e} m"
