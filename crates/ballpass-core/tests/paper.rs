@@ -291,7 +291,11 @@ fn harmonic_balance_x_amplitude(m: &BearingModel, rpm: f64, n: usize, k: usize) 
         if i == j {
             0.0
         } else {
-            let s = if (i + n - j) % 2 == 0 { 1.0 } else { -1.0 };
+            let s = if (i + n - j).is_multiple_of(2) {
+                1.0
+            } else {
+                -1.0
+            };
             let a = (i as f64 - j as f64) * h / 2.0;
             0.5 * s / a.tan() * std::f64::consts::TAU / period
         }
