@@ -8,6 +8,7 @@ pub mod diagnose;
 pub mod envelope;
 pub mod jobs;
 pub mod lab;
+pub mod orbit;
 pub mod poincare;
 pub mod runup;
 pub mod sensor;

@@ -1,0 +1,442 @@
+//! Periodic orbits solved for directly, and their stability: shooting and Floquet multipliers
+//! (issue #27, its first part; the continuation of a branch builds on it).
+//!
+//! **The map.** The excitation of a defect-free bearing with a still outer race repeats every
+//! ball pass, T = 1/BPF: the balls' pattern turns by one ball spacing. A period-k orbit is a fixed
+//! point of the stroboscopic map P: s(0) ↦ s(kT) over k ball passes, s = (x, y, ẋ, ẏ), started
+//! with the cage at a whole ball spacing (the Poincaré section of `poincare`, [`super::poincare`]).
+//!
+//! **Shooting.** Newton on G(s) = P(s) − s: (Φ − I) Δ = −G, with Φ = ∂P/∂s the monodromy matrix,
+//! integrated beside the state from the variational equations Φ̇ = A(t) Φ, Φ(0) = I, where
+//! A = [[0, I], [−K_t/M, −(c/M) I]] and K_t the tangent stiffness of the contacts
+//! ([`BearingModel::restoring_force_and_stiffness`]). State and Φ are stepped by one classical
+//! RK4 together, with the largest step not above the model's that divides kT into whole steps.
+//! The first guess is the end of a transient from the static equilibrium (or a guess given, a
+//! neighbouring orbit's). Converged when the scaled Newton step is below 1e-10 (displacements
+//! scaled by the static deflection, velocities by it times 2π·BPF).
+//!
+//! **Floquet multipliers** are the eigenvalues of Φ at the orbit: a perturbation grows by μ per k
+//! ball passes, so the orbit is stable when every |μ| < 1. A multiplier leaving through +1 is a
+//! fold (two orbits meet and vanish: the ends of a hysteresis band), through −1 a period doubling,
+//! a complex pair a Neimark–Sacker point. For a damped linear oscillator μ = exp(λ kT) of its
+//! eigenvalues λ; the largest |μ| of a stable orbit gives the largest Lyapunov exponent,
+//! λ₁ = ln|μ|/(kT).
+//!
+//! **Amplitudes** as the sweep reports them: the amplitude of x and y at the BPF (the Fourier
+//! coefficient over the k periods, which a long Hann-windowed record converges to for a periodic
+//! signal), and the peak-to-peak over the orbit.
+
+use std::f64::consts::TAU;
+use std::sync::Arc;
+
+use nalgebra::{Matrix4, Vector4};
+use serde::Serialize;
+
+use super::AnalysisError;
+use crate::physics::BearingModel;
+use crate::physics::modal::static_equilibrium;
+
+/// A system ṡ = f(t, s) of four states with its Jacobian ∂f/∂s.
+pub trait PeriodicSystem {
+    /// ds/dt at time t, s.
+    fn rhs(&self, t_s: f64, s: &[f64; 4]) -> [f64; 4];
+    /// ∂f/∂s at (t, s), row by row.
+    fn jacobian(&self, t_s: f64, s: &[f64; 4]) -> [[f64; 4]; 4];
+}
+
+/// The bearing model at a speed: the shaft on its balls, the cage turning at ω_c.
+pub struct BearingFlow<'a> {
+    model: &'a BearingModel,
+    cage_rad_s: f64,
+}
+
+impl<'a> BearingFlow<'a> {
+    /// The flow of `model` at `rpm`, or why an orbit of it cannot be defined by one ball pass.
+    pub fn new(model: &'a BearingModel, rpm: f64) -> Result<Self, AnalysisError> {
+        if !(rpm > 0.0 && rpm.is_finite()) {
+            return Err(AnalysisError::Invalid(format!(
+                "operation.shaft_speed_rpm {rpm}: a periodic orbit needs a turning shaft (> 0)"
+            )));
+        }
+        let why = if !model.defects.is_empty() {
+            Some("a defect (it turns with its race, not with the cage)")
+        } else if model.shaft.unbalance_kg_m != 0.0 {
+            Some("an unbalance (it turns with the shaft)")
+        } else if model.outer_speed_rad_s != 0.0 {
+            Some("a turning outer race")
+        } else if model.slip.fraction != 0.0 {
+            Some("random slip (no period at all)")
+        } else {
+            None
+        };
+        if let Some(w) = why {
+            return Err(AnalysisError::Invalid(format!(
+                "the model has {w}: its excitation does not repeat every ball pass, and orbits \
+                 of a common period of several excitations are not computed yet"
+            )));
+        }
+        let f = model.kinematics.frequencies(rpm, 0.0);
+        Ok(Self {
+            model,
+            cage_rad_s: TAU * f.ftf_hz,
+        })
+    }
+
+    /// One ball pass, s.
+    pub fn ball_pass_s(&self) -> f64 {
+        TAU / (self.model.ball_count as f64 * self.cage_rad_s)
+    }
+}
+
+impl PeriodicSystem for BearingFlow<'_> {
+    fn rhs(&self, t_s: f64, s: &[f64; 4]) -> [f64; 4] {
+        let m = self.model;
+        let (f, _) = m.restoring_force_and_stiffness(s[0], s[1], self.cage_rad_s * t_s);
+        let c = m.total_damping_n_s_per_m;
+        [
+            s[2],
+            s[3],
+            (m.force_x_n - c * s[2] - f[0]) / m.mass_kg,
+            (m.force_y_n - c * s[3] - f[1]) / m.mass_kg,
+        ]
+    }
+
+    fn jacobian(&self, t_s: f64, s: &[f64; 4]) -> [[f64; 4]; 4] {
+        let m = self.model;
+        let (_, k) = m.restoring_force_and_stiffness(s[0], s[1], self.cage_rad_s * t_s);
+        let (im, cm) = (1.0 / m.mass_kg, m.total_damping_n_s_per_m / m.mass_kg);
+        [
+            [0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
+            [-k[0][0] * im, -k[0][1] * im, -cm, 0.0],
+            [-k[1][0] * im, -k[1][1] * im, 0.0, -cm],
+        ]
+    }
+}
+
+/// Integrates `sys` from `s0` at t = 0 over `steps` RK4 steps of `h_s`; with `monodromy`, Φ
+/// beside it. Calls `visit(i, s)` at every step's start (i = 0 … steps − 1).
+pub fn flow<S: PeriodicSystem>(
+    sys: &S,
+    s0: [f64; 4],
+    h_s: f64,
+    steps: usize,
+    monodromy: bool,
+    mut visit: impl FnMut(usize, &[f64; 4]),
+) -> ([f64; 4], Matrix4<f64>) {
+    let mut s = s0;
+    let mut phi = Matrix4::<f64>::identity();
+    let add = |a: &[f64; 4], b: &[f64; 4], k: f64| [0, 1, 2, 3].map(|i| a[i] + k * b[i]);
+    let jac = |t: f64, s: &[f64; 4]| Matrix4::from_fn(|i, j| sys.jacobian(t, s)[i][j]);
+    for i in 0..steps {
+        visit(i, &s);
+        let t = i as f64 * h_s;
+        let k1 = sys.rhs(t, &s);
+        let s2 = add(&s, &k1, 0.5 * h_s);
+        let k2 = sys.rhs(t + 0.5 * h_s, &s2);
+        let s3 = add(&s, &k2, 0.5 * h_s);
+        let k3 = sys.rhs(t + 0.5 * h_s, &s3);
+        let s4 = add(&s, &k3, h_s);
+        let k4 = sys.rhs(t + h_s, &s4);
+        if monodromy {
+            let a1 = jac(t, &s) * phi;
+            let a2 = jac(t + 0.5 * h_s, &s2) * (phi + a1 * (0.5 * h_s));
+            let a3 = jac(t + 0.5 * h_s, &s3) * (phi + a2 * (0.5 * h_s));
+            let a4 = jac(t + h_s, &s4) * (phi + a3 * h_s);
+            phi += (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (h_s / 6.0);
+        }
+        s = [0, 1, 2, 3].map(|j| s[j] + h_s / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]));
+    }
+    (s, phi)
+}
+
+/// A fixed point of the period map of `sys` over `period_s` in `steps` steps, from `guess`:
+/// (the state, Φ there, Newton iterations). `scale` holds the states' characteristic sizes.
+pub fn shoot<S: PeriodicSystem>(
+    sys: &S,
+    guess: [f64; 4],
+    period_s: f64,
+    steps: usize,
+    scale: [f64; 4],
+) -> Result<([f64; 4], Matrix4<f64>, usize), AnalysisError> {
+    let h = period_s / steps as f64;
+    let mut s = guess;
+    for it in 1..=MAX_NEWTON {
+        let (end, phi) = flow(sys, s, h, steps, true, |_, _| {});
+        let g = Vector4::from_fn(|i, _| end[i] - s[i]);
+        let lhs = phi - Matrix4::identity();
+        let Some(d) = lhs.lu().solve(&(-g)) else {
+            return Err(AnalysisError::Invalid(
+                "a Floquet multiplier is exactly 1 at the guess (Φ − I is singular): no \
+                 isolated orbit to solve for there"
+                    .into(),
+            ));
+        };
+        for i in 0..4 {
+            s[i] += d[i];
+        }
+        let size = (0..4).map(|i| (d[i] / scale[i]).abs()).fold(0.0, f64::max);
+        if !size.is_finite() {
+            break;
+        }
+        if size < 1e-10 {
+            let (_, phi) = flow(sys, s, h, steps, true, |_, _| {});
+            return Ok((s, phi, it));
+        }
+    }
+    Err(AnalysisError::Invalid(format!(
+        "shooting did not converge in {MAX_NEWTON} Newton steps: no periodic orbit near the \
+         guess (try a longer transient or another --period)"
+    )))
+}
+
+/// Newton iterations allowed.
+pub const MAX_NEWTON: usize = 30;
+
+/// What to solve for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OrbitConfig {
+    /// Ball passes in the period (1: the period of the excitation; 2: a period-2 orbit …).
+    pub period: usize,
+    /// The transient integrated from the static equilibrium for the first guess, s (rounded up
+    /// to whole periods).
+    pub transient_s: f64,
+}
+
+/// A periodic orbit of the bearing at a speed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Orbit {
+    /// Shaft speed, rpm.
+    pub rpm: f64,
+    /// Ball passes in the period.
+    pub period: usize,
+    /// The period, s.
+    pub period_s: f64,
+    /// The state on the section (the cage at a whole ball spacing): x, y in m, ẋ, ẏ in m/s.
+    pub state: [f64; 4],
+    /// The Floquet multipliers, [re, im], by decreasing modulus.
+    pub multipliers: Vec<[f64; 2]>,
+    /// Whether every multiplier lies inside the unit circle.
+    pub stable: bool,
+    /// The amplitude of x and y at the BPF, m.
+    pub amplitude_at_bpf_m: [f64; 2],
+    /// Peak-to-peak of x and y over the orbit, m.
+    pub peak_to_peak_m: [f64; 2],
+    /// Newton iterations taken.
+    pub newton_iterations: usize,
+    /// RK4 steps per period.
+    pub steps: usize,
+}
+
+impl Orbit {
+    /// The largest multiplier's modulus.
+    pub fn largest_multiplier(&self) -> f64 {
+        self.multipliers.first().map_or(0.0, |m| m[0].hypot(m[1]))
+    }
+}
+
+/// The period-`cfg.period` orbit of `model` at `rpm`, from `guess` (a state on the section) or
+/// from a transient.
+pub fn find_orbit(
+    model: &Arc<BearingModel>,
+    rpm: f64,
+    cfg: &OrbitConfig,
+    guess: Option<[f64; 4]>,
+) -> Result<Orbit, AnalysisError> {
+    if cfg.period == 0 || cfg.period > 64 {
+        return Err(AnalysisError::Invalid(format!(
+            "--period {}: from 1 to 64 ball passes",
+            cfg.period
+        )));
+    }
+    let sys = BearingFlow::new(model, rpm)?;
+    let pass_s = sys.ball_pass_s();
+    let period_s = cfg.period as f64 * pass_s;
+    let steps = (period_s / model.time_step_s).ceil().max(1.0) as usize;
+    let h = period_s / steps as f64;
+    let ([xs, ys], _) = static_equilibrium(model, 0.0).map_err(AnalysisError::Physics)?;
+    let start = match guess {
+        Some(g) => g,
+        None => {
+            let periods = (cfg.transient_s.max(0.0) / period_s).ceil() as usize;
+            let mut s = [xs, ys, 0.0, 0.0];
+            for _ in 0..periods {
+                s = flow(&sys, s, h, steps, false, |_, _| {}).0;
+            }
+            s
+        }
+    };
+    let len = xs.hypot(ys).max(model.clearance_m.abs()).max(1e-9);
+    let vel = len * TAU / pass_s;
+    let (state, phi, newton_iterations) =
+        shoot(&sys, start, period_s, steps, [len, len, vel, vel])?;
+    let mut mu: Vec<[f64; 2]> = phi
+        .complex_eigenvalues()
+        .iter()
+        .map(|z| [z.re, z.im])
+        .collect();
+    mu.sort_by(|a, b| b[0].hypot(b[1]).total_cmp(&a[0].hypot(a[1])));
+    let stable = mu.iter().all(|m| m[0].hypot(m[1]) < 1.0);
+    // The orbit sampled at every step: its BPF coefficient and extremes.
+    let bpf_rad_per_step = TAU * cfg.period as f64 / steps as f64;
+    let (mut re, mut im) = ([0.0; 2], [0.0; 2]);
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    flow(&sys, state, h, steps, false, |i, s| {
+        let a = bpf_rad_per_step * i as f64;
+        for d in 0..2 {
+            re[d] += s[d] * a.cos();
+            im[d] += s[d] * a.sin();
+            lo[d] = lo[d].min(s[d]);
+            hi[d] = hi[d].max(s[d]);
+        }
+    });
+    let amp = |d: usize| 2.0 * re[d].hypot(im[d]) / steps as f64;
+    Ok(Orbit {
+        rpm,
+        period: cfg.period,
+        period_s,
+        state,
+        multipliers: mu,
+        stable,
+        amplitude_at_bpf_m: [amp(0), amp(1)],
+        peak_to_peak_m: [hi[0] - lo[0], hi[1] - lo[1]],
+        newton_iterations,
+        steps,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two uncoupled damped oscillators, ẍ + 2ζω ẋ + ω² x = F cos(Ωt): a linear system whose
+    /// monodromy over T is exp(AT), with the multipliers exp(λT) of its eigenvalues
+    /// λ = −ζω ± iω√(1 − ζ²).
+    struct Linear {
+        w: [f64; 2],
+        zeta: [f64; 2],
+        force_w: f64,
+    }
+
+    impl PeriodicSystem for Linear {
+        fn rhs(&self, t: f64, s: &[f64; 4]) -> [f64; 4] {
+            let f = (self.force_w * t).cos();
+            [
+                s[2],
+                s[3],
+                f - 2.0 * self.zeta[0] * self.w[0] * s[2] - self.w[0].powi(2) * s[0],
+                -2.0 * self.zeta[1] * self.w[1] * s[3] - self.w[1].powi(2) * s[1],
+            ]
+        }
+        fn jacobian(&self, _t: f64, _s: &[f64; 4]) -> [[f64; 4]; 4] {
+            [
+                [0.0, 0.0, 1.0, 0.0],
+                [0.0, 0.0, 0.0, 1.0],
+                [
+                    -self.w[0].powi(2),
+                    0.0,
+                    -2.0 * self.zeta[0] * self.w[0],
+                    0.0,
+                ],
+                [
+                    0.0,
+                    -self.w[1].powi(2),
+                    0.0,
+                    -2.0 * self.zeta[1] * self.w[1],
+                ],
+            ]
+        }
+    }
+
+    /// The multipliers of the linear system are exp(λT) to RK4's accuracy (400 steps a
+    /// period: (ωh)⁴/120 ≈ 1e-9 relative per step, 1e-7 over the period), and the orbit is
+    /// the forced response F/√((ω² − Ω²)² + (2ζωΩ)²) to the same accuracy.
+    #[test]
+    fn linear_oscillator_multipliers_are_exp_lambda_t() {
+        let sys = Linear {
+            w: [TAU * 3.0, TAU * 5.0],
+            zeta: [0.05, 0.1],
+            force_w: TAU * 2.0,
+        };
+        let period = 0.5;
+        let (s, phi, _) = shoot(&sys, [0.0; 4], period, 400, [1e-3, 1e-3, 1e-2, 1e-2]).unwrap();
+        let mut got: Vec<(f64, f64)> = phi
+            .complex_eigenvalues()
+            .iter()
+            .map(|z| (z.re, z.im))
+            .collect();
+        got.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        let mut want = Vec::new();
+        for k in 0..2 {
+            let (w, z) = (sys.w[k], sys.zeta[k]);
+            let (re, im) = (-z * w, w * (1.0 - z * z).sqrt());
+            for sgn in [1.0, -1.0] {
+                let m = (re * period).exp();
+                want.push((m * (sgn * im * period).cos(), m * (sgn * im * period).sin()));
+            }
+        }
+        want.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        for (g, w) in got.iter().zip(&want) {
+            assert!(
+                (g.0 - w.0).abs() < 1e-7 && (g.1 - w.1).abs() < 1e-7,
+                "{got:?} {want:?}"
+            );
+        }
+        // The steady response: x(0) = X cos(−φ) with X = 1/√((ω² − Ω²)² + (2ζωΩ)²).
+        let (w, z, f) = (sys.w[0], sys.zeta[0], sys.force_w);
+        let x_amp = 1.0 / ((w * w - f * f).powi(2) + (2.0 * z * w * f).powi(2)).sqrt();
+        let phase = (2.0 * z * w * f).atan2(w * w - f * f);
+        assert!((s[0] - x_amp * phase.cos()).abs() < 1e-7 * x_amp, "{s:?}");
+        assert!(s[1].abs() < 1e-15);
+    }
+
+    /// The damped Mathieu equation ẍ + c ẋ + (δ + ε cos t) x = 0: the first instability tongue
+    /// starts at δ = 1/4, where the period-2π map has a multiplier −1 (a period doubling). To
+    /// first order in ε, the tongue's boundaries are δ = 1/4 ± ε/2 for c = 0 (Nayfeh & Mook
+    /// 1979, §5.4): inside, the largest |μ| exceeds 1, outside not; checked 10 % of the
+    /// half-width in from each boundary (the second-order terms are O(ε²) = 1e-3).
+    #[test]
+    fn mathieu_first_tongue_matches_the_analytic_boundary() {
+        struct Mathieu {
+            delta: f64,
+            eps: f64,
+        }
+        impl PeriodicSystem for Mathieu {
+            fn rhs(&self, t: f64, s: &[f64; 4]) -> [f64; 4] {
+                let k = self.delta + self.eps * t.cos();
+                [s[2], s[3], -k * s[0], -s[3] - s[1]]
+            }
+            fn jacobian(&self, t: f64, _s: &[f64; 4]) -> [[f64; 4]; 4] {
+                let k = self.delta + self.eps * t.cos();
+                [
+                    [0.0, 0.0, 1.0, 0.0],
+                    [0.0, 0.0, 0.0, 1.0],
+                    [-k, 0.0, 0.0, 0.0],
+                    [0.0, -1.0, 0.0, -1.0],
+                ]
+            }
+        }
+        let eps = 0.04;
+        let largest = |delta: f64| {
+            let sys = Mathieu { delta, eps };
+            let (_, phi) = flow(&sys, [0.0; 4], TAU / 2000.0, 2000, true, |_, _| {});
+            // The x block alone (the y oscillator is a damped bystander).
+            let a = nalgebra::Matrix2::new(phi[(0, 0)], phi[(0, 2)], phi[(2, 0)], phi[(2, 2)]);
+            a.complex_eigenvalues()
+                .iter()
+                .map(|z| z.norm())
+                .fold(0.0, f64::max)
+        };
+        let half = eps / 2.0;
+        for (delta, inside) in [
+            (0.25, true),
+            (0.25 + 0.9 * half, true),
+            (0.25 - 0.9 * half, true),
+            (0.25 + 1.1 * half, false),
+            (0.25 - 1.1 * half, false),
+        ] {
+            let m = largest(delta);
+            assert_eq!(m > 1.0 + 1e-9, inside, "δ = {delta}: |μ| = {m}");
+        }
+    }
+}
