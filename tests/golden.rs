@@ -153,6 +153,7 @@ fn cases() -> Vec<(&'static str, Vec<String>)> {
             "poincare",
             s(&["poincare", "--rpm", "3000", "--periods", "40", "--json"]),
         ),
+        ("orbit", s(&["orbit", "--rpm", "3050", "--json"])),
         (
             "bifurcation",
             s(&[

@@ -584,3 +584,44 @@ fn integer_keys_take_whole_values() {
         .expect_err("no defect");
     assert!(e.to_string().contains("defect.0.depth_m"), "{e}");
 }
+
+/// `ballpass orbit`: on the loose bearing at 2400 rpm the period-1 orbit is solved for although
+/// no simulation settles on it, and called unstable by a real multiplier below −1 (a period
+/// doubling: the text says to try period 2); the period-2 orbit is stable, its peak-to-peak in y
+/// the 11 µm of the up branch above. Refusals name the flag or the cause.
+#[test]
+fn orbit_command_finds_the_doubled_orbit() {
+    let one = ballpass_loose(&["orbit", "--rpm", "2400", "--transient", "0", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&one.stdout).expect("json");
+    assert_eq!(v["stable"], false);
+    let mu = &v["multipliers"][0];
+    assert!(mu[0].as_f64().expect("re") < -1.0, "{mu}");
+    assert!(mu[1].as_f64().expect("im").abs() < 1e-9, "{mu}");
+    let text = ballpass_loose(&["orbit", "--rpm", "2400", "--transient", "0"]);
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(
+        text.contains("period doubling") && text.contains("--period 2"),
+        "{text}"
+    );
+    let two = ballpass_loose(&[
+        "orbit",
+        "--rpm",
+        "2400",
+        "--period",
+        "2",
+        "--transient",
+        "4",
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&two.stdout).expect("json");
+    assert_eq!(v["stable"], true, "{}", v["multipliers"]);
+    assert_eq!(v["period"], 2);
+    let ptp = v["peak_to_peak_m"][1].as_f64().expect("ptp");
+    assert!((9e-6..13e-6).contains(&ptp), "{ptp}");
+    let bad = ballpass(&["orbit", "--period", "0"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--period"));
+    let bad = ballpass(&["--preset", "6203-outer-race-fault", "orbit"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("defect"));
+}

@@ -106,6 +106,8 @@ pub enum Command {
     Runup(RunupArgs),
     /// Poincaré section at one speed: its points, periodicity and largest Lyapunov exponent.
     Poincare(PoincareArgs),
+    /// Periodic orbit at one speed, solved for by shooting: its Floquet multipliers and stability.
+    Orbit(OrbitArgs),
     /// Bifurcation diagram: section points against any numeric key, continued up and down.
     Bifurcation(BifurcationArgs),
     /// Parameter map over two keys: amplitude at the BPF, peak-to-peak and periodicity.
@@ -393,6 +395,24 @@ pub struct PoincareArgs {
     /// The section and λ₁'s convergence as a 1280×720 PNG.
     #[arg(long)]
     pub png: Option<PathBuf>,
+}
+
+/// `ballpass orbit`.
+#[derive(Debug, Clone, Args)]
+pub struct OrbitArgs {
+    /// Shaft speed, rpm. Default: the scenario's.
+    #[arg(long, allow_negative_numbers = true)]
+    pub rpm: Option<f64>,
+    /// Ball passes in the period (1: the excitation's period; 2: a period-2 orbit …).
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
+    pub period: i64,
+    /// Transient from the static equilibrium before shooting, s (its end is the first guess).
+    /// Default: eight decay times 2M/c (at least 0.5 s, at most 20 s).
+    #[arg(long, allow_negative_numbers = true)]
+    pub transient: Option<f64>,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `bifurcation --direction`.

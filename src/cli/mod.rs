@@ -12,6 +12,7 @@ mod info;
 mod kinematics;
 mod lab;
 mod modal;
+mod orbit;
 mod render;
 mod runup;
 mod simulate;
@@ -165,6 +166,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Some(Command::Sweep(a)) => sweep::run(sargs, &a, big),
         Some(Command::Runup(a)) => runup::run(&sargs.load()?, &a, big),
         Some(Command::Poincare(a)) => lab::poincare(&sargs.load()?, &a, big),
+        Some(Command::Orbit(a)) => orbit::run(&sargs.load()?, &a, big),
         Some(Command::Bifurcation(a)) => lab::bifurcation(sargs, &a, big),
         Some(Command::Map(a)) => lab::map(sargs, &a, big),
         Some(Command::Audio(a)) => audio::run(&sargs.load()?, &a, big),
