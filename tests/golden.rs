@@ -155,6 +155,19 @@ fn cases() -> Vec<(&'static str, Vec<String>)> {
         ),
         ("orbit", s(&["orbit", "--rpm", "3050", "--json"])),
         (
+            "continuation",
+            s(&[
+                "continuation",
+                "--from",
+                "2900",
+                "--to",
+                "3100",
+                "--max-points",
+                "12",
+                "--json",
+            ]),
+        ),
+        (
             "bifurcation",
             s(&[
                 "bifurcation",

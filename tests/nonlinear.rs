@@ -625,3 +625,69 @@ fn orbit_command_finds_the_doubled_orbit() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("defect"));
 }
+
+/// `ballpass continuation`: the loose bearing's period-2 branch through 2300–2500 rpm has its two
+/// folds (2350.5 and 2480.7 rpm measured; the library test places them against brute force), a
+/// stable, an unstable and a stable stretch; the CSV has every point; a bad key is refused by
+/// name before any work.
+#[test]
+fn continuation_command_follows_the_hysteresis_branch() {
+    let dir = std::env::temp_dir().join(format!("ballpass-cont-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let csv = dir.join("b.csv");
+    let path = csv.to_str().expect("utf-8").to_string();
+    let out = ballpass_loose(&[
+        "continuation",
+        "--from",
+        "2300",
+        "--to",
+        "2500",
+        "--period",
+        "2",
+        "--transient",
+        "4",
+        "--json",
+        "--out",
+        &path,
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let folds: Vec<f64> = v["bifurcations"]
+        .as_array()
+        .expect("bifurcations")
+        .iter()
+        .filter(|b| b["kind"] == "fold")
+        .map(|b| b["value"].as_f64().expect("value"))
+        .collect();
+    assert_eq!(folds.len(), 2, "{}", v["bifurcations"]);
+    assert!(
+        folds.iter().any(|f| (2340.0..2360.0).contains(f)),
+        "{folds:?}"
+    );
+    assert!(
+        folds.iter().any(|f| (2470.0..2490.0).contains(f)),
+        "{folds:?}"
+    );
+    let points = v["points"].as_array().expect("points");
+    let stable: Vec<bool> = points.iter().map(|p| p["stable"] == true).collect();
+    assert!(stable[0] && *stable.last().expect("last"));
+    assert!(stable.iter().any(|s| !s));
+    for p in points {
+        assert!(p["multipliers"].as_array().expect("μ").len() == 4);
+        assert_eq!(p["period"], 2);
+    }
+    let text = std::fs::read_to_string(&csv).expect("csv");
+    assert_eq!(text.lines().count(), points.len() + 1);
+    assert!(text.starts_with("value,amplitude_at_bpf_x_m"));
+    let bad = ballpass(&[
+        "continuation",
+        "--param",
+        "shaft.nonsense",
+        "--from",
+        "1",
+        "--to",
+        "2",
+    ]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("shaft.nonsense"));
+    std::fs::remove_dir_all(&dir).ok();
+}

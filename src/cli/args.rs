@@ -108,6 +108,9 @@ pub enum Command {
     Poincare(PoincareArgs),
     /// Periodic orbit at one speed, solved for by shooting: its Floquet multipliers and stability.
     Orbit(OrbitArgs),
+    /// A branch of periodic orbits followed through any numeric key (pseudo-arclength), with
+    /// its stability, folds, period doublings and Neimark–Sacker points.
+    Continuation(ContinuationArgs),
     /// Bifurcation diagram: section points against any numeric key, continued up and down.
     Bifurcation(BifurcationArgs),
     /// Parameter map over two keys: amplitude at the BPF, peak-to-peak and periodicity.
@@ -413,6 +416,39 @@ pub struct OrbitArgs {
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `ballpass continuation`.
+#[derive(Debug, Clone, Args)]
+pub struct ContinuationArgs {
+    /// The key followed (any numeric scenario key; `ballpass keys` lists them).
+    #[arg(long, default_value = "operation.shaft_speed_rpm")]
+    pub param: String,
+    /// Where the branch starts (its first orbit is shot for there, after the transient).
+    #[arg(long, allow_negative_numbers = true)]
+    pub from: f64,
+    /// Where it stops.
+    #[arg(long, allow_negative_numbers = true)]
+    pub to: f64,
+    /// Ball passes in the period.
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
+    pub period: i64,
+    /// Points at most (a budget).
+    #[arg(long, default_value_t = 400)]
+    pub max_points: usize,
+    /// The largest step along the branch, as a fraction of the range (scaled arclength).
+    #[arg(long, default_value_t = 0.02)]
+    pub max_step: f64,
+    /// Transient before the first orbit, s. Default: eight decay times 2M/c (at least 0.5 s,
+    /// at most 20 s).
+    #[arg(long, allow_negative_numbers = true)]
+    pub transient: Option<f64>,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Points as CSV (value, x and y amplitude at the BPF, peak-to-peak, stable, |μ₁|).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 /// `bifurcation --direction`.

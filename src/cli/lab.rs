@@ -30,7 +30,7 @@ fn strobe(s: StrobeArg) -> Strobe {
 }
 
 /// Runs `job` under a progress line named `name`: its result and its wall time, s.
-fn timed<T>(
+pub(super) fn timed<T>(
     name: &str,
     job: impl FnOnce(
         &(dyn Fn(usize, usize) + Sync),
@@ -45,7 +45,7 @@ fn timed<T>(
 }
 
 /// The numeric scenario key `key` names (`--param`, `--x`, `--y`).
-fn check_key(flag: &str, key: &str) -> Result<ParamKey> {
+pub(super) fn check_key(flag: &str, key: &str) -> Result<ParamKey> {
     key.parse::<ParamKey>()
         .or_else(|e| usage(format!("{flag} = {e}")))
 }

@@ -167,6 +167,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Some(Command::Runup(a)) => runup::run(&sargs.load()?, &a, big),
         Some(Command::Poincare(a)) => lab::poincare(&sargs.load()?, &a, big),
         Some(Command::Orbit(a)) => orbit::run(&sargs.load()?, &a, big),
+        Some(Command::Continuation(a)) => orbit::continuation(sargs, &a),
         Some(Command::Bifurcation(a)) => lab::bifurcation(sargs, &a, big),
         Some(Command::Map(a)) => lab::map(sargs, &a, big),
         Some(Command::Audio(a)) => audio::run(&sargs.load()?, &a, big),

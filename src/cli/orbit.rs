@@ -7,10 +7,15 @@ use std::sync::Arc;
 use anyhow::Result;
 use serde_json::json;
 
-use super::args::OrbitArgs;
+use super::args::{ContinuationArgs, OrbitArgs};
 use super::cost::{self, Cost};
+use super::lab::{check_key, timed};
+use super::{ScenarioArgs, check_out};
 use super::{check_range, check_rpm, print_json, usage};
+use crate::analysis::lab::ParamSpace;
+use crate::analysis::orbit::{ContinuationConfig, continue_branch};
 use crate::analysis::orbit::{MAX_NEWTON, OrbitConfig, find_orbit};
+use crate::export::write_atomic_with;
 use crate::physics::BearingModel;
 use crate::scenario::Scenario;
 
@@ -114,6 +119,121 @@ pub(super) fn run(s: &Scenario, a: &OrbitArgs, allow_large: bool) -> Result<Exit
             "unstable: a complex pair |μ| = {mu1:.4} outside the unit circle (a Neimark–Sacker \
              point has been passed: quasi-periodic motion nearby)"
         );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+pub(super) fn continuation(sargs: &ScenarioArgs, a: &ContinuationArgs) -> Result<ExitCode> {
+    if let Some(p) = &a.out {
+        check_out("--out", p)?;
+    }
+    let param = check_key("--param", &a.param)?;
+    if !(a.from.is_finite() && a.to.is_finite() && a.from != a.to) {
+        return usage("--from and --to must be finite and differ");
+    }
+    if !(1..=64).contains(&a.period) {
+        return usage(format!(
+            "--period = {}: must be in [1, 64] ball passes",
+            a.period
+        ));
+    }
+    if !(2..=10_000).contains(&a.max_points) {
+        return usage(format!(
+            "--max-points = {}: must be in [2, 10000]",
+            a.max_points
+        ));
+    }
+    if !(a.max_step > 0.0 && a.max_step <= 0.5) {
+        return usage(format!("--max-step = {}: must be in (0, 0.5]", a.max_step));
+    }
+    let (file, origin) = sargs.load_file()?;
+    let space = ParamSpace::new(file, &origin)?;
+    // Both ends validated before any work (the messages name the key).
+    let (m_from, _) = space.at(&[(param, a.from)])?;
+    space.at(&[(param, a.to)])?;
+    let transient = a
+        .transient
+        .unwrap_or_else(|| crate::analysis::poincare::default_transient_s(&m_from));
+    check_range("--transient", transient, 0.0, 1000.0, "s")?;
+    let cfg = ContinuationConfig {
+        period: a.period as usize,
+        from: a.from,
+        to: a.to,
+        max_points: a.max_points,
+        first_step: (a.max_step / 2.0).min(0.01),
+        max_step: a.max_step,
+        transient_s: transient,
+    };
+    let key = param.to_string();
+    let (b, elapsed) = timed("continuation", |p, c| {
+        continue_branch(&|v| space.at(&[(param, v)]), &key, &cfg, p, c)
+    })?;
+    if let Some(out) = &a.out {
+        write_atomic_with(out, |w| -> std::io::Result<()> {
+            writeln!(
+                w,
+                "value,amplitude_at_bpf_x_m,amplitude_at_bpf_y_m,peak_to_peak_x_m,peak_to_peak_y_m,stable,largest_multiplier"
+            )?;
+            for p in &b.points {
+                let o = &p.orbit;
+                writeln!(
+                    w,
+                    "{:e},{:e},{:e},{:e},{:e},{},{:e}",
+                    p.value,
+                    o.amplitude_at_bpf_m[0],
+                    o.amplitude_at_bpf_m[1],
+                    o.peak_to_peak_m[0],
+                    o.peak_to_peak_m[1],
+                    o.stable,
+                    o.largest_multiplier()
+                )?;
+            }
+            Ok(())
+        })?;
+    }
+    if a.json {
+        let mut v = serde_json::to_value(&b)?;
+        v["elapsed_s"] = json!(elapsed);
+        print_json(&v)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!(
+        "branch of period-{} orbits through {key} from {} to {}: {} points in {elapsed:.2} s, \
+         stopped at {}",
+        a.period,
+        a.from,
+        a.to,
+        b.points.len(),
+        b.stopped
+    );
+    let mut last: Option<bool> = None;
+    for p in &b.points {
+        if last != Some(p.orbit.stable) {
+            println!(
+                "  from {key} = {:.6}: {} (peak-to-peak y {:.4e} m, |μ₁| {:.4})",
+                p.value,
+                if p.orbit.stable { "stable" } else { "unstable" },
+                p.orbit.peak_to_peak_m[1],
+                p.orbit.largest_multiplier()
+            );
+            last = Some(p.orbit.stable);
+        }
+    }
+    if b.bifurcations.is_empty() {
+        println!("no bifurcation on the branch");
+    }
+    for f in &b.bifurcations {
+        let what = match f.kind {
+            "fold" => "the branch turns back, a multiplier through +1 (where a stable branch \
+                       ends, a sweep jumps)"
+                .to_string(),
+            "period-doubling" => format!(
+                "a multiplier through −1, a branch of period {} is born",
+                2 * a.period
+            ),
+            _ => "a complex pair through the unit circle (quasi-periodic motion is born)".into(),
+        };
+        println!("  {} at {key} = {:.6}: {what}", f.kind, f.value);
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -5,12 +5,20 @@
 
 use std::sync::Arc;
 
-use ballpass_core::analysis::orbit::{Orbit, OrbitConfig, find_orbit};
-use ballpass_core::analysis::poincare::{SectionConfig, default_transient_s, section};
+use std::sync::atomic::AtomicBool;
+
+use ballpass_core::analysis::lab::{BifurcationConfig, ParamSpace, run_bifurcation};
+use ballpass_core::analysis::orbit::{
+    Branch, BranchPoint, ContinuationConfig, Orbit, OrbitConfig, continue_branch, find_orbit,
+};
+use ballpass_core::analysis::poincare::{Periodicity, SectionConfig, default_transient_s, section};
 use ballpass_core::analysis::spectrum::{Window, amplitude_at};
+use ballpass_core::analysis::sweep::Direction;
 use ballpass_core::analysis::{RecordSpec, steady_record};
 use ballpass_core::physics::{BearingModel, Simulation};
 use ballpass_core::scenario::Scenario;
+use ballpass_core::scenario::ScenarioFile;
+use ballpass_core::scenario::params::ParamKey;
 
 fn model(sets: &[&str]) -> Arc<BearingModel> {
     let o: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
@@ -193,4 +201,245 @@ fn excitations_of_other_periods_are_refused() {
     )
     .expect_err("period 0");
     assert!(e.to_string().contains("--period"), "{e}");
+}
+
+fn loose() -> Arc<BearingModel> {
+    model(&[
+        "geometry.radial_clearance_m=20e-6",
+        "shaft.damping_n_s_per_m=4",
+    ])
+}
+
+fn branch(m: &Arc<BearingModel>, period: usize, from: f64, to: f64) -> Branch {
+    let cfg = ContinuationConfig {
+        period,
+        from,
+        to,
+        max_points: 400,
+        first_step: 0.01,
+        max_step: 0.02,
+        transient_s: 4.0,
+    };
+    continue_branch(
+        &|p| Ok((Arc::clone(m), p)),
+        "operation.shaft_speed_rpm",
+        &cfg,
+        &|_, _| {},
+        &AtomicBool::new(false),
+    )
+    .expect("branch")
+}
+
+/// The loose bearing's period-2 branch through 2300–2500 rpm is an S: a stable low branch, a
+/// fold, an unstable middle branch (a saddle: a real multiplier above +1) that no sweep can
+/// settle on, a second fold, a stable high branch — the hysteresis band of
+/// `up_and_down_continuation_differ_inside_the_hysteresis_band` (tests/nonlinear.rs). Brute
+/// force, up and down through the band every 10 rpm (the lab's bifurcation), leaves each stable
+/// branch at its fold: the up run is last on the low branch less than two steps below the upper
+/// fold, the down run last on the high branch less than two steps above the lower one (each
+/// run's point assigned to the branch nearer in peak-to-peak). Two steps, not one: near a fold
+/// the saddle closes in on the stable orbit (2.4 µm apart in y 1 rpm before it, where one 10 rpm
+/// step moves the orbit by 2.4 µm), so a run that starts each value from the last one's orbit
+/// can cross the saddle one step early (measured: last on the low branch at 2470 rpm, fold at
+/// 2480.7; last on the high branch at 2360, fold at 2350.5). Both stable branches' peak-to-peak in y equal the
+/// settled runs' within 3 % at 2400 rpm (the runs sample 48 periods after their transient).
+#[test]
+fn the_folds_sit_where_the_sweeps_jump() {
+    let m = loose();
+    let b = branch(&m, 2, 2300.0, 2500.0);
+    assert!(b.stopped.contains("end of the range"), "{}", b.stopped);
+    let folds: Vec<f64> = b
+        .bifurcations
+        .iter()
+        .filter(|f| f.kind == "fold")
+        .map(|f| f.value)
+        .collect();
+    assert_eq!(folds.len(), 2, "{:?}", b.bifurcations);
+    let (lower, upper) = (folds[0].min(folds[1]), folds[0].max(folds[1]));
+    // The middle branch, between the folds, is a saddle.
+    let middle: Vec<&BranchPoint> = b
+        .points
+        .iter()
+        .skip_while(|p| p.value < upper - 1.0)
+        .skip(2)
+        .take_while(|p| p.value > lower + 1.0)
+        .collect();
+    assert!(!middle.is_empty());
+    for p in &middle {
+        let mu = p.orbit.multipliers[0];
+        assert!(
+            !p.orbit.stable && mu[0] > 1.0 && mu[1].abs() < 1e-9,
+            "{} {mu:?}",
+            p.value
+        );
+    }
+    // Brute force up and down.
+    let o: Vec<String> = [
+        "geometry.radial_clearance_m=20e-6",
+        "shaft.damping_n_s_per_m=4",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let file = ScenarioFile::from_preset("6203-polymer-hybrid", &o).expect("file");
+    let space = ParamSpace::new(file, "test").expect("space");
+    let values: Vec<f64> = (0..=20).map(|i| 2300.0 + 10.0 * i as f64).collect();
+    let cfg = BifurcationConfig {
+        param: ParamKey::SPEED,
+        values: values.clone(),
+        section: SectionConfig {
+            periods: 48,
+            transient_s: default_transient_s(&m),
+            lyapunov: false,
+            ..SectionConfig::default()
+        },
+        directions: vec![Direction::Up, Direction::Down],
+    };
+    let runs = run_bifurcation(&space, &cfg, &|_, _| {}, &AtomicBool::new(false)).expect("runs");
+    let ptp = |d: usize, v: f64| {
+        runs[d]
+            .points
+            .iter()
+            .find(|p| p.value == v)
+            .expect("value")
+            .peak_to_peak_m[1]
+    };
+    // The branch's low and high segments: before its first turn and after its second.
+    let turn = |from: usize, up: bool| {
+        (from + 1..b.points.len())
+            .find(|&i| (b.points[i].value < b.points[i - 1].value) == up)
+            .expect("a turn")
+    };
+    let first_turn = turn(1, true);
+    let second_turn = turn(first_turn, false);
+    let on = |seg: &[BranchPoint], v: f64| {
+        // The segment's peak-to-peak in y at v, linearly between its points.
+        seg.windows(2)
+            .find(|w| (w[0].value - v) * (w[1].value - v) <= 0.0)
+            .map(|w| {
+                let f = (v - w[0].value) / (w[1].value - w[0].value);
+                w[0].orbit.peak_to_peak_m[1] * (1.0 - f) + w[1].orbit.peak_to_peak_m[1] * f
+            })
+    };
+    let (low_seg, high_seg) = (&b.points[..first_turn], &b.points[second_turn - 1..]);
+    // Which branch a run's point is on: the nearer in peak-to-peak where both exist.
+    let is_low = |d: usize, v: f64| match (on(low_seg, v), on(high_seg, v)) {
+        (Some(l), Some(h)) => (ptp(d, v) - l).abs() < (ptp(d, v) - h).abs(),
+        (Some(_), None) => true,
+        _ => false,
+    };
+    let step = 10.0;
+    // Up: the last value on the low branch, and the fold above it within one step.
+    let last_low = values
+        .iter()
+        .copied()
+        .filter(|&v| is_low(0, v))
+        .fold(f64::NAN, f64::max);
+    assert!(
+        last_low < upper && upper < last_low + 2.0 * step,
+        "upper fold {upper:.1} rpm, the up run last on the low branch at {last_low}"
+    );
+    // Down: the last value on the high branch, and the fold below it within one step.
+    let last_high = values
+        .iter()
+        .copied()
+        .filter(|&v| !is_low(1, v))
+        .fold(f64::NAN, f64::min);
+    assert!(
+        last_high - 2.0 * step < lower && lower < last_high,
+        "lower fold {lower:.1} rpm, the down run last on the high branch at {last_high}"
+    );
+    // The stable branches at 2400 rpm against the settled runs there.
+    let near = |stable_side: &dyn Fn(&BranchPoint) -> bool| {
+        b.points
+            .iter()
+            .filter(|p| p.orbit.stable && stable_side(p))
+            .min_by(|a, b| {
+                (a.value - 2400.0)
+                    .abs()
+                    .total_cmp(&(b.value - 2400.0).abs())
+            })
+            .expect("a point near 2400 rpm")
+    };
+    let low = near(&|p: &BranchPoint| p.orbit.peak_to_peak_m[1] < 1.6e-5);
+    let high = near(&|p: &BranchPoint| p.orbit.peak_to_peak_m[1] >= 1.6e-5);
+    for (p, d, name) in [(low, 0usize, "low/up"), (high, 1, "high/down")] {
+        assert!(
+            (p.value - 2400.0).abs() < 5.0,
+            "{name}: nearest point {}",
+            p.value
+        );
+        let r = p.orbit.peak_to_peak_m[1] / ptp(d, 2400.0);
+        assert!(
+            (r - 1.0).abs() < 0.03,
+            "{name}: branch {:e} m, run {:e} m",
+            p.orbit.peak_to_peak_m[1],
+            ptp(d, 2400.0)
+        );
+    }
+}
+
+/// Followed from 2500 down to 2300 rpm the same branch has the same two folds (within 1 rpm):
+/// the continuation does not depend on the direction it runs in.
+#[test]
+fn the_branch_is_the_same_followed_backwards() {
+    let m = loose();
+    let folds = |b: &Branch| {
+        let mut f: Vec<f64> = b
+            .bifurcations
+            .iter()
+            .filter(|f| f.kind == "fold")
+            .map(|f| f.value)
+            .collect();
+        f.sort_by(f64::total_cmp);
+        f
+    };
+    let (a, b) = (
+        folds(&branch(&m, 2, 2300.0, 2500.0)),
+        folds(&branch(&m, 2, 2500.0, 2300.0)),
+    );
+    assert_eq!(a.len(), 2, "{a:?}");
+    assert_eq!(b.len(), 2, "{b:?}");
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x - y).abs() < 1.0, "{a:?} {b:?}");
+    }
+}
+
+/// The period-1 branch of the loose bearing loses its stability through −1 (a period doubling)
+/// on its way to 2400 rpm, and where it does, brute force turns from period 1 to period 2: the
+/// section 20 rpm below the last period doubling is period 1... the section 20 rpm above,
+/// period 2.
+#[test]
+fn a_period_doubling_is_where_period_two_begins() {
+    let m = loose();
+    let b = branch(&m, 1, 2100.0, 2400.0);
+    let pd = b
+        .bifurcations
+        .iter()
+        .filter(|f| f.kind == "period-doubling")
+        .map(|f| f.value)
+        .fold(f64::NAN, f64::max);
+    assert!(pd.is_finite(), "{:?}", b.bifurcations);
+    let last = b.points.last().expect("points");
+    assert!(!last.orbit.stable && last.orbit.multipliers[0][0] < -1.0);
+    let cfg = SectionConfig {
+        periods: 48,
+        transient_s: default_transient_s(&m),
+        lyapunov: false,
+        ..SectionConfig::default()
+    };
+    let below = section(&m, pd - 20.0, &cfg, None).expect("below");
+    let above = section(&m, pd + 20.0, &cfg, None).expect("above");
+    assert_eq!(
+        below.periodicity,
+        Periodicity::Period(1),
+        "at {:.0} rpm",
+        pd - 20.0
+    );
+    assert_eq!(
+        above.periodicity,
+        Periodicity::Period(2),
+        "at {:.0} rpm",
+        pd + 20.0
+    );
 }

@@ -270,6 +270,29 @@ pub fn find_orbit(
     let vel = len * TAU / pass_s;
     let (state, phi, newton_iterations) =
         shoot(&sys, start, period_s, steps, [len, len, vel, vel])?;
+    Ok(describe(
+        &sys,
+        rpm,
+        cfg.period,
+        state,
+        &phi,
+        newton_iterations,
+    ))
+}
+
+/// The orbit through `state` of `sys` at `rpm` with monodromy `phi`: its multipliers,
+/// stability, amplitude at the BPF and peak-to-peak.
+fn describe(
+    sys: &BearingFlow<'_>,
+    rpm: f64,
+    period: usize,
+    state: [f64; 4],
+    phi: &Matrix4<f64>,
+    newton_iterations: usize,
+) -> Orbit {
+    let period_s = period as f64 * sys.ball_pass_s();
+    let steps = (period_s / sys.model.time_step_s).ceil().max(1.0) as usize;
+    let h = period_s / steps as f64;
     let mut mu: Vec<[f64; 2]> = phi
         .complex_eigenvalues()
         .iter()
@@ -278,10 +301,10 @@ pub fn find_orbit(
     mu.sort_by(|a, b| b[0].hypot(b[1]).total_cmp(&a[0].hypot(a[1])));
     let stable = mu.iter().all(|m| m[0].hypot(m[1]) < 1.0);
     // The orbit sampled at every step: its BPF coefficient and extremes.
-    let bpf_rad_per_step = TAU * cfg.period as f64 / steps as f64;
+    let bpf_rad_per_step = TAU * period as f64 / steps as f64;
     let (mut re, mut im) = ([0.0; 2], [0.0; 2]);
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    flow(&sys, state, h, steps, false, |i, s| {
+    flow(sys, state, h, steps, false, |i, s| {
         let a = bpf_rad_per_step * i as f64;
         for d in 0..2 {
             re[d] += s[d] * a.cos();
@@ -291,9 +314,9 @@ pub fn find_orbit(
         }
     });
     let amp = |d: usize| 2.0 * re[d].hypot(im[d]) / steps as f64;
-    Ok(Orbit {
+    Orbit {
         rpm,
-        period: cfg.period,
+        period,
         period_s,
         state,
         multipliers: mu,
@@ -302,7 +325,7 @@ pub fn find_orbit(
         peak_to_peak_m: [hi[0] - lo[0], hi[1] - lo[1]],
         newton_iterations,
         steps,
-    })
+    }
 }
 
 #[cfg(test)]
@@ -439,4 +462,334 @@ mod tests {
             assert_eq!(m > 1.0 + 1e-9, inside, "δ = {delta}: |μ| = {m}");
         }
     }
+}
+
+/// A bifurcation found along a branch.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Bifurcation {
+    /// "fold" (a real multiplier through +1: the branch turns back), "period-doubling" (through
+    /// −1) or "neimark-sacker" (a complex pair through the unit circle).
+    pub kind: &'static str,
+    /// Where, in the parameter's unit (interpolated between the two points around it).
+    pub value: f64,
+}
+
+/// A branch of orbits followed through a parameter.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Branch {
+    /// The parameter's key.
+    pub param: String,
+    /// The orbits along the branch, in the order followed.
+    pub points: Vec<BranchPoint>,
+    /// The bifurcations passed.
+    pub bifurcations: Vec<Bifurcation>,
+    /// Why the continuation stopped.
+    pub stopped: String,
+}
+
+/// One orbit of a branch.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BranchPoint {
+    /// The parameter's value.
+    pub value: f64,
+    /// The orbit there.
+    #[serde(flatten)]
+    pub orbit: Orbit,
+}
+
+/// How a branch is followed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContinuationConfig {
+    /// Ball passes in the period.
+    pub period: usize,
+    /// The range of the parameter; the branch stops when it leaves it.
+    pub from: f64,
+    /// The other end.
+    pub to: f64,
+    /// Points at most.
+    pub max_points: usize,
+    /// The first step, as a fraction of the range (scaled arclength), default 0.01.
+    pub first_step: f64,
+    /// The largest step, as a fraction of the range, default 0.02.
+    pub max_step: f64,
+    /// The transient before the first orbit is shot for, s.
+    pub transient_s: f64,
+}
+
+/// The extended Jacobian [G_s G_p] (scaled), G and Φ at a point of a branch.
+type Linearised = (nalgebra::Matrix4x5<f64>, Vector4<f64>, Matrix4<f64>);
+
+/// The orbit's state as the period map sees it, for a model built at a parameter value.
+struct Map {
+    model: Arc<BearingModel>,
+    rpm: f64,
+    period: usize,
+}
+
+impl Map {
+    /// P(s), and Φ when asked, with the steps of the period.
+    fn apply(
+        &self,
+        s: [f64; 4],
+        monodromy: bool,
+    ) -> Result<([f64; 4], Matrix4<f64>), AnalysisError> {
+        let sys = BearingFlow::new(&self.model, self.rpm)?;
+        let period_s = self.period as f64 * sys.ball_pass_s();
+        let steps = (period_s / self.model.time_step_s).ceil().max(1.0) as usize;
+        Ok(flow(
+            &sys,
+            s,
+            period_s / steps as f64,
+            steps,
+            monodromy,
+            |_, _| {},
+        ))
+    }
+}
+
+/// Follows the period-`cfg.period` branch through the parameter `at` builds models for (its
+/// value → the model and speed there): pseudo-arclength continuation (Keller 1977) in scaled
+/// variables (the state by the static deflection and it times 2π·BPF, the parameter by the
+/// range), Newton on G(s, p) = P(s) − s = 0 with the arclength condition t·(u − u_pred) = 0,
+/// ∂G/∂p by a forward difference of 1e-7 of the range; the step grows by 1.3 after a corrector
+/// of at most three iterations and halves after a failed one, down to 1e-6 of the range. Folds
+/// are located where the tangent's parameter component changes sign, period doublings where
+/// det(Φ + I) does, Neimark–Sacker points where the largest modulus of a complex pair crosses 1;
+/// each value interpolated linearly between the two points around it.
+pub fn continue_branch(
+    at: &dyn Fn(f64) -> Result<(Arc<BearingModel>, f64), AnalysisError>,
+    param: &str,
+    cfg: &ContinuationConfig,
+    progress: &dyn Fn(usize, usize),
+    cancel: &std::sync::atomic::AtomicBool,
+) -> Result<Branch, AnalysisError> {
+    let range = cfg.to - cfg.from;
+    if !(range.is_finite() && range != 0.0) {
+        return Err(AnalysisError::Invalid(format!(
+            "{param}: --from and --to must differ (got {} and {})",
+            cfg.from, cfg.to
+        )));
+    }
+    let map_at = |p: f64| -> Result<Map, AnalysisError> {
+        let (model, rpm) = at(p)?;
+        Ok(Map {
+            model,
+            rpm,
+            period: cfg.period,
+        })
+    };
+    // The first orbit, from a transient at the start of the range.
+    let (m0, rpm0) = at(cfg.from)?;
+    let first = find_orbit(
+        &m0,
+        rpm0,
+        &OrbitConfig {
+            period: cfg.period,
+            transient_s: cfg.transient_s,
+        },
+        None,
+    )?;
+    let len = first.peak_to_peak_m[0]
+        .max(first.peak_to_peak_m[1])
+        .max(first.state[0].hypot(first.state[1]))
+        .max(1e-9);
+    let vel = len * TAU / (first.period_s / cfg.period as f64);
+    let sc = [len, len, vel, vel];
+    let scaled = |s: &[f64; 4], p: f64| {
+        nalgebra::Vector5::new(
+            s[0] / sc[0],
+            s[1] / sc[1],
+            s[2] / sc[2],
+            s[3] / sc[3],
+            (p - cfg.from) / range,
+        )
+    };
+    let unscaled = |z: &nalgebra::Vector5<f64>| {
+        (
+            [z[0] * sc[0], z[1] * sc[1], z[2] * sc[2], z[3] * sc[3]],
+            cfg.from + z[4] * range,
+        )
+    };
+    // The extended Jacobian [G_s G_p] in scaled variables at z, and G there.
+    let jacobian = |z: &nalgebra::Vector5<f64>| -> Result<Linearised, AnalysisError> {
+        let (s, p) = unscaled(z);
+        let map = map_at(p)?;
+        let (end, phi) = map.apply(s, true)?;
+        let g = Vector4::from_fn(|i, _| (end[i] - s[i]) / sc[i]);
+        let dp = 1e-7 * range;
+        let (end2, _) = map_at(p + dp)?.apply(s, false)?;
+        let mut j = nalgebra::Matrix4x5::zeros();
+        for r in 0..4 {
+            for c in 0..4 {
+                j[(r, c)] = (phi[(r, c)] - if r == c { 1.0 } else { 0.0 }) * sc[c] / sc[r];
+            }
+            j[(r, 4)] = (end2[r] - end[r]) / sc[r] / (dp / range);
+        }
+        Ok((j, g, phi))
+    };
+    // The unit tangent: the null vector of J, oriented along `prev`.
+    let tangent = |j: &nalgebra::Matrix4x5<f64>, prev: &nalgebra::Vector5<f64>| {
+        let mut a = nalgebra::Matrix5::zeros();
+        for r in 0..4 {
+            for c in 0..5 {
+                a[(r, c)] = j[(r, c)];
+            }
+        }
+        for c in 0..5 {
+            a[(4, c)] = prev[c];
+        }
+        let rhs = nalgebra::Vector5::new(0.0, 0.0, 0.0, 0.0, 1.0);
+        a.lu().solve(&rhs).map(|t| {
+            let t = t.normalize();
+            if t.dot(prev) < 0.0 { -t } else { t }
+        })
+    };
+    let mut z = scaled(&first.state, cfg.from);
+    let (j, _, _) = jacobian(&z)?;
+    let mut t = tangent(&j, &nalgebra::Vector5::new(0.0, 0.0, 0.0, 0.0, 1.0)).ok_or_else(|| {
+        AnalysisError::Invalid("no tangent at the first orbit (a fold there)".into())
+    })?;
+    let mut points = vec![BranchPoint {
+        value: cfg.from,
+        orbit: first,
+    }];
+    let mut tangents_p = vec![t[4]];
+    let mut h = cfg.first_step;
+    let stopped;
+    loop {
+        if cancel.load(std::sync::atomic::Ordering::Relaxed) {
+            return Err(AnalysisError::Cancelled);
+        }
+        progress(points.len(), cfg.max_points);
+        if points.len() >= cfg.max_points {
+            stopped = format!("the budget of {} points", cfg.max_points);
+            break;
+        }
+        // Predictor, then Newton on the extended system.
+        let pred = z + t * h;
+        let mut u = pred;
+        let mut ok = None;
+        for it in 1..=8 {
+            let (j, g, _) = match jacobian(&u) {
+                Ok(v) => v,
+                Err(_) => break,
+            };
+            let mut a = nalgebra::Matrix5::zeros();
+            let mut r = nalgebra::Vector5::zeros();
+            for row in 0..4 {
+                for c in 0..5 {
+                    a[(row, c)] = j[(row, c)];
+                }
+                r[row] = -g[row];
+            }
+            for c in 0..5 {
+                a[(4, c)] = t[c];
+            }
+            r[4] = -t.dot(&(u - pred));
+            let Some(d) = a.lu().solve(&r) else { break };
+            u += d;
+            if !d.amax().is_finite() {
+                break;
+            }
+            if d.amax() < 1e-10 {
+                ok = Some(it);
+                break;
+            }
+        }
+        let Some(iterations) = ok else {
+            h /= 2.0;
+            if h < 1e-6 {
+                stopped =
+                    "the step fell below 1e-6 of the range (the corrector no longer converges)"
+                        .into();
+                break;
+            }
+            continue;
+        };
+        let (s, p) = unscaled(&u);
+        if (p - cfg.from) / range > 1.0 + 1e-12 || (p - cfg.from) / range < -1e-12 {
+            stopped = "the end of the range".into();
+            break;
+        }
+        let (j, _, _) = jacobian(&u)?;
+        let Some(t_new) = tangent(&j, &t) else {
+            stopped = "no tangent (a branch point)".into();
+            break;
+        };
+        let map = map_at(p)?;
+        let (_, phi) = map.apply(s, true)?;
+        let o = describe(
+            &BearingFlow::new(&map.model, map.rpm)?,
+            map.rpm,
+            cfg.period,
+            s,
+            &phi,
+            iterations,
+        );
+        points.push(BranchPoint { value: p, orbit: o });
+        tangents_p.push(t_new[4]);
+        z = u;
+        t = t_new;
+        if iterations <= 3 {
+            h = (h * 1.3).min(cfg.max_step);
+        }
+    }
+    let bifurcations = locate(&points, &tangents_p);
+    Ok(Branch {
+        param: param.to_string(),
+        points,
+        bifurcations,
+        stopped,
+    })
+}
+
+/// The bifurcations between successive points: sign changes of the tangent's parameter
+/// component (folds), of det(Φ + I) = Π(μ + 1) (period doublings), of the largest complex
+/// pair's |μ| − 1 (Neimark–Sacker).
+fn locate(points: &[BranchPoint], tangents_p: &[f64]) -> Vec<Bifurcation> {
+    let det_plus = |o: &Orbit| {
+        // Π(μ + 1) over the multipliers: real, conjugate pairs giving |μ + 1|².
+        let mut re = 1.0;
+        let mut im = 0.0;
+        for m in &o.multipliers {
+            let (a, b) = (m[0] + 1.0, m[1]);
+            (re, im) = (re * a - im * b, re * b + im * a);
+        }
+        let _ = im;
+        re
+    };
+    let complex_excess = |o: &Orbit| {
+        o.multipliers
+            .iter()
+            .filter(|m| m[1].abs() > 1e-9)
+            .map(|m| m[0].hypot(m[1]) - 1.0)
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let mut out = Vec::new();
+    let lerp = |a: f64, b: f64, va: f64, vb: f64| va + (vb - va) * a / (a - b);
+    for i in 1..points.len() {
+        let (p0, p1) = (&points[i - 1], &points[i]);
+        let (t0, t1) = (tangents_p[i - 1], tangents_p[i]);
+        if t0 * t1 < 0.0 {
+            out.push(Bifurcation {
+                kind: "fold",
+                value: lerp(t0, t1, p0.value, p1.value),
+            });
+        }
+        let (d0, d1) = (det_plus(&p0.orbit), det_plus(&p1.orbit));
+        if d0 * d1 < 0.0 {
+            out.push(Bifurcation {
+                kind: "period-doubling",
+                value: lerp(d0, d1, p0.value, p1.value),
+            });
+        }
+        let (c0, c1) = (complex_excess(&p0.orbit), complex_excess(&p1.orbit));
+        if c0.is_finite() && c1.is_finite() && c0 * c1 < 0.0 {
+            out.push(Bifurcation {
+                kind: "neimark-sacker",
+                value: lerp(c0, c1, p0.value, p1.value),
+            });
+        }
+    }
+    out
 }
