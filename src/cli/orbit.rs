@@ -210,8 +210,8 @@ pub(super) fn continuation(sargs: &ScenarioArgs, a: &ContinuationArgs) -> Result
     for p in &b.points {
         if last != Some(p.orbit.stable) {
             println!(
-                "  from {key} = {:.6}: {} (peak-to-peak y {:.4e} m, |μ₁| {:.4})",
-                p.value,
+                "  from {key} = {}: {} (peak-to-peak y {:.4e} m, |μ₁| {:.4})",
+                number(p.value),
                 if p.orbit.stable { "stable" } else { "unstable" },
                 p.orbit.peak_to_peak_m[1],
                 p.orbit.largest_multiplier()
@@ -233,7 +233,17 @@ pub(super) fn continuation(sargs: &ScenarioArgs, a: &ContinuationArgs) -> Result
             ),
             _ => "a complex pair through the unit circle (quasi-periodic motion is born)".into(),
         };
-        println!("  {} at {key} = {:.6}: {what}", f.kind, f.value);
+        println!("  {} at {key} = {}: {what}", f.kind, number(f.value));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// A parameter value for a sentence: four decimals in engineering notation for the small and
+/// the large (clearances in m), otherwise two decimals (speeds in rpm).
+fn number(v: f64) -> String {
+    if v != 0.0 && (v.abs() < 1e-2 || v.abs() >= 1e6) {
+        format!("{v:.4e}")
+    } else {
+        format!("{v:.2}")
+    }
 }
