@@ -41,11 +41,13 @@ __all__ = [
     "audio",
     "bifurcation",
     "contact",
+    "continuation",
     "diagnose",
     "keys",
     "kinematics",
     "map",
     "modal",
+    "orbit",
     "poincare",
     "presets",
     "runup",
@@ -279,6 +281,50 @@ def poincare(
     the periodicity class, peak-to-peak and, unless ``lyapunov=False`` (the CLI's
     ``--no-lyapunov``), the largest Lyapunov exponent."""
     return _answer(_ballpass.poincare(s, rpm, periods, transient, strobe, lyapunov))
+
+
+def orbit(
+    s: Scenario,
+    rpm: Optional[float] = None,
+    period: int = 1,
+    transient: Optional[float] = None,
+) -> Dict[str, Any]:
+    """``ballpass orbit --json``: the period-``period`` orbit (in ball passes) at ``rpm`` (the
+    scenario's speed when None), solved for by shooting from the end of a ``transient`` s run
+    (eight decay times 2M/c when None): the state on the section (x, y, ẋ, ẏ; m, m/s), the
+    Floquet multipliers ([re, im], by decreasing modulus), ``stable``, the amplitude at the BPF
+    and the peak-to-peak (m), and λ₁ = ln|μ₁|/T (1/s)."""
+    return _answer(_ballpass.orbit(s, rpm, period, transient))
+
+
+def continuation(
+    s: Scenario,
+    param: str = "operation.shaft_speed_rpm",
+    start: float = 2000.0,
+    stop: float = 4000.0,
+    period: int = 1,
+    max_points: int = 400,
+    max_step: float = 0.02,
+    transient: Optional[float] = None,
+    progress: Any = False,
+) -> Dict[str, Any]:
+    """``ballpass continuation --json`` (without its timing): the branch of period-``period``
+    orbits followed through ``param`` from ``start`` to ``stop`` by pseudo-arclength
+    continuation, at most ``max_points`` points and steps of at most ``max_step`` of the range:
+    ``points`` (each orbit as :func:`orbit` gives it, with its ``value``), ``bifurcations``
+    (``kind`` "fold", "period-doubling" or "neimark-sacker", and ``value``) and why it
+    ``stopped``. ``progress``: True for a bar (tqdm where installed), or a callable
+    ``progress(done, total)`` called with the points so far and the budget."""
+    bar = _progress(progress, "continuation")
+    try:
+        return _answer(
+            _ballpass.continuation(
+                s, param, start, stop, period, max_points, max_step, transient, bar
+            )
+        )
+    finally:
+        if isinstance(bar, _Bar):
+            bar.close()
 
 
 def _directions(direction: str) -> List[str]:

@@ -59,6 +59,23 @@ def poincare(
     strobe: str = "ball-pass",
     lyapunov: bool = True,
 ) -> Dict[str, Any]: ...
+def orbit(
+    s: Scenario,
+    rpm: Optional[float] = None,
+    period: int = 1,
+    transient: Optional[float] = None,
+) -> Dict[str, Any]: ...
+def continuation(
+    s: Scenario,
+    param: str = "operation.shaft_speed_rpm",
+    start: float = 2000.0,
+    stop: float = 4000.0,
+    period: int = 1,
+    max_points: int = 400,
+    max_step: float = 0.02,
+    transient: Optional[float] = None,
+    progress: Any = False,
+) -> Dict[str, Any]: ...
 def bifurcation(
     s: Scenario,
     param: str = "operation.shaft_speed_rpm",

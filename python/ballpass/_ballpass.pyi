@@ -77,6 +77,13 @@ def poincare(
     s: Scenario, rpm: Optional[float], periods: int, transient: Optional[float], strobe: str,
     lyapunov: bool,
 ) -> str: ...
+def orbit(
+    s: Scenario, rpm: Optional[float], period: int, transient: Optional[float]
+) -> str: ...
+def continuation(
+    s: Scenario, param: str, start: float, stop: float, period: int, max_points: int,
+    max_step: float, transient: Optional[float], progress: Progress = None,
+) -> str: ...
 def bifurcation_check(
     s: Scenario, param: str, start: float, stop: float, steps: int, periods: int,
     transient: Optional[float], strobe: str, lyapunov: bool, directions: List[str],

@@ -416,3 +416,90 @@ pub(crate) fn map_report(x: Axis, y: Axis, chunks: Vec<String>) -> PyResult<Stri
     }
     json_text(&report::map(&r))
 }
+
+/// `ballpass orbit --json`: the period-`period` orbit at `rpm` (the scenario's when None) by
+/// shooting, after `transient` s (eight decay times 2M/c when None).
+#[pyfunction]
+#[pyo3(signature = (s, rpm, period, transient))]
+pub(crate) fn orbit(
+    py: Python<'_>,
+    s: &Scenario,
+    rpm: Option<f64>,
+    period: usize,
+    transient: Option<f64>,
+) -> PyResult<String> {
+    use ballpass_core::analysis::orbit::{OrbitConfig, find_orbit};
+    let c = s.checked_model()?;
+    let rpm = rpm.unwrap_or(c.scenario.shaft_speed_rpm);
+    check_rpm("rpm", rpm)?;
+    if !(rpm > 0.0) {
+        return Err(BallpassError::new_err(
+            "rpm must be positive: a periodic orbit needs a turning shaft",
+        ));
+    }
+    check_count("period", period, 1, 64)?;
+    let model = Arc::new(c.model);
+    let transient = transient.unwrap_or_else(|| default_transient_s(&model));
+    check_range("transient", transient, 0.0, 1000.0, "s")?;
+    check_step("rpm", rpm, &model)?;
+    let cfg = OrbitConfig {
+        period,
+        transient_s: transient,
+    };
+    let o = run_watched(py, None, |_, _| find_orbit(&model, rpm, &cfg, None))?
+        .map_err(analysis_err)?;
+    json_text(&report::orbit(&c.scenario, &o).map_err(|e| AnalysisError::new_err(e.to_string()))?)
+}
+
+/// `ballpass continuation --json` without its timing: the period-`period` branch through
+/// `param` from `start` to `stop`.
+#[pyfunction]
+#[pyo3(signature = (s, param, start, stop, period, max_points, max_step, transient, progress = None))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn continuation(
+    py: Python<'_>,
+    s: &Scenario,
+    param: &str,
+    start: f64,
+    stop: f64,
+    period: usize,
+    max_points: usize,
+    max_step: f64,
+    transient: Option<f64>,
+    progress: Option<Bound<'_, PyAny>>,
+) -> PyResult<String> {
+    use ballpass_core::analysis::orbit::{ContinuationConfig, continue_branch};
+    let key = key_of("param", param)?;
+    if !(start.is_finite() && stop.is_finite() && start != stop) {
+        return Err(BallpassError::new_err(
+            "start and stop must be finite and differ",
+        ));
+    }
+    check_count("period", period, 1, 64)?;
+    check_count("max_points", max_points, 2, 10_000)?;
+    if !(max_step > 0.0 && max_step <= 0.5) {
+        return Err(BallpassError::new_err(format!(
+            "max_step = {max_step}: must be in (0, 0.5]"
+        )));
+    }
+    let space = ParamSpace::new(s.file.clone(), &s.origin).map_err(analysis_err)?;
+    let (m_from, _) = space.at(&[(key, start)]).map_err(analysis_err)?;
+    space.at(&[(key, stop)]).map_err(analysis_err)?;
+    let transient = transient.unwrap_or_else(|| default_transient_s(&m_from));
+    check_range("transient", transient, 0.0, 1000.0, "s")?;
+    let cfg = ContinuationConfig {
+        period,
+        from: start,
+        to: stop,
+        max_points,
+        first_step: (max_step / 2.0).min(0.01),
+        max_step,
+        transient_s: transient,
+    };
+    let name = key.to_string();
+    let b = run_watched(py, progress.as_ref(), |p, cancel| {
+        continue_branch(&|v| space.at(&[(key, v)]), &name, &cfg, p, cancel)
+    })?
+    .map_err(analysis_err)?;
+    json_text(&report::continuation(&b).map_err(|e| AnalysisError::new_err(e.to_string()))?)
+}

@@ -277,6 +277,8 @@ fn _ballpass(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(answers::sweep_report, m)?)?;
     m.add_function(wrap_pyfunction!(lab::runup, m)?)?;
     m.add_function(wrap_pyfunction!(lab::poincare, m)?)?;
+    m.add_function(wrap_pyfunction!(lab::orbit, m)?)?;
+    m.add_function(wrap_pyfunction!(lab::continuation, m)?)?;
     m.add_function(wrap_pyfunction!(lab::bifurcation_branches, m)?)?;
     m.add_function(wrap_pyfunction!(lab::map_points, m)?)?;
     m.add_function(wrap_pyfunction!(lab::map_report, m)?)?;

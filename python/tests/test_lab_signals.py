@@ -180,3 +180,24 @@ def test_bad_arguments_name_themselves(tmp_path):
         ballpass.audio(s, rpm=1000, start=1000, stop=2000)
     with pytest.raises(ballpass.BallpassError, match=r"rate = 100: must be in \[8000, 192000\] Hz"):
         ballpass.audio(s, rate=100)
+
+
+def test_orbit_and_continuation_match_the_cli(cli):
+    s = ballpass.Scenario()
+    o = ballpass.orbit(s, rpm=3050)
+    assert plain(o) == run_cli(cli, "orbit", "--rpm", "3050")
+    assert o["stable"] is True
+    # λ₁ of the paper's bearing is −c/2M (all four multipliers on one circle).
+    assert abs(o["lyapunov_per_s"] + 24.41) < 0.01
+    seen = []
+    b = ballpass.continuation(s, start=2900, stop=3100, max_points=12,
+                              progress=lambda d, t: seen.append((d, t)))
+    assert plain(b) == run_cli(cli, "continuation", "--from", "2900", "--to", "3100",
+                               "--max-points", "12")
+    assert len(b["points"]) == 12 and b["stopped"] == "the budget of 12 points"
+    with pytest.raises(ballpass.BallpassError, match=r"period = 0: must be in \[1, 64\]"):
+        ballpass.orbit(s, period=0)
+    with pytest.raises(ballpass.AnalysisError, match="defect"):
+        ballpass.orbit(ballpass.Scenario.preset("6203-outer-race-fault"))
+    with pytest.raises(ballpass.BallpassError, match="param = "):
+        ballpass.continuation(s, param="shaft.colour")

@@ -59,10 +59,7 @@ pub(super) fn run(s: &Scenario, a: &OrbitArgs, allow_large: bool) -> Result<Exit
     let o = find_orbit(&model, rpm, &cfg, None).map_err(|e| super::UsageError(e.to_string()))?;
     let mu1 = o.largest_multiplier();
     if a.json {
-        let mut v = serde_json::to_value(&o)?;
-        v["scenario"] = json!(s.name);
-        v["lyapunov_per_s"] = json!(mu1.ln() / o.period_s);
-        print_json(&v)?;
+        print_json(&crate::report::orbit(s, &o)?)?;
         return Ok(ExitCode::SUCCESS);
     }
     println!(
@@ -192,7 +189,7 @@ pub(super) fn continuation(sargs: &ScenarioArgs, a: &ContinuationArgs) -> Result
         })?;
     }
     if a.json {
-        let mut v = serde_json::to_value(&b)?;
+        let mut v = crate::report::continuation(&b)?;
         v["elapsed_s"] = json!(elapsed);
         print_json(&v)?;
         return Ok(ExitCode::SUCCESS);

@@ -452,3 +452,16 @@ pub fn diagnosis(
     v["bearing"] = json!(bearing);
     Ok(v)
 }
+
+/// `ballpass orbit --json`: the orbit, its scenario and λ₁ = ln|μ₁|/T.
+pub fn orbit(s: &Scenario, o: &crate::analysis::orbit::Orbit) -> Result<Value, serde_json::Error> {
+    let mut v = serde_json::to_value(o)?;
+    v["scenario"] = json!(s.name);
+    v["lyapunov_per_s"] = json!(o.largest_multiplier().ln() / o.period_s);
+    Ok(v)
+}
+
+/// `ballpass continuation --json` without its timing: the branch as followed.
+pub fn continuation(b: &crate::analysis::orbit::Branch) -> Result<Value, serde_json::Error> {
+    serde_json::to_value(b)
+}
