@@ -446,8 +446,8 @@ pub(crate) fn orbit(
         period,
         transient_s: transient,
     };
-    let o = run_watched(py, None, |_, _| find_orbit(&model, rpm, &cfg, None))?
-        .map_err(analysis_err)?;
+    let o =
+        run_watched(py, None, |_, _| find_orbit(&model, rpm, &cfg, None))?.map_err(analysis_err)?;
     json_text(&report::orbit(&c.scenario, &o).map_err(|e| AnalysisError::new_err(e.to_string()))?)
 }
 
