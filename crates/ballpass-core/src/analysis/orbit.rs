@@ -86,6 +86,14 @@ impl<'a> BearingFlow<'a> {
     pub fn ball_pass_s(&self) -> f64 {
         TAU / (self.model.ball_count as f64 * self.cage_rad_s)
     }
+
+    /// `period` ball passes: their length, s, and the RK4 steps over it (the fewest whose step
+    /// is not above the model's).
+    fn period_steps(&self, period: usize) -> (f64, usize) {
+        let period_s = period as f64 * self.ball_pass_s();
+        let steps = (period_s / self.model.time_step_s).ceil().max(1.0) as usize;
+        (period_s, steps)
+    }
 }
 
 impl PeriodicSystem for BearingFlow<'_> {
@@ -251,8 +259,7 @@ pub fn find_orbit(
     }
     let sys = BearingFlow::new(model, rpm)?;
     let pass_s = sys.ball_pass_s();
-    let period_s = cfg.period as f64 * pass_s;
-    let steps = (period_s / model.time_step_s).ceil().max(1.0) as usize;
+    let (period_s, steps) = sys.period_steps(cfg.period);
     let h = period_s / steps as f64;
     let ([xs, ys], _) = static_equilibrium(model, 0.0).map_err(AnalysisError::Physics)?;
     let start = match guess {
@@ -290,8 +297,7 @@ fn describe(
     phi: &Matrix4<f64>,
     newton_iterations: usize,
 ) -> Orbit {
-    let period_s = period as f64 * sys.ball_pass_s();
-    let steps = (period_s / sys.model.time_step_s).ceil().max(1.0) as usize;
+    let (period_s, steps) = sys.period_steps(period);
     let h = period_s / steps as f64;
     let mut mu: Vec<[f64; 2]> = phi
         .complex_eigenvalues()
@@ -534,8 +540,7 @@ impl Map {
         monodromy: bool,
     ) -> Result<([f64; 4], Matrix4<f64>), AnalysisError> {
         let sys = BearingFlow::new(&self.model, self.rpm)?;
-        let period_s = self.period as f64 * sys.ball_pass_s();
-        let steps = (period_s / self.model.time_step_s).ceil().max(1.0) as usize;
+        let (period_s, steps) = sys.period_steps(self.period);
         Ok(flow(
             &sys,
             s,
@@ -711,13 +716,13 @@ pub fn continue_branch(
             stopped = "the end of the range".into();
             break;
         }
-        let (j, _, _) = jacobian(&u)?;
+        // The Jacobian at the new point gives its tangent and, in Φ, its multipliers.
+        let (j, _, phi) = jacobian(&u)?;
         let Some(t_new) = tangent(&j, &t) else {
             stopped = "no tangent (a branch point)".into();
             break;
         };
         let map = map_at(p)?;
-        let (_, phi) = map.apply(s, true)?;
         let o = describe(
             &BearingFlow::new(&map.model, map.rpm)?,
             map.rpm,
