@@ -80,7 +80,7 @@ pub enum Job {
         from: f64,
         /// Where it stops.
         to: f64,
-        /// Ball passes in the period.
+        /// Periods of the excitation in the period.
         period: usize,
         /// For a key other than the speed: the running scenario as TOML.
         file_toml: Option<String>,

@@ -437,7 +437,8 @@ pub struct OrbitArgs {
     /// Shaft speed, rpm. Default: the scenario's.
     #[arg(long, allow_negative_numbers = true)]
     pub rpm: Option<f64>,
-    /// Ball passes in the period (1: the excitation's period; 2: a period-2 orbit …).
+    /// Periods of the excitation in the orbit's (1: the excitation's own, one ball pass for a
+    /// healthy bearing; 2: a period-2 orbit …).
     #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     pub period: i64,
     /// Transient from the static equilibrium before shooting, s (its end is the first guess).
@@ -461,7 +462,7 @@ pub struct ContinuationArgs {
     /// Where it stops.
     #[arg(long, allow_negative_numbers = true)]
     pub to: f64,
-    /// Ball passes in the period.
+    /// Periods of the excitation in the period (one ball pass each for a healthy bearing).
     #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     pub period: i64,
     /// Points at most (a budget).

@@ -13,8 +13,8 @@ use super::lab::{check_key, timed};
 use super::{ScenarioArgs, check_out};
 use super::{check_range, check_rpm, print_json, usage};
 use crate::analysis::lab::ParamSpace;
+use crate::analysis::orbit::{BearingFlow, MAX_NEWTON, OrbitConfig, find_orbit};
 use crate::analysis::orbit::{ContinuationConfig, continue_and_switch};
-use crate::analysis::orbit::{MAX_NEWTON, OrbitConfig, find_orbit};
 use crate::export::write_atomic_with;
 use crate::physics::BearingModel;
 use crate::scenario::Scenario;
@@ -27,7 +27,7 @@ pub(super) fn run(s: &Scenario, a: &OrbitArgs, allow_large: bool) -> Result<Exit
     }
     if !(1..=64).contains(&a.period) {
         return usage(format!(
-            "--period = {}: must be in [1, 64] ball passes",
+            "--period = {}: must be in [1, 64] periods of the excitation",
             a.period
         ));
     }
@@ -38,7 +38,9 @@ pub(super) fn run(s: &Scenario, a: &OrbitArgs, allow_large: bool) -> Result<Exit
         .unwrap_or_else(|| crate::analysis::poincare::default_transient_s(&model));
     check_range("--transient", transient, 0.0, 1000.0, "s")?;
     super::check_step_at("--rpm", rpm, &model)?;
-    let pass_s = 1.0 / model.kinematics.frequencies(rpm, 0.0).bpf_hz;
+    // The excitation's period (refused here, before any work, where it has none).
+    let flow = BearingFlow::new(&model, rpm).map_err(|e| super::UsageError(e.to_string()))?;
+    let pass_s = flow.excitation_passes() as f64 * flow.ball_pass_s();
     // The transient, then at most MAX_NEWTON + 2 periods with the monodromy (about five
     // times a plain step's work).
     cost::check(
@@ -63,18 +65,19 @@ pub(super) fn run(s: &Scenario, a: &OrbitArgs, allow_large: bool) -> Result<Exit
         return Ok(ExitCode::SUCCESS);
     }
     println!(
-        "periodic orbit of {} at {rpm} rpm: period {} ball pass{} (T = {:.4} ms), {} Newton \
+        "periodic orbit of {} at {rpm} rpm: period {} ({} ball pass{}, T = {:.4} ms), {} Newton \
          steps of {} RK4 steps each",
         s.name,
         o.period,
-        if o.period == 1 { "" } else { "es" },
+        o.ball_passes,
+        if o.ball_passes == 1 { "" } else { "es" },
         o.period_s * 1e3,
         o.newton_iterations,
         o.steps
     );
     let st = o.state;
     println!(
-        "state on the section (cage at a whole ball spacing): x {:.6e} m, y {:.6e} m, ẋ {:.4e} \
+        "state on the section (every angle at a whole period): x {:.6e} m, y {:.6e} m, ẋ {:.4e} \
          m/s, ẏ {:.4e} m/s",
         st[0], st[1], st[2], st[3]
     );
@@ -132,7 +135,7 @@ pub(super) fn continuation(sargs: &ScenarioArgs, a: &ContinuationArgs) -> Result
     }
     if !(1..=64).contains(&a.period) {
         return usage(format!(
-            "--period = {}: must be in [1, 64] ball passes",
+            "--period = {}: must be in [1, 64] periods of the excitation",
             a.period
         ));
     }

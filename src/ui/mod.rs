@@ -77,7 +77,7 @@ pub enum UiAction {
         from: f64,
         /// To.
         to: f64,
-        /// Ball passes in the period.
+        /// Periods of the excitation in the period.
         period: usize,
     },
     /// Cancel it.

@@ -177,7 +177,7 @@ pub struct UiState {
     pub sections_request: Option<Vec<String>>,
     /// The compact layout's chosen tab.
     pub compact_tab: CompactTab,
-    /// Ball passes in the period of the orbits the lab's "branch" follows.
+    /// Periods of the excitation (ball passes, for a healthy bearing) in the period of the orbits the lab's "branch" follows.
     pub continuation_period: usize,
     /// The screen is a touch screen (the page's `pointer: coarse`, or a touch seen): the speed
     /// slider and the compact layout's buttons are at least 44 points tall.

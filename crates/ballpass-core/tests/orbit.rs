@@ -3,6 +3,7 @@
 //! formula for the product of the multipliers, the Lyapunov exponent of `poincare`, and the
 //! period-2 motion the nonlinear lab finds on the loose bearing.
 
+use std::f64::consts::TAU;
 use std::sync::Arc;
 
 use std::sync::atomic::AtomicBool;
@@ -174,21 +175,10 @@ fn the_loose_bearings_period_one_orbit_has_doubled() {
     );
 }
 
-/// What has no orbit of one ball pass is refused by name.
+/// A period of no excitation periods, or one spanning more ball passes than an orbit may, is
+/// refused by name.
 #[test]
-fn excitations_of_other_periods_are_refused() {
-    let m = model(&["defect.0.kind=outer"]);
-    let e = find_orbit(
-        &m,
-        2000.0,
-        &OrbitConfig {
-            period: 1,
-            transient_s: 0.1,
-        },
-        None,
-    )
-    .expect_err("a defect");
-    assert!(e.to_string().contains("defect"), "{e}");
+fn periods_out_of_range_are_refused() {
     let m = model(&[]);
     let e = find_orbit(
         &m,
@@ -201,6 +191,19 @@ fn excitations_of_other_periods_are_refused() {
     )
     .expect_err("period 0");
     assert!(e.to_string().contains("--period"), "{e}");
+    // 64 periods of the unbalanced bearing's 25 passes: 1600 > 1024.
+    let m = model(&[COMMENSURATE_PITCH, "shaft.unbalance_kg_m=1e-5"]);
+    let e = find_orbit(
+        &m,
+        2000.0,
+        &OrbitConfig {
+            period: 64,
+            transient_s: 0.1,
+        },
+        None,
+    )
+    .expect_err("too long");
+    assert!(e.to_string().contains("1024 ball passes"), "{e}");
 }
 
 fn loose() -> Arc<BearingModel> {
@@ -599,4 +602,168 @@ fn the_period_doubled_branch_is_switched_onto() {
             near.value
         );
     }
+}
+
+fn preset_model(preset: &str, sets: &[&str]) -> Arc<BearingModel> {
+    let o: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let s = Scenario::from_preset(preset, &o).expect("preset");
+    Arc::new(BearingModel::new(&s.assembly).expect("model"))
+}
+
+/// The seed bearing on a pitch circle of 6 D (25.56 mm for its 25.995): γ = D/d_m = 1/6, the
+/// cage turns at (1 − γ)/2 = 5/12 of the shaft, BPF = Z·5/12 f_s = 25/6 f_s, so the shaft turns
+/// 6/25 of a turn per ball pass and the ball spins (d_m/2D)(1 − γ²) = 35/12 f_s, 0.7 of a turn.
+const COMMENSURATE_PITCH: &str = "geometry.pitch_diameter_m=0.02556";
+
+/// The orbit stepped by the program's step kernel from its state, every angle at 0, with the
+/// orbit's own step: the distance it ends from where it began after one period, relative to
+/// its size. The two integrate the same equations with the same steps (split at a rectangular
+/// defect's edges alike), so this is rounding.
+fn kernel_closure(m: &Arc<BearingModel>, o: &Orbit) -> f64 {
+    let h = o.period_s / o.steps as f64;
+    let mut sim = Simulation::new(Arc::new(m.with_time_step_s(h)));
+    sim.set_shaft_speed_rpm(o.rpm);
+    sim.set_target_shaft_speed_rpm(o.rpm);
+    sim.set_state(o.state);
+    for _ in 0..o.steps {
+        sim.step().expect("step");
+    }
+    let size = o.peak_to_peak_m[0].max(o.peak_to_peak_m[1]);
+    (0..2)
+        .map(|d| (sim.state()[d] - o.state[d]).abs() / size)
+        .fold(0.0, f64::max)
+}
+
+/// A still outer race's defect is fixed in space: the balls' pattern and the defect are back
+/// as they were after every ball pass, so the excitation's period is one ball pass (the
+/// preset's rectangular pit and a half-sine one). The orbit is stable, the step kernel closes
+/// it to rounding (1e-6 of its size: the kernel's split steps and the flow's meet the same
+/// edge crossings), and the ball in the pit shows: the peak-to-peak exceeds the healthy
+/// bearing's orbit's.
+#[test]
+fn an_outer_race_defect_repeats_every_ball_pass() {
+    let healthy = orbit(&model(&[]), 3050.0, 1);
+    for profile in ["rectangular", "half-sine"] {
+        let set = format!("defect.0.profile={profile}");
+        let m = preset_model("6203-outer-race-fault", &[set.as_str()]);
+        let o = orbit(&m, 3050.0, 1);
+        assert_eq!(o.ball_passes, 1, "{profile}");
+        assert!(o.stable, "{profile}: {:?}", o.multipliers);
+        let c = kernel_closure(&m, &o);
+        assert!(
+            c < 1e-6,
+            "{profile}: the kernel ends {c:e} of the orbit's size away"
+        );
+        assert!(
+            o.peak_to_peak_m[0] > 1.5 * healthy.peak_to_peak_m[0],
+            "{profile}: {:?} against healthy {:?}",
+            o.peak_to_peak_m,
+            healthy.peak_to_peak_m
+        );
+    }
+}
+
+/// An unbalance turns with the shaft: on the commensurate pitch circle the shaft has made 6
+/// whole turns after 25 ball passes, the excitation's period. The orbit over it is the motion
+/// the simulation settles to (1 s of periods from rest with the orbit's step, the transient
+/// decaying as e^{−(c/2M) t} = e^{−24}: within 1e-6 of its size), the kernel closes it, and it
+/// carries the unbalance's 1× response: its peak-to-peak in y, where gravity does not act, is
+/// more than twice the healthy orbit's.
+#[test]
+fn an_unbalance_has_the_common_period_of_shaft_and_ball_pass() {
+    let healthy = orbit(&model(&[COMMENSURATE_PITCH]), 3050.0, 1);
+    assert_eq!(healthy.ball_passes, 1);
+    let m = model(&[COMMENSURATE_PITCH, "shaft.unbalance_kg_m=1e-5"]);
+    let o = orbit(&m, 3050.0, 1);
+    assert_eq!(o.ball_passes, 25);
+    let shaft_turns = o.period_s * 3050.0 / 60.0;
+    assert!((shaft_turns - 6.0).abs() < 1e-9, "{shaft_turns}");
+    assert!(o.stable, "{:?}", o.multipliers);
+    let c = kernel_closure(&m, &o);
+    assert!(c < 1e-6, "the kernel ends {c:e} of the orbit's size away");
+    // Settled from rest.
+    let h = o.period_s / o.steps as f64;
+    let mut sim = Simulation::new(Arc::new(m.with_time_step_s(h)));
+    sim.set_shaft_speed_rpm(3050.0);
+    sim.set_target_shaft_speed_rpm(3050.0);
+    let periods = (1.0 / o.period_s).ceil() as usize;
+    for _ in 0..periods * o.steps {
+        sim.step().expect("step");
+    }
+    let size = o.peak_to_peak_m[0].max(o.peak_to_peak_m[1]);
+    for d in 0..4 {
+        let scale = if d < 2 {
+            size
+        } else {
+            size * TAU * 3050.0 / 60.0
+        };
+        assert!(
+            (sim.state()[d] - o.state[d]).abs() < 1e-6 * scale,
+            "state {d}: settled {:e}, orbit {:e}",
+            sim.state()[d],
+            o.state[d]
+        );
+    }
+    assert!(
+        o.peak_to_peak_m[1] > 2.0 * healthy.peak_to_peak_m[1],
+        "{:?} against healthy {:?}",
+        o.peak_to_peak_m,
+        healthy.peak_to_peak_m
+    );
+}
+
+/// A defect on the inner race turns with the shaft (25 ball passes, as the unbalance); one on a
+/// ball comes back with its ball after a cage turn (Z = 10 passes) and the ball has spun 7
+/// times by then, so 10. The kernel closes both orbits.
+#[test]
+fn turning_defects_have_the_common_period_of_their_clocks() {
+    for (preset, passes) in [("6203-inner-race-fault", 25), ("6203-ball-fault", 10)] {
+        let m = preset_model(preset, &[COMMENSURATE_PITCH]);
+        let o = orbit(&m, 3050.0, 1);
+        assert_eq!(o.ball_passes, passes, "{preset}");
+        let c = kernel_closure(&m, &o);
+        assert!(
+            c < 1e-6,
+            "{preset}: the kernel ends {c:e} of the orbit's size away"
+        );
+    }
+}
+
+/// On the paper's own pitch circle the shaft turns 0.2405… of a turn per ball pass, which no
+/// whole number of passes up to 256 makes whole: the excitation is quasi-periodic and the
+/// orbit is refused with the clock and its ratio; random slip, which repeats nothing, is
+/// refused too.
+#[test]
+fn incommensurate_excitations_have_no_orbit() {
+    let m = model(&["shaft.unbalance_kg_m=1e-5"]);
+    let e = find_orbit(
+        &m,
+        3050.0,
+        &OrbitConfig {
+            period: 1,
+            transient_s: 0.1,
+        },
+        None,
+    )
+    .expect_err("quasi-periodic");
+    let msg = e.to_string();
+    for want in [
+        "no common period",
+        "the shaft carrying the unbalance",
+        "quasi-periodic",
+    ] {
+        assert!(msg.contains(want), "{msg}");
+    }
+    let m = model(&["signal.slip_fraction=0.01"]);
+    let e = find_orbit(
+        &m,
+        3050.0,
+        &OrbitConfig {
+            period: 1,
+            transient_s: 0.1,
+        },
+        None,
+    )
+    .expect_err("slip");
+    assert!(e.to_string().contains("slip"), "{e}");
 }

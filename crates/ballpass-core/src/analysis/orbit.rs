@@ -1,10 +1,21 @@
 //! Periodic orbits solved for directly, and their stability: shooting and Floquet multipliers
 //! (issue #27, its first part; the continuation of a branch builds on it).
 //!
-//! **The map.** The excitation of a defect-free bearing with a still outer race repeats every
-//! ball pass, T = 1/BPF: the balls' pattern turns by one ball spacing. A period-k orbit is a fixed
-//! point of the stroboscopic map P: s(0) ↦ s(kT) over k ball passes, s = (x, y, ẋ, ẏ), started
-//! with the cage at a whole ball spacing (the Poincaré section of `poincare`, [`super::poincare`]).
+//! **The map.** The excitation of a defect-free bearing repeats every ball pass, T = 1/BPF: the
+//! balls' pattern turns by one ball spacing. So does that of a bearing whose still outer race
+//! carries a defect. A defect or an unbalance that turns makes the excitation's period the
+//! common period of its clocks: the fewest n ball passes after which the cage is at a whole ball
+//! spacing (a whole turn when a ball carries the defect), and the shaft (with an unbalance or an
+//! inner-race defect), the turning outer race (with its defect) and the defective ball's spin
+//! have each made whole turns. Where no n up to [`MAX_EXCITATION_PASSES`] does (the rates
+//! incommensurate: a bearing's cage-to-shaft ratio, (1 − γ)/2, is almost never rational) the
+//! excitation is quasi-periodic, there is no periodic orbit, and the orbit is refused with the
+//! ratio. A period-k orbit is a fixed point of the stroboscopic map P: s(0) ↦ s(kT) over k
+//! periods of the excitation, s = (x, y, ẋ, ẏ), started with every angle at 0 (for a healthy
+//! bearing the Poincaré section of `poincare`, [`super::poincare`]). A rectangular defect's
+//! clearance jumps where a ball crosses its edges: the flow steps to each crossing, holding the
+//! clearance of each sub-step's middle, as the step kernel does; the switching times depend on
+//! time alone, so Φ needs no saltation there.
 //!
 //! **Shooting.** Newton on G(s) = P(s) − s: (Φ − I) Δ = −G, with Φ = ∂P/∂s the monodromy matrix,
 //! integrated beside the state from the variational equations Φ̇ = A(t) Φ, Φ(0) = I, where
@@ -23,9 +34,10 @@
 //! λ₁ = ln|μ|/(kT).
 //!
 //! **Amplitudes** as the sweep reports them: the amplitude of x and y at the BPF (the Fourier
-//! coefficient over the k periods, which a long Hann-windowed record converges to for a periodic
+//! coefficient over the orbit's ball passes, which a long Hann-windowed record converges to for a periodic
 //! signal), and the peak-to-peak over the orbit.
 
+use std::cell::RefCell;
 use std::f64::consts::TAU;
 use std::sync::Arc;
 
@@ -34,84 +46,235 @@ use serde::{Deserialize, Serialize};
 
 use super::AnalysisError;
 use crate::physics::BearingModel;
+use crate::physics::defect::Angles;
 use crate::physics::modal::static_equilibrium;
 
 /// A system ṡ = f(t, s) of four states with its Jacobian ∂f/∂s.
 pub trait PeriodicSystem {
     /// ds/dt at time t, s.
-    fn rhs(&self, t_s: f64, s: &[f64; 4]) -> [f64; 4];
+    fn rhs(&self, t_s: f64, s: &[f64; 4]) -> [f64; 4] {
+        self.rhs_held(t_s, t_s, s)
+    }
     /// ∂f/∂s at (t, s), row by row.
-    fn jacobian(&self, t_s: f64, s: &[f64; 4]) -> [[f64; 4]; 4];
+    fn jacobian(&self, t_s: f64, s: &[f64; 4]) -> [[f64; 4]; 4] {
+        self.jacobian_held(t_s, t_s, s)
+    }
+    /// ds/dt at t with the parts that jump in time (a rectangular defect's clearance) taken
+    /// at `held_s` instead: the flow holds them at a sub-step's middle between two jumps.
+    fn rhs_held(&self, t_s: f64, held_s: f64, s: &[f64; 4]) -> [f64; 4];
+    /// ∂f/∂s as [`Self::rhs_held`] sees it.
+    fn jacobian_held(&self, t_s: f64, held_s: f64, s: &[f64; 4]) -> [[f64; 4]; 4];
+    /// Pushes onto `out` the times τ ∈ (0, `h_s`) after `t_s` at which f jumps (at times the
+    /// excitation sets, not the state: a ball crossing a rectangular defect's edge). The flow
+    /// steps to each; the monodromy needs no saltation there, the switching times being
+    /// independent of the state. None by default.
+    fn jumps(&self, _t_s: f64, _h_s: f64, _out: &mut Vec<f64>) {}
 }
 
-/// The bearing model at a speed: the shaft on its balls, the cage turning at ω_c.
+/// The most ball passes the excitation's common period may span.
+pub const MAX_EXCITATION_PASSES: usize = 256;
+
+/// How far from a whole number of turns a clock may end a common period and still count as
+/// back at its start, turns (1e-9 of a turn: below the shooting's tolerance).
+const COMMON_PERIOD_TOLERANCE_TURNS: f64 = 1e-9;
+
+/// The bearing model at a speed: the shaft on its balls, the cage turning at ω_c, with the
+/// model's defects and unbalance.
 pub struct BearingFlow<'a> {
     model: &'a BearingModel,
-    cage_rad_s: f64,
+    speeds: Angles,
+    /// Ball passes in one period of the whole excitation.
+    passes: usize,
+    /// m e ω², N.
+    unbalance_n: f64,
+    /// Scratch for the defects' clearances, one per ball.
+    beta: RefCell<Vec<f64>>,
 }
 
 impl<'a> BearingFlow<'a> {
-    /// The flow of `model` at `rpm`, or why an orbit of it cannot be defined by one ball pass.
+    /// The flow of `model` at `rpm`, or why it has no periodic orbit.
     pub fn new(model: &'a BearingModel, rpm: f64) -> Result<Self, AnalysisError> {
         if !(rpm > 0.0 && rpm.is_finite()) {
             return Err(AnalysisError::Invalid(format!(
                 "operation.shaft_speed_rpm {rpm}: a periodic orbit needs a turning shaft (> 0)"
             )));
         }
-        let why = if !model.defects.is_empty() {
-            Some("a defect (it turns with its race, not with the cage)")
-        } else if model.shaft.unbalance_kg_m != 0.0 {
-            Some("an unbalance (it turns with the shaft)")
-        } else if model.outer_speed_rad_s != 0.0 {
-            Some("a turning outer race")
-        } else if model.slip.fraction != 0.0 {
-            Some("random slip (no period at all)")
-        } else {
-            None
-        };
-        if let Some(w) = why {
-            return Err(AnalysisError::Invalid(format!(
-                "the model has {w}: its excitation does not repeat every ball pass, and orbits \
-                 of a common period of several excitations are not computed yet"
-            )));
+        if model.slip.fraction != 0.0 {
+            return Err(AnalysisError::Invalid(
+                "the model has random slip (signal.slip_fraction): its excitation never \
+                 repeats, so it has no periodic orbit"
+                    .into(),
+            ));
         }
-        let f = model.kinematics.frequencies(rpm, 0.0);
+        let ws = rpm * TAU / 60.0;
+        let wo = model.outer_speed_rad_s;
+        let speeds = Angles {
+            cage_rad: model.kinematics.cage_speed(ws, wo),
+            shaft_rad: ws,
+            outer_rad: wo,
+            spin_rad: model.kinematics.ball_spin_speed(ws, wo),
+        };
+        if speeds.cage_rad == 0.0 {
+            return Err(AnalysisError::Invalid(
+                "the cage stands still (the races turn so that it does): no ball passes to \
+                 repeat"
+                    .into(),
+            ));
+        }
+        let passes = excitation_passes(model, &speeds)?;
         Ok(Self {
             model,
-            cage_rad_s: TAU * f.ftf_hz,
+            speeds,
+            passes,
+            unbalance_n: model.shaft.unbalance_kg_m * ws * ws,
+            beta: RefCell::new(vec![0.0; model.ball_count]),
         })
     }
 
     /// One ball pass, s.
     pub fn ball_pass_s(&self) -> f64 {
-        TAU / (self.model.ball_count as f64 * self.cage_rad_s)
+        TAU / (self.model.ball_count as f64 * self.speeds.cage_rad.abs())
     }
 
-    /// `period` ball passes: their length, s, and the RK4 steps over it (the fewest whose step
-    /// is not above the model's).
+    /// Ball passes in one period of the excitation: 1 for a healthy bearing, or an outer-race
+    /// defect on a still race; more where a defect or an unbalance turns at a rate
+    /// commensurate with the ball pass.
+    pub fn excitation_passes(&self) -> usize {
+        self.passes
+    }
+
+    /// `period` periods of the excitation: their length, s, and the RK4 steps over it (the
+    /// fewest whose step is not above the model's).
     fn period_steps(&self, period: usize) -> (f64, usize) {
-        let period_s = period as f64 * self.ball_pass_s();
+        let period_s = (period * self.passes) as f64 * self.ball_pass_s();
         let steps = (period_s / self.model.time_step_s).ceil().max(1.0) as usize;
         (period_s, steps)
     }
+
+    /// The cage's (sin, cos), the unbalance force and whether the defects' clearances are in
+    /// `beta`, at t (the clearances at `held_s`).
+    fn inputs(&self, t_s: f64, held_s: f64) -> (f64, [f64; 2], bool) {
+        let m = self.model;
+        let mut f = [m.force_x_n, m.force_y_n];
+        if self.unbalance_n != 0.0 {
+            let (s, c) = (self.speeds.shaft_rad * t_s + m.shaft.unbalance_phase_rad).sin_cos();
+            f[0] += self.unbalance_n * c;
+            f[1] += self.unbalance_n * s;
+        }
+        let defects = !m.defects.is_empty();
+        if defects {
+            let a = Angles::default().advanced(&self.speeds, held_s);
+            let mut beta = self.beta.borrow_mut();
+            beta.iter_mut().for_each(|b| *b = 0.0);
+            for d in &m.defects {
+                d.add_clearance(&a, &mut beta);
+            }
+        }
+        (self.speeds.cage_rad * t_s, f, defects)
+    }
+
+    fn contacts(
+        &self,
+        t_s: f64,
+        held_s: f64,
+        x: f64,
+        y: f64,
+    ) -> ([f64; 2], [f64; 2], [[f64; 2]; 2]) {
+        let (cage, f_ext, defects) = self.inputs(t_s, held_s);
+        let m = self.model;
+        let (f, k) = if defects {
+            m.restoring_force_and_stiffness_with(x, y, cage, &self.beta.borrow())
+        } else {
+            m.restoring_force_and_stiffness(x, y, cage)
+        };
+        (f_ext, f, k)
+    }
+}
+
+/// The ball passes in one period of `model`'s whole excitation at `speeds`: the fewest n
+/// (≤ [`MAX_EXCITATION_PASSES`]) after which every clock the excitation reads is back where it
+/// started — the cage at a whole ball spacing (a whole turn when a ball carries a defect: that
+/// ball must come back), the shaft at a whole turn when an unbalance or an inner-race defect
+/// turns with it, the outer race when it turns carrying a defect, the ball's spin when a ball
+/// carries one. Where the rates are incommensurate the excitation is quasi-periodic and no
+/// periodic orbit exists: refused, with the ratio.
+fn excitation_passes(model: &BearingModel, speeds: &Angles) -> Result<usize, AnalysisError> {
+    use crate::bearing::DefectKind;
+    let z = model.ball_count as f64;
+    let pass_s = TAU / (z * speeds.cage_rad.abs());
+    let turns_per_pass = |w: f64| (w * pass_s / TAU).abs();
+    let has = |k: DefectKind| model.defects.iter().any(|d| d.kind == k);
+    // (what, turns of it per ball pass)
+    let mut clocks: Vec<(&str, f64)> = Vec::new();
+    if has(DefectKind::Ball) {
+        clocks.push(("the cage carrying the defective ball", 1.0 / z));
+        clocks.push(("the defective ball's spin", turns_per_pass(speeds.spin_rad)));
+    }
+    if model.shaft.unbalance_kg_m != 0.0 || has(DefectKind::Inner) {
+        let what = if model.shaft.unbalance_kg_m != 0.0 {
+            "the shaft carrying the unbalance"
+        } else {
+            "the shaft carrying the inner-race defect"
+        };
+        clocks.push((what, turns_per_pass(speeds.shaft_rad)));
+    }
+    if has(DefectKind::Outer) && speeds.outer_rad != 0.0 {
+        clocks.push((
+            "the outer race carrying its defect",
+            turns_per_pass(speeds.outer_rad),
+        ));
+    }
+    let off = |n: usize, r: f64| {
+        let t = n as f64 * r;
+        (t - t.round()).abs()
+    };
+    if let Some(n) = (1..=MAX_EXCITATION_PASSES).find(|&n| {
+        clocks
+            .iter()
+            .all(|&(_, r)| off(n, r) <= COMMON_PERIOD_TOLERANCE_TURNS)
+    }) {
+        return Ok(n);
+    }
+    // The clock furthest from closing at its best n, to name it.
+    let best = |r: f64| {
+        (1..=MAX_EXCITATION_PASSES)
+            .map(|n| (n, off(n, r)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap_or((1, off(1, r)))
+    };
+    let (what, r) = clocks
+        .iter()
+        .copied()
+        .max_by(|a, b| best(a.1).1.total_cmp(&best(b.1).1))
+        .unwrap_or(("", 0.0));
+    let (n, miss) = best(r);
+    Err(AnalysisError::Invalid(format!(
+        "no common period: {what} turns {r:.12} times per ball pass, and no whole number of \
+         ball passes up to {MAX_EXCITATION_PASSES} brings it back to a whole turn (the closest, \
+         {n}, misses by {miss:.1e} turn; {COMMON_PERIOD_TOLERANCE_TURNS:e} is allowed). The \
+         excitation is quasi-periodic, and so is the settled motion (its section in `poincare` \
+         is a closed curve, not a point): there is no periodic orbit to solve for. The ratio is \
+         set by the geometry (the cage turns at (1 − (D/d_m) cos α)/2 of the shaft), so a \
+         continuation through a geometric key leaves a commensurate bearing at its first step."
+    )))
 }
 
 impl PeriodicSystem for BearingFlow<'_> {
-    fn rhs(&self, t_s: f64, s: &[f64; 4]) -> [f64; 4] {
+    fn rhs_held(&self, t_s: f64, held_s: f64, s: &[f64; 4]) -> [f64; 4] {
         let m = self.model;
-        let (f, _) = m.restoring_force_and_stiffness(s[0], s[1], self.cage_rad_s * t_s);
+        let (f_ext, f, _) = self.contacts(t_s, held_s, s[0], s[1]);
         let c = m.total_damping_n_s_per_m;
         [
             s[2],
             s[3],
-            (m.force_x_n - c * s[2] - f[0]) / m.mass_kg,
-            (m.force_y_n - c * s[3] - f[1]) / m.mass_kg,
+            (f_ext[0] - c * s[2] - f[0]) / m.mass_kg,
+            (f_ext[1] - c * s[3] - f[1]) / m.mass_kg,
         ]
     }
 
-    fn jacobian(&self, t_s: f64, s: &[f64; 4]) -> [[f64; 4]; 4] {
+    fn jacobian_held(&self, t_s: f64, held_s: f64, s: &[f64; 4]) -> [[f64; 4]; 4] {
         let m = self.model;
-        let (_, k) = m.restoring_force_and_stiffness(s[0], s[1], self.cage_rad_s * t_s);
+        let (_, _, k) = self.contacts(t_s, held_s, s[0], s[1]);
         let (im, cm) = (1.0 / m.mass_kg, m.total_damping_n_s_per_m / m.mass_kg);
         [
             [0.0, 0.0, 1.0, 0.0],
@@ -120,10 +283,23 @@ impl PeriodicSystem for BearingFlow<'_> {
             [-k[1][0] * im, -k[1][1] * im, 0.0, -cm],
         ]
     }
+
+    fn jumps(&self, t_s: f64, h_s: f64, out: &mut Vec<f64>) {
+        let a = Angles::default().advanced(&self.speeds, t_s);
+        for d in &self.model.defects {
+            if d.profile == crate::bearing::DefectProfile::Rectangular
+                && d.may_touch(&a, &self.speeds, h_s)
+            {
+                d.edge_crossings(&a, &self.speeds, h_s, out);
+            }
+        }
+    }
 }
 
 /// Integrates `sys` from `s0` at t = 0 over `steps` RK4 steps of `h_s`; with `monodromy`, Φ
-/// beside it. Calls `visit(i, s)` at every step's start (i = 0 … steps − 1).
+/// beside it. Calls `visit(i, s)` at every step's start (i = 0 … steps − 1). A step with jumps
+/// of f inside ([`PeriodicSystem::jumps`]) is taken as RK4 sub-steps between them, each with
+/// the jumping parts held at its middle, as the simulation's step kernel does.
 pub fn flow<S: PeriodicSystem>(
     sys: &S,
     s0: [f64; 4],
@@ -134,28 +310,71 @@ pub fn flow<S: PeriodicSystem>(
 ) -> ([f64; 4], Matrix4<f64>) {
     let mut s = s0;
     let mut phi = Matrix4::<f64>::identity();
-    let add = |a: &[f64; 4], b: &[f64; 4], k: f64| [0, 1, 2, 3].map(|i| a[i] + k * b[i]);
-    let jac = |t: f64, s: &[f64; 4]| Matrix4::from_fn(|i, j| sys.jacobian(t, s)[i][j]);
+    let mut cuts = Vec::new();
     for i in 0..steps {
         visit(i, &s);
         let t = i as f64 * h_s;
-        let k1 = sys.rhs(t, &s);
-        let s2 = add(&s, &k1, 0.5 * h_s);
-        let k2 = sys.rhs(t + 0.5 * h_s, &s2);
-        let s3 = add(&s, &k2, 0.5 * h_s);
-        let k3 = sys.rhs(t + 0.5 * h_s, &s3);
-        let s4 = add(&s, &k3, h_s);
-        let k4 = sys.rhs(t + h_s, &s4);
-        if monodromy {
-            let a1 = jac(t, &s) * phi;
-            let a2 = jac(t + 0.5 * h_s, &s2) * (phi + a1 * (0.5 * h_s));
-            let a3 = jac(t + 0.5 * h_s, &s3) * (phi + a2 * (0.5 * h_s));
-            let a4 = jac(t + h_s, &s4) * (phi + a3 * h_s);
-            phi += (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (h_s / 6.0);
+        cuts.clear();
+        sys.jumps(t, h_s, &mut cuts);
+        if cuts.is_empty() {
+            rk4_with(sys, t, h_s, None, &mut s, monodromy.then_some(&mut phi));
+        } else {
+            cuts.sort_by(f64::total_cmp);
+            cuts.push(h_s);
+            let mut t0 = 0.0;
+            for &t1 in &cuts {
+                let h = t1 - t0;
+                if h <= 1e-12 * h_s {
+                    continue;
+                }
+                let held = t + t0 + 0.5 * h;
+                rk4_with(
+                    sys,
+                    t + t0,
+                    h,
+                    Some(held),
+                    &mut s,
+                    monodromy.then_some(&mut phi),
+                );
+                t0 = t1;
+            }
         }
-        s = [0, 1, 2, 3].map(|j| s[j] + h_s / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]));
     }
     (s, phi)
+}
+
+/// One classical RK4 step of `sys` (and of Φ, the variational equations', when given) from t
+/// over h, the jumping parts at `held` when given.
+fn rk4_with<S: PeriodicSystem>(
+    sys: &S,
+    t: f64,
+    h: f64,
+    held: Option<f64>,
+    s: &mut [f64; 4],
+    phi: Option<&mut Matrix4<f64>>,
+) {
+    let add = |a: &[f64; 4], b: &[f64; 4], k: f64| [0, 1, 2, 3].map(|i| a[i] + k * b[i]);
+    let f = |tt: f64, x: &[f64; 4]| sys.rhs_held(tt, held.unwrap_or(tt), x);
+    let jac = |tt: f64, x: &[f64; 4]| {
+        let j = sys.jacobian_held(tt, held.unwrap_or(tt), x);
+        Matrix4::from_fn(|r, c| j[r][c])
+    };
+    let k1 = f(t, s);
+    let s2 = add(s, &k1, 0.5 * h);
+    let k2 = f(t + 0.5 * h, &s2);
+    let s3 = add(s, &k2, 0.5 * h);
+    let k3 = f(t + 0.5 * h, &s3);
+    let s4 = add(s, &k3, h);
+    let k4 = f(t + h, &s4);
+    if let Some(phi) = phi {
+        let p = *phi;
+        let a1 = jac(t, s) * p;
+        let a2 = jac(t + 0.5 * h, &s2) * (p + a1 * (0.5 * h));
+        let a3 = jac(t + 0.5 * h, &s3) * (p + a2 * (0.5 * h));
+        let a4 = jac(t + h, &s4) * (p + a3 * h);
+        *phi = p + (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (h / 6.0);
+    }
+    *s = [0, 1, 2, 3].map(|j| s[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]));
 }
 
 /// A fixed point of the period map of `sys` over `period_s` in `steps` steps, from `guess`:
@@ -201,10 +420,14 @@ pub fn shoot<S: PeriodicSystem>(
 /// Newton iterations allowed.
 pub const MAX_NEWTON: usize = 30;
 
+/// The most ball passes an orbit's period may span (its period times the excitation's).
+pub const MAX_ORBIT_PASSES: usize = 1024;
+
 /// What to solve for.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OrbitConfig {
-    /// Ball passes in the period (1: the period of the excitation; 2: a period-2 orbit …).
+    /// Periods of the excitation in the orbit's period (1: the excitation's own; 2: a
+    /// period-2 orbit …). The excitation's period is one ball pass for a healthy bearing.
     pub period: usize,
     /// The transient integrated from the static equilibrium for the first guess, s (rounded up
     /// to whole periods).
@@ -216,11 +439,15 @@ pub struct OrbitConfig {
 pub struct Orbit {
     /// Shaft speed, rpm.
     pub rpm: f64,
-    /// Ball passes in the period.
+    /// Periods of the excitation in the orbit's period (k of a period-k orbit).
     pub period: usize,
+    /// Ball passes in the orbit's period: `period` times those of one period of the excitation
+    /// (1 for a healthy bearing; more where a turning defect or an unbalance makes the
+    /// excitation's period longer, [`BearingFlow::excitation_passes`]).
+    pub ball_passes: usize,
     /// The period, s.
     pub period_s: f64,
-    /// The state on the section (the cage at a whole ball spacing): x, y in m, ẋ, ẏ in m/s.
+    /// The state on the section (every angle at a whole period, t = 0): x, y in m, ẋ, ẏ in m/s.
     pub state: [f64; 4],
     /// The Floquet multipliers, [re, im], by decreasing modulus.
     pub multipliers: Vec<[f64; 2]>,
@@ -253,11 +480,20 @@ pub fn find_orbit(
 ) -> Result<Orbit, AnalysisError> {
     if cfg.period == 0 || cfg.period > 64 {
         return Err(AnalysisError::Invalid(format!(
-            "--period {}: from 1 to 64 ball passes",
+            "--period {}: from 1 to 64 periods of the excitation",
             cfg.period
         )));
     }
     let sys = BearingFlow::new(model, rpm)?;
+    if cfg.period * sys.excitation_passes() > MAX_ORBIT_PASSES {
+        return Err(AnalysisError::Invalid(format!(
+            "--period {}: {} periods of the excitation of {} ball passes each are more than the \
+             {MAX_ORBIT_PASSES} ball passes an orbit may span",
+            cfg.period,
+            cfg.period,
+            sys.excitation_passes()
+        )));
+    }
     let pass_s = sys.ball_pass_s();
     let (period_s, steps) = sys.period_steps(cfg.period);
     let h = period_s / steps as f64;
@@ -307,7 +543,8 @@ fn describe(
     mu.sort_by(|a, b| b[0].hypot(b[1]).total_cmp(&a[0].hypot(a[1])));
     let stable = mu.iter().all(|m| m[0].hypot(m[1]) < 1.0);
     // The orbit sampled at every step: its BPF coefficient and extremes.
-    let bpf_rad_per_step = TAU * period as f64 / steps as f64;
+    let ball_passes = period * sys.excitation_passes();
+    let bpf_rad_per_step = TAU * ball_passes as f64 / steps as f64;
     let (mut re, mut im) = ([0.0; 2], [0.0; 2]);
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
     flow(sys, state, h, steps, false, |i, s| {
@@ -323,6 +560,7 @@ fn describe(
     Orbit {
         rpm,
         period,
+        ball_passes,
         period_s,
         state,
         multipliers: mu,
@@ -348,7 +586,7 @@ mod tests {
     }
 
     impl PeriodicSystem for Linear {
-        fn rhs(&self, t: f64, s: &[f64; 4]) -> [f64; 4] {
+        fn rhs_held(&self, t: f64, _: f64, s: &[f64; 4]) -> [f64; 4] {
             let f = (self.force_w * t).cos();
             [
                 s[2],
@@ -357,7 +595,7 @@ mod tests {
                 -2.0 * self.zeta[1] * self.w[1] * s[3] - self.w[1].powi(2) * s[1],
             ]
         }
-        fn jacobian(&self, _t: f64, _s: &[f64; 4]) -> [[f64; 4]; 4] {
+        fn jacobian_held(&self, _t: f64, _: f64, _s: &[f64; 4]) -> [[f64; 4]; 4] {
             [
                 [0.0, 0.0, 1.0, 0.0],
                 [0.0, 0.0, 0.0, 1.0],
@@ -431,11 +669,11 @@ mod tests {
             eps: f64,
         }
         impl PeriodicSystem for Mathieu {
-            fn rhs(&self, t: f64, s: &[f64; 4]) -> [f64; 4] {
+            fn rhs_held(&self, t: f64, _: f64, s: &[f64; 4]) -> [f64; 4] {
                 let k = self.delta + self.eps * t.cos();
                 [s[2], s[3], -k * s[0], -s[3] - s[1]]
             }
-            fn jacobian(&self, t: f64, _s: &[f64; 4]) -> [[f64; 4]; 4] {
+            fn jacobian_held(&self, t: f64, _: f64, _s: &[f64; 4]) -> [[f64; 4]; 4] {
                 let k = self.delta + self.eps * t.cos();
                 [
                     [0.0, 0.0, 1.0, 0.0],
@@ -506,7 +744,7 @@ pub struct BranchPoint {
 /// How a branch is followed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ContinuationConfig {
-    /// Ball passes in the period.
+    /// Periods of the excitation in the orbit's period.
     pub period: usize,
     /// The range of the parameter; the branch stops when it leaves it.
     pub from: f64,
@@ -611,7 +849,8 @@ fn continue_from(
         .max(first.peak_to_peak_m[1])
         .max(first.state[0].hypot(first.state[1]))
         .max(1e-9);
-    let vel = len * TAU / (first.period_s / cfg.period as f64);
+    // Velocities by the displacement times 2π·BPF (one ball pass, whatever the period).
+    let vel = len * TAU / (first.period_s / first.ball_passes as f64);
     let sc = [len, len, vel, vel];
     let scaled = |s: &[f64; 4], p: f64| {
         nalgebra::Vector5::new(
@@ -766,7 +1005,7 @@ fn continue_from(
 pub struct SwitchedBranch {
     /// The period doubling's value on the parent branch.
     pub at: f64,
-    /// The parent branch's period (ball passes); this branch's is twice it.
+    /// The parent branch's period (periods of the excitation); this branch's is twice it.
     pub parent_period: usize,
     /// The branch of period 2k, followed from next to the period doubling away from it.
     #[serde(flatten)]

@@ -178,7 +178,7 @@ fn continuation_row(
             let l = ui.label("period");
             ui.add(egui::DragValue::new(&mut state.continuation_period).range(1..=8))
                 .labelled_by(l.id)
-                .on_hover_text("Ball passes in the period of the orbits followed.");
+                .on_hover_text("Periods of the excitation in the period of the orbits followed (ball passes, for a healthy bearing).");
             if ui
                 .button("branch")
                 .on_hover_text(
