@@ -128,6 +128,8 @@ fn balls_appear_where_the_cage_angle_puts_them() {
     let size = [640, 480];
     let (s, mut l) = live("6203-polymer-hybrid", 3050.0, 0.25);
     let mut state = ui_state_for(&s, View::Front, BallColoring::Regime, 40.0);
+    // The lines of contact cross the balls' centres (their own test below).
+    state.view_options.contact_lines = false;
     let (f, data) = render_3d(&mut l, &mut state, size);
     let non_bg =
         f.px.chunks_exact(4)
@@ -160,6 +162,75 @@ fn balls_appear_where_the_cage_angle_puts_them() {
         (3..=6).contains(&loaded),
         "{loaded} balls loaded under gravity"
     );
+}
+
+/// The lines of contact's colour (palette::CONTACT_LINE, a dark navy) as the PNG holds it.
+fn is_navy(c: Rgba) -> bool {
+    let (r, g, b) = (c[0] as i32, c[1] as i32, c[2] as i32);
+    b > r + 20 && b > g + 15 && r.max(g).max(b) < 110
+}
+
+/// The load zone's band: towards orange from the ring's cream.
+fn is_load_orange(c: Rgba) -> bool {
+    c[0] as i32 > 200 && c[0] as i32 > c[2] as i32 + 90
+}
+
+/// Each loaded ball's line of contact is drawn over the outer ring, 0.7 D out from the ball's
+/// centre along its radius (the line runs 0.8 D either way for α = 0; the ball's edge is at
+/// 0.5 D): navy where the ball carries more than half the largest load (the line at least
+/// 0.09 D ≈ 4 px thick here), and not where the ball is unloaded. The load zone's band on the
+/// outer ring's face is orange under the load (the bottom, gravity) and the ring's own colour
+/// on the unloaded top; with the option off, neither is drawn.
+#[test]
+fn lines_of_contact_and_the_load_zone_are_drawn() {
+    let size = [640, 480];
+    let (s, mut l) = live("6203-polymer-hybrid", 3050.0, 0.25);
+    let mut state = ui_state_for(&s, View::Front, BallColoring::Regime, 40.0);
+    let (f, data) = render_3d(&mut l, &mut state, size);
+    let scene = data.scene.expect("scene");
+    let contacts = l.contacts();
+    let max = contacts.iter().map(|b| b.load_n).fold(0.0, f64::max);
+    let px = |w: glam::Vec3| {
+        let p = state
+            .camera
+            .project(w, Vec2::new(size[0] as f32, size[1] as f32))
+            .expect("in front");
+        f.at(p.x, p.y)
+    };
+    let z = scene.dims.ball_count as f32;
+    let (mut lined, mut bare) = (0, 0);
+    for (j, b) in contacts.iter().enumerate() {
+        let theta = scene.cage_angle_rad + std::f32::consts::TAU * j as f32 / z;
+        let radial = ballpass::render::scene::model_direction(theta);
+        let c = px(ball_center(&scene, j) + radial * (0.7 * scene.dims.ball_diameter));
+        if b.load_n > 0.5 * max {
+            lined += 1;
+            assert!(is_navy(c), "ball {j} ({:.2} N): {c:?}", b.load_n);
+        } else if b.load_n == 0.0 {
+            bare += 1;
+            assert!(!is_navy(c), "ball {j} (unloaded): {c:?}");
+        }
+    }
+    assert!(lined >= 2 && bare >= 3, "{lined} lined, {bare} bare");
+    let d = &scene.dims;
+    let r0 = d.outer_land_radius();
+    let band = r0 + 0.3 * (0.5 * d.outside_diameter - r0);
+    let front = glam::Vec3::new(0.0, 0.0, 0.5 * d.width + 0.05);
+    let bottom = px(ballpass::render::scene::model_direction(0.0) * band + front);
+    let top = px(ballpass::render::scene::model_direction(std::f32::consts::PI) * band + front);
+    assert!(is_load_orange(bottom), "bottom of the band: {bottom:?}");
+    assert!(!is_load_orange(top), "top of the ring: {top:?}");
+    state.view_options.contact_lines = false;
+    let (f, _) = render_3d(&mut l, &mut state, size);
+    let p = state
+        .camera
+        .project(
+            ballpass::render::scene::model_direction(0.0) * band + front,
+            Vec2::new(size[0] as f32, size[1] as f32),
+        )
+        .expect("in front");
+    let off = f.at(p.x, p.y);
+    assert!(!is_load_orange(off), "no band with the option off: {off:?}");
 }
 
 /// Counts the balls met going once round the pitch circle in the front view.
@@ -225,6 +296,8 @@ fn another_preset_shows_its_ball_count() {
         let (s, mut l) = live(preset, 1000.0, 0.05);
         // No magnification, so the balls sit exactly on the pitch circle.
         let mut state = ui_state_for(&s, View::Front, BallColoring::Regime, 1.0);
+        // The lines of contact cross the balls' centres (their own test below).
+        state.view_options.contact_lines = false;
         let (f, data) = render_3d(&mut l, &mut state, size);
         let r = 0.5 * data.scene.expect("scene").dims.pitch_diameter;
         let n = balls_on_pitch_circle(&f, &state, r, size);

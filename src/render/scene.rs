@@ -81,6 +81,19 @@ pub enum DefectMark {
     },
 }
 
+/// A loaded ball's line of contact: through its centre, from the inner race's contact to the
+/// outer race's, tilted out of the bearing's plane by the contact angle (towards +z, the view's
+/// front, the outer contact in front of the inner one).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactLine {
+    /// Ball index.
+    pub ball: usize,
+    /// Contact angle α, rad (0: radial).
+    pub contact_angle_rad: f32,
+    /// The ball's load over the largest ball load now, 0–1 (the line's thickness).
+    pub load_fraction: f32,
+}
+
 /// Everything the renderer needs for one frame: plain data, no physics types.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneSnapshot {
@@ -106,6 +119,23 @@ pub struct SceneSnapshot {
     pub defects: Vec<DefectMark>,
     /// Cut the rings along the plane x = 0 (section view).
     pub section: bool,
+    /// The loaded balls' lines of contact, drawn over everything (an X-ray of the load path).
+    pub contact_lines: Vec<ContactLine>,
+    /// The load zone: the load a ball would carry at each of `load_zone.len()` equally spaced
+    /// model angles θ_k = 2πk/n (from the bottom), over the largest, 0–1; 0 is unloaded. Drawn
+    /// as a band on the outer ring's front face. Empty: none.
+    pub load_zone: Vec<f32>,
+}
+
+/// The draw list of a snapshot.
+#[derive(Debug, Clone, Default)]
+pub struct DrawList {
+    /// Opaque instances by mesh.
+    pub opaque: Vec<(MeshKind, Instance)>,
+    /// Blended quads, depth-tested (the orbit trail and the load zone's band).
+    pub blended: Vec<Instance>,
+    /// Blended cubes drawn over everything (the lines of contact).
+    pub overlay: Vec<Instance>,
 }
 
 /// Meshes the renderer holds.
@@ -171,6 +201,10 @@ pub mod palette {
     pub const TRAIL: [f32; 4] = [0.20, 0.85, 1.00, 1.0];
     /// Defect marks.
     pub const DEFECT: [f32; 4] = [0.85, 0.05, 0.35, 1.0];
+    /// Lines of contact.
+    pub const CONTACT_LINE: [f32; 4] = [0.08, 0.10, 0.30, 1.0];
+    /// The load zone's band (its alpha scaled by the load).
+    pub const LOAD_ZONE: [f32; 4] = [1.0, 0.45, 0.05, 1.0];
 }
 
 /// World direction of a model angle θ (from the bottom, towards +y of the model).
@@ -187,8 +221,9 @@ pub fn ball_center(s: &SceneSnapshot, j: usize) -> Vec3 {
     model_direction(theta) * (0.5 * s.dims.pitch_diameter) + 0.5 * off
 }
 
-/// The draw list of a snapshot: opaque instances by mesh, then the transparent trail.
-pub fn build_instances(s: &SceneSnapshot) -> (Vec<(MeshKind, Instance)>, Vec<Instance>) {
+/// The draw list of a snapshot: opaque instances by mesh, the blended trail and load zone,
+/// the lines of contact over them.
+pub fn build_instances(s: &SceneSnapshot) -> DrawList {
     let d = &s.dims;
     let off = Vec3::new(s.shaft_offset_mm[0], s.shaft_offset_mm[1], 0.0);
     let rot = |a: f32| Mat4::from_rotation_z(a);
@@ -326,7 +361,92 @@ pub fn build_instances(s: &SceneSnapshot) -> (Vec<(MeshKind, Instance)>, Vec<Ins
             * Mat4::from_scale(Vec3::new(len + width, width, 1.0));
         trail.push(Instance::new(model, color, false, true, 0.0));
     }
-    (out, trail)
+    load_zone_band(s, &mut trail);
+    DrawList {
+        opaque: out,
+        blended: trail,
+        overlay: contact_lines(s),
+    }
+}
+
+/// The load zone as quads on the outer ring's front face, from its land outwards over 60 % of
+/// the face, one per sample, from the ring's colour towards orange with the load; unloaded
+/// samples are not drawn.
+fn load_zone_band(s: &SceneSnapshot, out: &mut Vec<Instance>) {
+    let n = s.load_zone.len();
+    if n == 0 {
+        return;
+    }
+    let d = &s.dims;
+    let r0 = d.outer_land_radius();
+    let r1 = r0 + 0.6 * (0.5 * d.outside_diameter - r0);
+    let z = 0.5 * d.width + 0.04;
+    let step = std::f32::consts::TAU / n as f32;
+    let chord = 2.0 * r1 * (0.5 * step).sin();
+    for (k, &f) in s.load_zone.iter().enumerate() {
+        if !(f > 0.0) {
+            continue;
+        }
+        let theta = k as f32 * step;
+        let c = model_direction(theta) * (0.5 * (r0 + r1)) + Vec3::new(0.0, 0.0, z);
+        // Opaque (overlapping neighbours leave no seams), from the ring's colour to orange.
+        let w = 0.3 + 0.7 * f.min(1.0);
+        let color: [f32; 4] = std::array::from_fn(|i| {
+            if i == 3 {
+                1.0
+            } else {
+                palette::OUTER_RING[i] + w * (palette::LOAD_ZONE[i] - palette::OUTER_RING[i])
+            }
+        });
+        // The quad's x along the tangent, y along the radius.
+        let model = Mat4::from_translation(c)
+            * Mat4::from_rotation_z(theta)
+            * Mat4::from_scale(Vec3::new(chord, r1 - r0, 1.0));
+        out.push(Instance::new(model, color, true, true, 0.0));
+    }
+}
+
+/// Whether the segment from `eye` to `p` (world, mm) passes through the shaft or the inner
+/// ring (two cylinders about the displaced shaft's axis): a line of contact there, drawn over
+/// everything, would float over the part that hides its ball. Sampled at 64 points (the ends
+/// left out): a line is either well inside the cylinders' shadow or not.
+pub fn hidden_behind_shaft(s: &SceneSnapshot, eye: Vec3, p: Vec3) -> bool {
+    let d = &s.dims;
+    let off = Vec3::new(s.shaft_offset_mm[0], s.shaft_offset_mm[1], 0.0);
+    let cylinders = [
+        (0.49 * d.bore_diameter, 0.5 * d.shaft_length()),
+        (d.inner_land_radius(), 0.5 * d.width),
+    ];
+    (1..64).any(|k| {
+        let q = eye + (p - eye) * (k as f32 / 64.0) - off;
+        cylinders
+            .iter()
+            .any(|&(r, hl)| q.z.abs() <= hl && q.x * q.x + q.y * q.y < r * r)
+    })
+}
+
+/// Each loaded ball's line of contact: a bar through its centre along
+/// r̂ cos α + ẑ sin α, 1.6 D long (out of the ball on both sides, into the grooves), as thick as
+/// 4–14 % of D with the load.
+fn contact_lines(s: &SceneSnapshot) -> Vec<Instance> {
+    let d = &s.dims;
+    let z = d.ball_count.max(1) as f32;
+    s.contact_lines
+        .iter()
+        .filter(|c| c.ball < d.ball_count && c.load_fraction > 0.0)
+        .map(|c| {
+            let theta = s.cage_angle_rad + std::f32::consts::TAU * c.ball as f32 / z;
+            let radial = model_direction(theta);
+            let dir = radial * c.contact_angle_rad.cos() + Vec3::Z * c.contact_angle_rad.sin();
+            let thick = d.ball_diameter * (0.04 + 0.10 * c.load_fraction.min(1.0));
+            // The cube's x along the line.
+            let rot = Mat4::from_quat(glam::Quat::from_rotation_arc(Vec3::X, dir.normalize()));
+            let model = Mat4::from_translation(ball_center(s, c.ball))
+                * rot
+                * Mat4::from_scale(Vec3::new(1.6 * d.ball_diameter, thick, thick));
+            Instance::new(model, palette::CONTACT_LINE, false, true, 0.0)
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -357,6 +477,12 @@ mod tests {
             orbit_magnification: 3000.0,
             defects: vec![],
             section: false,
+            contact_lines: vec![ContactLine {
+                ball: 0,
+                contact_angle_rad: 0.7,
+                load_fraction: 1.0,
+            }],
+            load_zone: (0..8).map(|k| if k == 0 { 1.0 } else { 0.0 }).collect(),
         }
     }
 
@@ -376,10 +502,35 @@ mod tests {
 
     #[test]
     fn instance_list_has_every_part() {
-        let (opaque, trail) = build_instances(&snap());
-        let balls = opaque.iter().filter(|(k, _)| *k == MeshKind::Ball).count();
+        let list = build_instances(&snap());
+        let balls = list
+            .opaque
+            .iter()
+            .filter(|(k, _)| *k == MeshKind::Ball)
+            .count();
         assert_eq!(balls, 10);
-        assert_eq!(trail.len(), 2);
+        // Two trail segments, then one loaded sample of the load zone.
+        assert_eq!(list.blended.len(), 3);
+        let trail = &list.blended[..2];
         assert!(trail[1].color[3] > trail[0].color[3], "newest is brightest");
+        assert_eq!(list.overlay.len(), 1);
+    }
+
+    /// The line of contact runs through its ball's centre along r̂ cos α + ẑ sin α: ball 0 at
+    /// the bottom, α = 0.7 rad, so the cube's x axis maps to (0, −cos α, sin α) × its length.
+    #[test]
+    fn the_contact_line_is_tilted_by_the_contact_angle() {
+        let s = snap();
+        let list = build_instances(&s);
+        let m = Mat4::from_cols_array_2d(&list.overlay[0].model);
+        let centre = m.transform_point3(Vec3::ZERO);
+        assert!((centre - ball_center(&s, 0)).length() < 1e-4, "{centre}");
+        let axis = m.transform_vector3(Vec3::X) / (1.6 * s.dims.ball_diameter);
+        let want = Vec3::new(0.0, -0.7f32.cos(), 0.7f32.sin());
+        assert!((axis - want).length() < 1e-4, "{axis} against {want}");
+        // The load zone's one loaded sample sits at the bottom, on the outer ring's face.
+        let q = Mat4::from_cols_array_2d(&list.blended[2].model).transform_point3(Vec3::ZERO);
+        assert!(q.x.abs() < 1e-4 && q.y < -s.dims.outer_land_radius(), "{q}");
+        assert!(q.z > 0.5 * s.dims.width);
     }
 }

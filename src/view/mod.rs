@@ -7,7 +7,7 @@ pub mod palette;
 
 use crate::bearing::DefectKind;
 use crate::physics::BallContact;
-use crate::render::scene::{BearingDims, DefectMark, SceneSnapshot};
+use crate::render::scene::{BearingDims, ContactLine, DefectMark, SceneSnapshot};
 use crate::sim::LiveSim;
 
 pub use palette::{color_ramp, force_color, heat_color, regime_color};
@@ -61,6 +61,13 @@ pub struct ViewOptions {
     pub coloring: BallColoring,
     /// Cut the rings open.
     pub section: bool,
+    /// Draw the loaded balls' lines of contact and the load zone.
+    #[serde(default = "yes")]
+    pub contact_lines: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 impl Default for ViewOptions {
@@ -70,6 +77,7 @@ impl Default for ViewOptions {
             orbit_magnification: 3000.0,
             coloring: BallColoring::Regime,
             section: false,
+            contact_lines: true,
         }
     }
 }
@@ -150,7 +158,58 @@ pub fn scene_snapshot(
         orbit_magnification: orbit_mag,
         defects,
         section: view.section,
+        contact_lines: if view.contact_lines {
+            contact_lines(contacts)
+        } else {
+            Vec::new()
+        },
+        load_zone: if view.contact_lines {
+            load_zone(model, x, y, LOAD_ZONE_SAMPLES)
+        } else {
+            Vec::new()
+        },
     }
+}
+
+/// Samples of the load zone around the bearing (5° apart).
+pub const LOAD_ZONE_SAMPLES: usize = 72;
+
+/// The loaded balls' lines of contact, each at its contact angle, their loads over the largest.
+pub fn contact_lines(contacts: &[BallContact]) -> Vec<ContactLine> {
+    let max = contacts.iter().map(|b| b.load_n).fold(0.0, f64::max);
+    if !(max > 0.0) {
+        return Vec::new();
+    }
+    contacts
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.load_n > 0.0)
+        .map(|(j, b)| ContactLine {
+            ball: j,
+            contact_angle_rad: b.contact_angle_rad as f32,
+            load_fraction: (b.load_n / max) as f32,
+        })
+        .collect()
+}
+
+/// The load a ball would carry at each of `n` model angles θ_k = 2πk/n with the shaft at
+/// (x, y), m (model axes), by the model's law: Q(x cos θ + y sin θ − c_r) (the radial law of
+/// the held axial state for an angular-contact bearing, whose c_r is its onset, negative under
+/// preload: a zone all round), over the largest; 0 where unloaded. Defects are left out: the
+/// zone is the nominal bearing's.
+pub fn load_zone(model: &crate::physics::BearingModel, x_m: f64, y_m: f64, n: usize) -> Vec<f32> {
+    let q: Vec<f64> = (0..n)
+        .map(|k| {
+            let (s, c) = (std::f64::consts::TAU * k as f64 / n as f64).sin_cos();
+            let d = x_m * c + y_m * s - model.clearance_m;
+            if d > 0.0 { model.law.load_n(d) } else { 0.0 }
+        })
+        .collect();
+    let max = q.iter().copied().fold(0.0, f64::max);
+    if !(max > 0.0) {
+        return vec![0.0; n];
+    }
+    q.iter().map(|v| (v / max) as f32).collect()
 }
 
 /// The orbit magnification actually drawn: the requested one, reduced when the orbit would

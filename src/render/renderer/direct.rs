@@ -72,7 +72,12 @@ impl SceneRenderer {
             &mut pass,
             &ranges,
             snapshot.section,
-            [&direct.opaque, &direct.opaque_culled, &direct.transparent],
+            [
+                &direct.opaque,
+                &direct.opaque_culled,
+                &direct.transparent,
+                &direct.overlay,
+            ],
         );
     }
 
@@ -87,16 +92,8 @@ impl SceneRenderer {
         device: &wgpu::Device,
         spec: ScenePipeline,
     ) -> DirectPipelines {
-        let make = |label: &str, transparent: bool, cull: bool| {
-            scene_pipeline(
-                device,
-                &self.module,
-                &self.layout,
-                spec,
-                label,
-                transparent,
-                cull,
-            )
+        let make = |label: &str, layer: Layer, cull: bool| {
+            scene_pipeline(device, &self.module, &self.layout, spec, label, layer, cull)
         };
         let bg = palette::BACKGROUND;
         // The background colour as the target stores it (sRGB-encoded either way: an sRGB
@@ -133,9 +130,10 @@ impl SceneRenderer {
         );
         DirectPipelines {
             spec,
-            opaque: make("ballpass opaque, two-sided, direct", false, false),
-            opaque_culled: make("ballpass opaque, direct", false, true),
-            transparent: make("ballpass trail, direct", true, false),
+            opaque: make("ballpass opaque, two-sided, direct", Layer::Opaque, false),
+            opaque_culled: make("ballpass opaque, direct", Layer::Opaque, true),
+            transparent: make("ballpass trail, direct", Layer::Blended, false),
+            overlay: make("ballpass contact lines, direct", Layer::Overlay, false),
             background,
         }
     }

@@ -14,7 +14,9 @@ use glam::Vec3;
 
 use super::camera::Camera;
 use super::mesh::{self, Mesh, RingDims, Vertex};
-use super::scene::{BearingDims, Instance, MeshKind, SceneSnapshot, build_instances, palette};
+use super::scene::{
+    BearingDims, Instance, MeshKind, SceneSnapshot, build_instances, hidden_behind_shaft, palette,
+};
 
 mod direct;
 
@@ -108,6 +110,7 @@ fn cleared_depth(view: &wgpu::TextureView) -> wgpu::RenderPassDepthStencilAttach
 struct Ranges {
     opaque: Vec<(MeshKind, std::ops::Range<u32>)>,
     trail: std::ops::Range<u32>,
+    overlay: std::ops::Range<u32>,
 }
 
 struct GpuMesh {
@@ -151,6 +154,8 @@ pub struct SceneRenderer {
     /// Opaque meshes, back faces culled (the other views).
     opaque_culled: wgpu::RenderPipeline,
     transparent: wgpu::RenderPipeline,
+    /// Blended, over everything (no depth test): the lines of contact.
+    overlay: wgpu::RenderPipeline,
     globals: wgpu::Buffer,
     globals_bind: wgpu::BindGroup,
     meshes: HashMap<MeshKind, GpuMesh>,
@@ -183,17 +188,28 @@ struct ScenePipeline {
     clockwise: bool,
 }
 
-/// Builds one of the scene's pipelines (`transparent`: the trail, blended, no depth write;
-/// `cull`: back faces culled).
+/// How a scene pipeline blends and tests depth.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Layer {
+    /// Written to the depth buffer, not blended.
+    Opaque,
+    /// Blended, depth-tested, not written (the trail, the load zone).
+    Blended,
+    /// Blended over everything: no depth test (the lines of contact, an X-ray).
+    Overlay,
+}
+
+/// Builds one of the scene's pipelines (`cull`: back faces culled).
 fn scene_pipeline(
     device: &wgpu::Device,
     module: &wgpu::ShaderModule,
     layout: &wgpu::PipelineLayout,
     spec: ScenePipeline,
     label: &str,
-    transparent: bool,
+    layer: Layer,
     cull: bool,
 ) -> wgpu::RenderPipeline {
+    let transparent = layer != Layer::Opaque;
     let vertex_layout = wgpu::VertexBufferLayout {
         array_stride: std::mem::size_of::<Vertex>() as u64,
         step_mode: wgpu::VertexStepMode::Vertex,
@@ -233,7 +249,11 @@ fn scene_pipeline(
         depth_stencil: Some(wgpu::DepthStencilState {
             format: DEPTH_FORMAT,
             depth_write_enabled: Some(!transparent),
-            depth_compare: Some(wgpu::CompareFunction::LessEqual),
+            depth_compare: Some(if layer == Layer::Overlay {
+                wgpu::CompareFunction::Always
+            } else {
+                wgpu::CompareFunction::LessEqual
+            }),
             stencil: wgpu::StencilState::default(),
             bias: wgpu::DepthBiasState::default(),
         }),
@@ -267,6 +287,7 @@ struct DirectPipelines {
     opaque: wgpu::RenderPipeline,
     opaque_culled: wgpu::RenderPipeline,
     transparent: wgpu::RenderPipeline,
+    overlay: wgpu::RenderPipeline,
     background: wgpu::RenderPipeline,
 }
 
@@ -334,12 +355,13 @@ impl SceneRenderer {
             encode: SCENE_ENCODES,
             clockwise: false,
         };
-        let make = |label: &str, transparent: bool, cull: bool| {
-            scene_pipeline(device, &module, &layout, spec, label, transparent, cull)
+        let make = |label: &str, layer: Layer, cull: bool| {
+            scene_pipeline(device, &module, &layout, spec, label, layer, cull)
         };
-        let opaque = make("ballpass opaque, two-sided", false, false);
-        let opaque_culled = make("ballpass opaque", false, true);
-        let transparent = make("ballpass trail", true, false);
+        let opaque = make("ballpass opaque, two-sided", Layer::Opaque, false);
+        let opaque_culled = make("ballpass opaque", Layer::Opaque, true);
+        let transparent = make("ballpass trail", Layer::Blended, false);
+        let overlay = make("ballpass contact lines", Layer::Overlay, false);
         let instance_capacity = 256;
         let instances = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("ballpass instances"),
@@ -390,6 +412,7 @@ impl SceneRenderer {
             opaque,
             opaque_culled,
             transparent,
+            overlay,
             globals,
             globals_bind,
             meshes: HashMap::new(),
@@ -490,7 +513,13 @@ impl SceneRenderer {
         };
         queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&g));
 
-        let (opaque, trail) = build_instances(snapshot);
+        let mut list = build_instances(snapshot);
+        // Lines of contact are drawn over everything, except where the shaft hides their ball.
+        list.overlay.retain(|i| {
+            let centre = glam::Mat4::from_cols_array_2d(&i.model).transform_point3(Vec3::ZERO);
+            !hidden_behind_shaft(snapshot, eye, centre)
+        });
+        let (opaque, trail) = (&list.opaque, &list.blended);
         let order = [
             MeshKind::OuterRing,
             MeshKind::InnerRing,
@@ -499,7 +528,8 @@ impl SceneRenderer {
             MeshKind::Ball,
             MeshKind::Cube,
         ];
-        let mut all: Vec<Instance> = Vec::with_capacity(opaque.len() + trail.len());
+        let mut all: Vec<Instance> =
+            Vec::with_capacity(opaque.len() + trail.len() + list.overlay.len());
         let mut ranges: Vec<(MeshKind, std::ops::Range<u32>)> = Vec::new();
         for kind in order {
             let start = all.len() as u32;
@@ -510,7 +540,9 @@ impl SceneRenderer {
             }
         }
         let trail_range = all.len() as u32..(all.len() + trail.len()) as u32;
-        all.extend_from_slice(&trail);
+        all.extend_from_slice(trail);
+        let overlay_range = all.len() as u32..(all.len() + list.overlay.len()) as u32;
+        all.extend_from_slice(&list.overlay);
         if all.len() > self.instance_capacity {
             self.instance_capacity = all.len().next_power_of_two();
             self.instances = device.create_buffer(&wgpu::BufferDescriptor {
@@ -524,17 +556,18 @@ impl SceneRenderer {
         Ranges {
             opaque: ranges,
             trail: trail_range,
+            overlay: overlay_range,
         }
     }
 
-    /// Records the meshes of `ranges` into `pass` with `opaque` (both faces), `opaque_culled`
-    /// and `transparent` (the trail).
+    /// Records the meshes of `ranges` into `pass` with `opaque` (both faces), `opaque_culled`,
+    /// `transparent` (the trail, the load zone) and `overlay` (the lines of contact).
     fn record(
         &self,
         pass: &mut wgpu::RenderPass<'_>,
         ranges: &Ranges,
         section: bool,
-        [opaque, opaque_culled, transparent]: [&wgpu::RenderPipeline; 3],
+        [opaque, opaque_culled, transparent, overlay]: [&wgpu::RenderPipeline; 4],
     ) {
         pass.set_bind_group(0, &self.globals_bind, &[]);
         pass.set_vertex_buffer(1, self.instances.slice(..));
@@ -553,6 +586,14 @@ impl SceneRenderer {
             pass.set_vertex_buffer(0, m.vertices.slice(..));
             pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..m.count, 0, ranges.trail.clone());
+        }
+        if !ranges.overlay.is_empty()
+            && let Some(m) = self.meshes.get(&MeshKind::Cube)
+        {
+            pass.set_pipeline(overlay);
+            pass.set_vertex_buffer(0, m.vertices.slice(..));
+            pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..m.count, 0, ranges.overlay.clone());
         }
     }
 
@@ -606,7 +647,12 @@ impl SceneRenderer {
             &mut pass,
             &ranges,
             snapshot.section,
-            [&self.opaque, &self.opaque_culled, &self.transparent],
+            [
+                &self.opaque,
+                &self.opaque_culled,
+                &self.transparent,
+                &self.overlay,
+            ],
         );
     }
 }

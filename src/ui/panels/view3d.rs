@@ -238,6 +238,53 @@ fn overlay(ui: &egui::Ui, state: &UiState, data: &PanelData, rect: egui::Rect) {
             );
         }
     }
+    // What the lines of contact and the load zone's band are.
+    if state.view_options.contact_lines
+        && data
+            .scene
+            .as_ref()
+            .is_some_and(|s| !s.contact_lines.is_empty())
+    {
+        let items = if small {
+            ["contact lines", "load zone"]
+        } else {
+            [
+                "line of contact at α (thicker: more load)",
+                "load zone (deeper orange: more load)",
+            ]
+        };
+        let galleys: Vec<_> = items
+            .iter()
+            .map(|t| p.layout_no_wrap(t.to_string(), FontId::proportional(legend_font), white))
+            .collect();
+        let w = galleys.iter().map(|g| g.size().x).fold(0.0, f32::max) + 38.0;
+        let h = 2.0 * legend_row + 12.0;
+        let r = egui::Rect::from_min_max(
+            egui::pos2(rect.right() - 4.0 - w, rect.bottom() - 4.0 - h),
+            egui::pos2(rect.right() - 4.0, rect.bottom() - 4.0),
+        );
+        p.rect_filled(r, 4.0, shade);
+        let swatches = [
+            c32(crate::render::scene::palette::CONTACT_LINE),
+            c32(crate::render::scene::palette::LOAD_ZONE),
+        ];
+        for (i, (g, c)) in galleys.into_iter().zip(swatches).enumerate() {
+            let yc = r.top() + 6.0 + legend_row * (i as f32 + 0.5);
+            let patch = egui::Rect::from_center_size(
+                egui::pos2(r.left() + 17.0, yc),
+                egui::vec2(20.0, 9.0),
+            );
+            if i == 0 {
+                // The line as it is seen, over the ring.
+                p.rect_filled(patch, 0.0, c32(crate::render::scene::palette::OUTER_RING));
+                let line = egui::Rect::from_center_size(patch.center(), egui::vec2(20.0, 3.0));
+                p.rect_filled(line, 0.0, c);
+            } else {
+                p.rect_filled(patch, 0.0, c);
+            }
+            p.galley(egui::pos2(r.left() + 32.0, yc - 0.5 * g.size().y), g, white);
+        }
+    }
     if data.scene.is_none() {
         p.text(
             rect.center(),

@@ -505,6 +505,15 @@ fn view(ui: &mut egui::Ui, state: &mut UiState, actions: &mut Vec<UiAction>) {
         ui.selectable_value(&mut state.view_options.coloring, BallColoring::Force, "force")
             .on_hover_text("Colour each ball by its contact force.");
     });
+    ui.checkbox(
+        &mut state.view_options.contact_lines,
+        "lines of contact, load zone",
+    )
+    .on_hover_text(
+        "Draw each loaded ball's line of contact (inner race to outer race, tilted by its \
+             contact angle α, thicker with more load; seen through the rings) and the load zone \
+             on the outer ring's face: where a ball carries load now, deeper orange with more.",
+    );
     fitted_slider(
         ui,
         egui::Slider::new(&mut state.view_options.magnification, 1.0..=2000.0).logarithmic(true),
