@@ -588,7 +588,8 @@ fn integer_keys_take_whole_values() {
 /// `ballpass orbit`: on the loose bearing at 2400 rpm the period-1 orbit is solved for although
 /// no simulation settles on it, and called unstable by a real multiplier below −1 (a period
 /// doubling: the text says to try period 2); the period-2 orbit is stable, its peak-to-peak in y
-/// the 11 µm of the up branch above. Refusals name the flag or the cause.
+/// the 11 µm of the up branch above. Refusals name the flag or the cause (an unbalance with no
+/// common period); an outer-race defect on a still race has its orbit of one ball pass.
 #[test]
 fn orbit_command_finds_the_doubled_orbit() {
     let one = ballpass_loose(&["orbit", "--rpm", "2400", "--transient", "0", "--json"]);
@@ -621,9 +622,23 @@ fn orbit_command_finds_the_doubled_orbit() {
     let bad = ballpass(&["orbit", "--period", "0"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--period"));
-    let bad = ballpass(&["--preset", "6203-outer-race-fault", "orbit"]);
+    // An unbalance on the seed's pitch circle has no common period with the ball pass.
+    let bad = ballpass(&["--set", "shaft.unbalance_kg_m=1e-5", "orbit"]);
     assert_eq!(bad.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&bad.stderr).contains("defect"));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        err.contains("no common period") && err.contains("unbalance"),
+        "{err}"
+    );
+    // An outer-race defect on a still race repeats every ball pass.
+    let ok = ballpass(&["--preset", "6203-outer-race-fault", "orbit", "--json"]);
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&ok.stdout).expect("json");
+    assert_eq!(v["ball_passes"], 1);
 }
 
 /// `ballpass continuation`: the loose bearing's period-2 branch through 2300–2500 rpm has its two
