@@ -206,7 +206,14 @@ def test_orbit_and_continuation_match_the_cli(cli):
     assert len(sw["switched"]) == 1 and sw["switched"][0]["points"][0]["period"] == 2
     with pytest.raises(ballpass.BallpassError, match=r"period = 0: must be in \[1, 64\]"):
         ballpass.orbit(s, period=0)
-    with pytest.raises(ballpass.AnalysisError, match="defect"):
-        ballpass.orbit(ballpass.Scenario.preset("6203-outer-race-fault"))
+    # An unbalance whose turn is incommensurate with the ball pass: no common period.
+    unbalanced = ballpass.Scenario()
+    unbalanced["shaft.unbalance_kg_m"] = 1e-5
+    with pytest.raises(ballpass.AnalysisError, match="no common period"):
+        ballpass.orbit(unbalanced)
+    # An outer-race defect on a still race repeats every ball pass, as the CLI says.
+    fault = ballpass.Scenario.preset("6203-outer-race-fault")
+    assert plain(ballpass.orbit(fault)) == run_cli(cli, "--preset", "6203-outer-race-fault",
+                                                   "orbit")
     with pytest.raises(ballpass.BallpassError, match="param = "):
         ballpass.continuation(s, param="shaft.colour")
