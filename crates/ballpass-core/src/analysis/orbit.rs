@@ -224,38 +224,53 @@ fn excitation_passes(model: &BearingModel, speeds: &Angles) -> Result<usize, Ana
             turns_per_pass(speeds.outer_rad),
         ));
     }
+    common_passes(&clocks)
+}
+
+/// The fewest n ≤ [`MAX_EXCITATION_PASSES`] for which n·r is a whole number (within
+/// [`COMMON_PERIOD_TOLERANCE_TURNS`]) for every clock's turns per ball pass r; else why not.
+fn common_passes(clocks: &[(&str, f64)]) -> Result<usize, AnalysisError> {
     let off = |n: usize, r: f64| {
         let t = n as f64 * r;
         (t - t.round()).abs()
     };
-    if let Some(n) = (1..=MAX_EXCITATION_PASSES).find(|&n| {
-        clocks
-            .iter()
-            .all(|&(_, r)| off(n, r) <= COMMON_PERIOD_TOLERANCE_TURNS)
-    }) {
+    let closes = |n: usize, r: f64| off(n, r) <= COMMON_PERIOD_TOLERANCE_TURNS;
+    if let Some(n) =
+        (1..=MAX_EXCITATION_PASSES).find(|&n| clocks.iter().all(|&(_, r)| closes(n, r)))
+    {
         return Ok(n);
     }
-    // The clock furthest from closing at its best n, to name it.
+    let tail = "The excitation is quasi-periodic, and so is the settled motion (its section in \
+                `poincare` is a closed curve, not a point): there is no periodic orbit to solve \
+                for. The ratio is set by the geometry (the cage turns at (1 − (D/d_m) cos α)/2 \
+                of the shaft), so a continuation through a geometric key leaves a commensurate \
+                bearing at its first step.";
+    // A clock that never closes on its own, named with how near it comes.
     let best = |r: f64| {
         (1..=MAX_EXCITATION_PASSES)
             .map(|n| (n, off(n, r)))
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .unwrap_or((1, off(1, r)))
     };
-    let (what, r) = clocks
+    let lone = |r: f64| (1..=MAX_EXCITATION_PASSES).find(|&n| closes(n, r));
+    if let Some(&(what, r)) = clocks.iter().find(|c| lone(c.1).is_none()) {
+        let (n, miss) = best(r);
+        return Err(AnalysisError::Invalid(format!(
+            "no common period: {what} turns {r:.12} times per ball pass, and no whole number of \
+             ball passes up to {MAX_EXCITATION_PASSES} brings it back to a whole turn (the \
+             closest, {n}, misses by {miss:.1e} turn; {COMMON_PERIOD_TOLERANCE_TURNS:e} is \
+             allowed). {tail}"
+        )));
+    }
+    // Each closes on its own, but not together soon enough.
+    let each: Vec<String> = clocks
         .iter()
-        .copied()
-        .max_by(|a, b| best(a.1).1.total_cmp(&best(b.1).1))
-        .unwrap_or(("", 0.0));
-    let (n, miss) = best(r);
+        .map(|&(what, r)| format!("{what} after {}", lone(r).unwrap_or(0)))
+        .collect();
     Err(AnalysisError::Invalid(format!(
-        "no common period: {what} turns {r:.12} times per ball pass, and no whole number of \
-         ball passes up to {MAX_EXCITATION_PASSES} brings it back to a whole turn (the closest, \
-         {n}, misses by {miss:.1e} turn; {COMMON_PERIOD_TOLERANCE_TURNS:e} is allowed). The \
-         excitation is quasi-periodic, and so is the settled motion (its section in `poincare` \
-         is a closed curve, not a point): there is no periodic orbit to solve for. The ratio is \
-         set by the geometry (the cage turns at (1 − (D/d_m) cos α)/2 of the shaft), so a \
-         continuation through a geometric key leaves a commensurate bearing at its first step."
+        "no common period within {MAX_EXCITATION_PASSES} ball passes: each clock closes on its \
+         own ({} ball passes) but not all of them together. {tail}",
+        each.join(", ")
     )))
 }
 
@@ -575,6 +590,42 @@ fn describe(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The common period of clocks turning p/q times per ball pass is the least common
+    /// multiple of the reduced q's, for every 3 + p/q with q ≤ 16 paired with one of four
+    /// fractions of denominator ≤ 15 (an lcm of at most 240, within the 256 passes); √2-like ratios never close and are refused with the clock's
+    /// name; and clocks that close alone, after 63, 65 and 4 passes, but together only after
+    /// 16 380, are refused as such.
+    #[test]
+    fn the_common_period_is_the_lcm_of_the_denominators() {
+        fn gcd(a: usize, b: usize) -> usize {
+            if b == 0 { a } else { gcd(b, a % b) }
+        }
+        for q1 in 1..=16usize {
+            for p1 in 0..q1 {
+                for (p2, q2) in [(1usize, 3usize), (5, 7), (3, 5), (7, 15)] {
+                    // Three turns and p1/q1 a pass (a clock may turn more than once a pass).
+                    let r1 = (p1 + 3 * q1) as f64 / q1 as f64;
+                    let r2 = p2 as f64 / q2 as f64;
+                    let d1 = q1 / gcd(p1, q1);
+                    let d2 = q2 / gcd(p2, q2);
+                    let want = d1 / gcd(d1, d2) * d2;
+                    let got = common_passes(&[("a", r1), ("b", r2)]).expect("closes");
+                    assert_eq!(got, want, "{p1}/{q1} + 3 and {p2}/{q2}");
+                }
+            }
+        }
+        let e = common_passes(&[("the cage", 0.1), ("the shaft", 2f64.sqrt() / 7.0)])
+            .expect_err("irrational");
+        assert!(e.to_string().contains("the shaft turns 0.20203"), "{e}");
+        let e = common_passes(&[("a", 1.0 / 63.0), ("b", 1.0 / 65.0), ("c", 0.25)])
+            .expect_err("too long together");
+        let m = e.to_string();
+        assert!(
+            m.contains("a after 63") && m.contains("b after 65") && m.contains("c after 4"),
+            "{m}"
+        );
+    }
 
     /// Two uncoupled damped oscillators, ẍ + 2ζω ẋ + ω² x = F cos(Ωt): a linear system whose
     /// monodromy over T is exp(AT), with the multipliers exp(λT) of its eigenvalues
