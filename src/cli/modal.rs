@@ -231,13 +231,18 @@ pub(super) fn modal(s: &Scenario, json_out: bool) -> Result<ExitCode> {
         println!(
             "Axial (docs/model.md §7): contact angles {} (operating {:.2}°, free {:.2}°); axial \
              displacement {:.3} µm, axial stiffness {:.4e} N/m, axial natural frequency {:.1} Hz \
-             (√(k_zz/M), the axial position held in the dynamics)",
+             (√(k_zz/M); {})",
             loads.join("; "),
             st.operating_contact_angle_rad().to_degrees(),
             a.mounting.race.free_contact_angle_rad.to_degrees(),
             st.displacement_m[2] * 1e6,
             st.stiffness_n_per_m[2][2],
-            (st.stiffness_n_per_m[2][2] / model.mass_kg).sqrt() / std::f64::consts::TAU
+            (st.stiffness_n_per_m[2][2] / model.mass_kg).sqrt() / std::f64::consts::TAU,
+            if model.axial_freedom {
+                "the dynamics move the shaft along its axis too (operation.axial_freedom)"
+            } else {
+                "the axial position held in the dynamics"
+            }
         );
     }
     Ok(ExitCode::SUCCESS)

@@ -99,6 +99,13 @@ impl<'a> BearingFlow<'a> {
                 "operation.shaft_speed_rpm {rpm}: a periodic orbit needs a turning shaft (> 0)"
             )));
         }
+        if model.axial_freedom {
+            return Err(AnalysisError::Invalid(
+                "operation.axial_freedom: the shooting has the radial state (x, y, ẋ, ẏ) only; \
+                 set operation.axial_freedom = false (the axial position held) for orbits"
+                    .into(),
+            ));
+        }
         if model.slip.fraction != 0.0 {
             return Err(AnalysisError::Invalid(
                 "the model has random slip (signal.slip_fraction): its excitation never \

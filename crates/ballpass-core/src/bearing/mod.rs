@@ -226,6 +226,9 @@ pub struct Assembly {
     /// The shaft speed the balls' centrifugal force and gyroscopic moment are taken at, rpm
     /// (None: massless balls, the default; docs/model.md §7).
     pub speed_effects_rpm: Option<f64>,
+    /// Whether the shaft's axial position z is a degree of freedom of the dynamics (false: held
+    /// at its static value; docs/model.md §7).
+    pub axial_freedom: bool,
 }
 
 /// Random slip of the rolling elements (Sawalhi & Randall 2008, MSSP 22:1924; Antoni & Randall

@@ -528,10 +528,28 @@ impl Mounting {
     /// displacement `u` (m) with the cage at `cage_rad`.
     pub fn force_n(&self, u: [f64; 3], cage_rad: f64) -> ([f64; 3], Vec<Vec<BallState>>) {
         let z = self.race.ball_count;
+        let mut rows: Vec<Vec<BallState>> = (0..self.rows.len())
+            .map(|_| Vec::with_capacity(z))
+            .collect();
+        let f = self.force_visit(u, cage_rad, |r, _, b| rows[r].push(*b));
+        (f, rows)
+    }
+
+    /// The force of the bearing on the shaft (x, y, z), N, at shaft displacement `u` (m) with
+    /// the cage at `cage_rad`: for every row r and ball j at ψ_j = cage + 2πj/Z, the ball at
+    /// radial approach u_x cos ψ + u_y sin ψ and axial approach preset_r + dir_r u_z pushes back
+    /// with −Q (cos α cos ψ, cos α sin ψ, dir_r sin α). Each ball's state goes to
+    /// `visit(r, j, state)`. The static solution and the dynamics with axial freedom both take
+    /// the force from here.
+    pub fn force_visit(
+        &self,
+        u: [f64; 3],
+        cage_rad: f64,
+        mut visit: impl FnMut(usize, usize, &BallState),
+    ) -> [f64; 3] {
+        let z = self.race.ball_count;
         let mut f = [0.0; 3];
-        let mut rows = Vec::with_capacity(self.rows.len());
-        for row in &self.rows {
-            let mut balls = Vec::with_capacity(z);
+        for (r, row) in self.rows.iter().enumerate() {
             let ua = row.preset_m + row.direction * u[2];
             for j in 0..z {
                 let psi = cage_rad + TAU * j as f64 / z as f64;
@@ -541,11 +559,10 @@ impl Mounting {
                 f[0] -= b.load_n * ca * cp;
                 f[1] -= b.load_n * ca * sp;
                 f[2] -= row.direction * b.load_n * sa;
-                balls.push(b);
+                visit(r, j, &b);
             }
-            rows.push(balls);
         }
-        (f, rows)
+        f
     }
 
     /// The static state under the external force `load_n` (x, y, z; gravity included), N.
@@ -1023,5 +1040,117 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The shaft with axial freedom (`operation.axial_freedom`): the static state is an
+    /// equilibrium of the (x, y, z) dynamics (2000 steps at rest move it by less than 1e-6 of
+    /// its deflection, the Newton residual's order), and a preloaded pair without radial load
+    /// (gravity off: the axial mode decouples by symmetry) pushed 10 nm along its axis rings at
+    /// the linearised f_z = √(k_zz/M)/2π within 0.1 % (RK4's period error at 50 steps a period
+    /// is 1e-6; 10 nm against the preload's tens of µm of approach keeps it linear; measured
+    /// 1e-7), read from the zero crossings of z − z_static over 40 periods. Under combined load
+    /// the static state is an equilibrium too. Held, z stays where it is.
+    #[test]
+    fn the_axial_degree_of_freedom_rings_at_f_z() {
+        use crate::physics::Simulation;
+        use std::sync::Arc;
+        for preload in ["shaft.preload_n=400", "shaft.preload_n=1000"] {
+            let sets = [
+                preload,
+                "operation.axial_freedom=true",
+                "shaft.gravity_m_s2=0",
+                "shaft.load_x_n=0",
+                "shaft.damping_n_s_per_m=0",
+            ];
+            let a = assembly("7205-b-pair", &sets);
+            let m = Arc::new(BearingModel::new(&a).expect("model"));
+            assert!(m.axial_freedom);
+            let st = &m.axial.as_ref().expect("axial").state;
+            let [xs, ys, zs] = st.displacement_m;
+            let fz: f64 = (st.stiffness_n_per_m[2][2] / m.mass_kg).sqrt() / std::f64::consts::TAU;
+            // At rest, the static state stays.
+            let mut sim = Simulation::with_displacement(Arc::clone(&m), xs, ys);
+            sim.set_axial_state([zs, 0.0]);
+            for _ in 0..2000 {
+                sim.step().expect("step");
+            }
+            let scale = zs.abs().max(1e-9);
+            assert!(
+                (sim.axial_state()[0] - zs).abs() < 1e-6 * scale,
+                "{preload}: z moved from {zs:e} to {:e}",
+                sim.axial_state()[0]
+            );
+            // Pushed 10 nm: the period from the upward zero crossings.
+            let mut sim = Simulation::with_displacement(Arc::clone(&m), xs, ys);
+            sim.set_axial_state([zs + 10e-9, 0.0]);
+            let dt: f64 = m.time_step_s;
+            let steps = (40.0 / (fz * dt)).ceil() as usize;
+            let mut prev = 10e-9;
+            let mut ups = Vec::new();
+            for i in 1..=steps {
+                sim.step().expect("step");
+                let d = sim.axial_state()[0] - zs;
+                if prev < 0.0 && d >= 0.0 {
+                    ups.push((i as f64 - d / (d - prev)) * dt);
+                }
+                prev = d;
+            }
+            let n = ups.len() - 1;
+            let f = n as f64 / (ups[n] - ups[0]);
+            assert!(
+                (f / fz - 1.0).abs() < 1e-3,
+                "{preload}: free axial vibration {f} Hz, linearised {fz} Hz ({n} periods)"
+            );
+        }
+        // Under combined load (the single 7205 B: 1 kN axial, 519.6 N radial; x and z coupled)
+        // the static state is an equilibrium too, in x and in z.
+        let a = assembly("7205-b-steel", &["operation.axial_freedom=true"]);
+        let m = Arc::new(BearingModel::new(&a).expect("model"));
+        let [xs, ys, zs] = m.axial.as_ref().expect("axial").state.displacement_m;
+        let mut sim = Simulation::with_displacement(Arc::clone(&m), xs, ys);
+        sim.set_axial_state([zs, 0.0]);
+        for _ in 0..2000 {
+            sim.step().expect("step");
+        }
+        let (x, z) = (sim.state()[0], sim.axial_state()[0]);
+        assert!(
+            (x - xs).abs() < 1e-6 * xs.abs() && (z - zs).abs() < 1e-6 * zs.abs(),
+            "static ({xs:e}, {zs:e}) m, after 2000 steps at rest ({x:e}, {z:e}) m"
+        );
+        // Held (the default): z is the static one and does not move.
+        let a = assembly("7205-b-pair", &["shaft.preload_n=400"]);
+        let m = Arc::new(BearingModel::new(&a).expect("model"));
+        assert!(!m.axial_freedom);
+        let zs = m.axial.as_ref().expect("axial").state.displacement_m[2];
+        let mut sim = Simulation::new(Arc::clone(&m));
+        sim.set_axial_state([zs + 10e-9, 0.0]);
+        for _ in 0..100 {
+            sim.step().expect("step");
+        }
+        assert_eq!(sim.axial_state(), [zs + 10e-9, 0.0]);
+    }
+
+    /// `operation.axial_freedom` is refused by name where there is no axial model (a radial
+    /// deep-groove bearing has no axial stiffness at its static position) and with a defect.
+    #[test]
+    fn axial_freedom_is_refused_where_it_has_no_meaning() {
+        let e = Scenario::from_preset(
+            "6203-polymer-hybrid",
+            &["operation.axial_freedom=true".into()],
+        )
+        .expect_err("radial");
+        assert!(e.to_string().contains("operation.axial_freedom"), "{e}");
+        let e = Scenario::from_preset(
+            "7205-b-steel",
+            &[
+                "operation.axial_freedom=true".into(),
+                "defect.0.kind=outer".into(),
+            ],
+        )
+        .expect_err("defect");
+        assert!(
+            e.to_string().contains("operation.axial_freedom") && e.to_string().contains("defect"),
+            "{e}"
+        );
     }
 }

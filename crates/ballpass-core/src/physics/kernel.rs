@@ -293,3 +293,141 @@ unsafe fn hertz8_avx512(k: *const f64, d: *const f64, out: *mut f64) {
         _mm512_storeu_pd(out, q);
     }
 }
+
+/// One RK4 step of the shaft with axial freedom (docs/model.md §7), one trajectory: the state
+/// (x, y, ẋ, ẏ, z, ż) in m and m/s, each stage's cage direction and unbalance force from
+/// `stages` (t, t + dt/2, t + dt) as in [`rk4_lanes`], and the force of every ball of the
+/// mounting at its own contact angle ([`super::axial::Mounting::force_visit`], the force the
+/// static state balances too):
+///
+/// M ẍ = M g + P_x + u_x − c ẋ − k_s x + F_x,  M ÿ = P_y + u_y − c ẏ − k_s y + F_y,
+/// M z̈ = P_z − c ż + F_z,
+///
+/// F the bearing's force on the shaft. No table and no lanes: each ball costs a square root and
+/// its Hertz power, at each of the stages.
+pub(crate) fn rk4_axial(
+    m: &BearingModel,
+    mounting: &super::axial::Mounting,
+    dt: f64,
+    y0: &[f64; 6],
+    stages: &[StageIn<1>; 3],
+) -> [f64; 6] {
+    let inv_m = 1.0 / m.mass_kg;
+    let c = m.total_damping_n_s_per_m;
+    let ks = m.support_stiffness_n_per_m;
+    let pz = m.shaft.load_z_n;
+    super::dynamics::rk4_step(y0, dt, |stage, y| {
+        let inp = &stages[[0, 1, 1, 2][stage]];
+        let [x, yy, vx, vy, z, vz] = *y;
+        let f = axial_force(m, mounting, [x, yy, z], inp.sin[0], inp.cos[0]);
+        [
+            vx,
+            vy,
+            (m.force_x_n + inp.ux[0] - c * vx - ks * x + f[0]) * inv_m,
+            (m.force_y_n + inp.uy[0] - c * vy - ks * yy + f[1]) * inv_m,
+            vz,
+            (pz - c * vz + f[2]) * inv_m,
+        ]
+    })
+}
+
+/// The force of `mounting`'s balls on the shaft at displacement `u` (x, y, z), N, with the cage
+/// at the angle whose sine and cosine are given: [`super::axial::Mounting::force_visit`]'s
+/// force of massless balls, without trigonometry. Ball j's direction is the model's fixed
+/// (cos φ_j, sin φ_j) turned by the cage; the centre line s = (s_r, s_a) gives cos α = s_r/|s|
+/// and sin α = s_a/|s|, δ_n = |s| − A and Q = K_n δ_n^{3/2}.
+#[inline]
+pub(crate) fn axial_force(
+    m: &BearingModel,
+    mounting: &super::axial::Mounting,
+    u: [f64; 3],
+    sin: f64,
+    cos: f64,
+) -> [f64; 3] {
+    let race = &mounting.race;
+    let a = race.centre_distance_m;
+    let sr0 = a * race.free_contact_angle_rad.cos();
+    let kn = race.normal_stiffness_n_per_m1_5;
+    let mut f = [0.0; 3];
+    for (&bc, &bs) in m.ball_cos.iter().zip(&m.ball_sin) {
+        let cj = cos * bc - sin * bs;
+        let sj = sin * bc + cos * bs;
+        let sr = sr0 + u[0] * cj + u[1] * sj;
+        for row in &mounting.rows {
+            let sa = race.axial_offset_m + row.preset_m + row.direction * u[2];
+            let len = (sr * sr + sa * sa).sqrt();
+            let dn = len - a;
+            if dn > 0.0 {
+                let q_over_len = kn * dn * dn.sqrt() / len;
+                f[0] -= q_over_len * sr * cj;
+                f[1] -= q_over_len * sr * sj;
+                f[2] -= row.direction * q_over_len * sa;
+            }
+        }
+    }
+    f
+}
+
+#[cfg(test)]
+mod axial_tests {
+    use super::*;
+    use crate::scenario::Scenario;
+
+    /// The step's trigonometry-free force is the static solution's (`force_visit`) to 1e-12 of
+    /// its size, for the single bearing and the preloaded pair, over displacements up to 20 µm
+    /// and cage angles all round.
+    #[test]
+    fn the_steps_axial_force_is_the_static_solutions() {
+        for (preset, sets) in [
+            ("7205-b-steel", vec![]),
+            ("7205-b-pair", vec!["shaft.preload_n=400".to_string()]),
+        ] {
+            let s = Scenario::from_preset(preset, &sets).expect("preset");
+            let m = BearingModel::new(&s.assembly).expect("model");
+            let mounting = &m.axial.as_ref().expect("axial").mounting;
+            for k in 0..50 {
+                let t = k as f64;
+                let u = [
+                    20e-6 * (0.37 * t).sin(),
+                    20e-6 * (0.71 * t).cos(),
+                    15e-6 * (0.53 * t).sin(),
+                ];
+                let cage = 0.9 * t;
+                let want = mounting.force_visit(u, cage, |_, _, _| {});
+                let got = axial_force(&m, mounting, u, cage.sin(), cage.cos());
+                let size = want.iter().map(|v| v.abs()).fold(1e-3, f64::max);
+                for d in 0..3 {
+                    assert!(
+                        (got[d] - want[d]).abs() < 1e-12 * size,
+                        "{preset} at {u:?}, cage {cage}: {got:?} against {want:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// At the held axial position the free model's radial force is the held law's (the radial
+    /// law tabulated at that z, 4096 points from its onset: linear interpolation of a
+    /// δ^{3/2} law is good to about 1e-5 here), so the two models part only where z moves.
+    #[test]
+    fn at_the_held_z_the_radial_force_is_the_held_laws() {
+        let s = Scenario::from_preset("7205-b-steel", &[]).expect("preset");
+        let m = BearingModel::new(&s.assembly).expect("model");
+        let a = m.axial.as_ref().expect("axial");
+        let [xs, ys, zs] = a.state.displacement_m;
+        for k in 0..20 {
+            let t = k as f64;
+            let (x, y) = (xs + 2e-6 * (0.9 * t).sin(), ys + 2e-6 * (1.3 * t).cos());
+            let cage = 0.41 * t;
+            let (held, _) = m.restoring_force_and_stiffness(x, y, cage);
+            let free = axial_force(&m, &a.mounting, [x, y, zs], cage.sin(), cage.cos());
+            let size = held[0].hypot(held[1]);
+            for d in 0..2 {
+                assert!(
+                    (held[d] + free[d]).abs() < 1e-5 * size,
+                    "at ({x:e}, {y:e}): held {held:?}, free {free:?}"
+                );
+            }
+        }
+    }
+}

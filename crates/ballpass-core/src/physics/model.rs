@@ -71,6 +71,10 @@ pub struct BearingModel {
     /// mounting and static state; the law is then the axial one and `clearance_m` its onset.
     /// None: the seed paper's radial model.
     pub axial: Option<Arc<AxialModel>>,
+    /// The shaft's axial position z a degree of freedom of the dynamics (only with `axial`):
+    /// the step integrates (x, y, z) on the mounting's balls, each at its own contact angle,
+    /// instead of the radial law at the held z (docs/model.md §7).
+    pub axial_freedom: bool,
 }
 
 /// The axial side of a model ([`super::axial`]).
@@ -221,6 +225,7 @@ impl BearingModel {
             outer_speed_rad_s: super::kinematics::rpm_to_rad_s(s.outer_race_speed_rpm),
             shaft: s.shaft,
             slip: s.slip,
+            axial_freedom: s.axial_freedom && axial.is_some(),
             axial,
         };
         model.set_shaft(&s.shaft);

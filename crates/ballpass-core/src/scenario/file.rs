@@ -263,6 +263,11 @@ pub struct OperationFile {
     /// §7). Default false: massless balls, as in the paper.
     #[serde(default, skip_serializing_if = "is_false")]
     pub speed_effects: bool,
+    /// The shaft free to move along its axis in the dynamics (a third degree of freedom, z),
+    /// for a bearing under axial load, preload, a pair or a contact angle (docs/model.md §7).
+    /// Default false: the axial position held at its static value.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub axial_freedom: bool,
 }
 
 fn is_false(v: &bool) -> bool {
@@ -279,6 +284,7 @@ impl Default for OperationFile {
             shaft_speed_rpm: default_speed(),
             outer_race_speed_rpm: 0.0,
             speed_effects: false,
+            axial_freedom: false,
         }
     }
 }

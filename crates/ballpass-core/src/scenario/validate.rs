@@ -120,6 +120,23 @@ fn check_mounting(c: &mut Checker, file: &ScenarioFile) {
         || pair
         || g.contact_angle_deg != 0.0
         || file.operation.speed_effects;
+    if file.operation.axial_freedom && !axial {
+        c.push(
+            "operation.axial_freedom",
+            "true",
+            "needs an axial model: an axial load (shaft.load_z_n), a preload, a pair or a \
+             contact angle (a deep-groove bearing with none of them has no axial stiffness at \
+             its static position, and the shaft would drift along its axis)",
+        );
+    }
+    if file.operation.axial_freedom && !file.defects.is_empty() {
+        c.push(
+            "operation.axial_freedom",
+            "true",
+            "is not modelled with a defect yet: remove the [[defect]] entries or set \
+             operation.axial_freedom = false (the axial position held)",
+        );
+    }
     if axial && file.contact.model != crate::bearing::ContactModelKind::Hertz {
         // Named at the key that asks for the axial model (contact.model is not a numeric key).
         let (key, value) = if g.contact_angle_deg != 0.0 {
@@ -537,6 +554,7 @@ pub(super) fn validate_fields(
                 seed: file.signal.seed as u64,
             },
             speed_effects_rpm: o.speed_effects.then_some(o.shaft_speed_rpm),
+            axial_freedom: o.axial_freedom,
         },
         shaft_speed_rpm: o.shaft_speed_rpm,
         reproduces: file.reproduces,

@@ -172,7 +172,7 @@ impl Batch {
     pub fn run<F: FnMut(&[[f64; 4]]) -> bool>(
         &mut self,
         n: usize,
-        each: F,
+        mut each: F,
     ) -> Result<(), LaneError> {
         let steady = (0..self.used).all(|l| self.stopped[l] || self.lanes[l].is_steady());
         for l in 0..self.width {
@@ -191,6 +191,24 @@ impl Batch {
             }
         }
         let mut first: Option<LaneError> = None;
+        // A lane with axial freedom has the (x, y, z) step of its own (no lane arrays): every
+        // lane is stepped alone then, in turn, with `each` after every step as always.
+        if (0..self.used).any(|l| self.lanes[l].model().axial_freedom) {
+            for _ in 0..n {
+                for l in 0..self.used {
+                    if !self.stopped[l]
+                        && let Err(e) = self.lanes[l].step()
+                    {
+                        stop(self, l, e, &mut first);
+                    }
+                }
+                let states: Vec<[f64; 4]> = (0..self.used).map(|l| self.lanes[l].state()).collect();
+                if !each(&states) || self.stopped[..self.used].iter().all(|&s| s) {
+                    break;
+                }
+            }
+            return first.map_or(Ok(()), Err);
+        }
         macro_rules! go {
             ($w:literal) => {
                 match self.isa {

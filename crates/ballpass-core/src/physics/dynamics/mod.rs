@@ -49,6 +49,9 @@ pub struct Simulation {
     model: Arc<BearingModel>,
     /// (x, y, ẋ, ẏ) in m and m/s.
     state: [f64; 4],
+    /// (z, ż), m and m/s: the axial position and speed, stepped only with the model's axial
+    /// freedom (else the model's held static value).
+    axial: [f64; 2],
     time_s: f64,
     angles: Angles,
     shaft_speed_rad_s: f64,
@@ -81,8 +84,13 @@ impl Simulation {
     pub fn new(model: Arc<BearingModel>) -> Self {
         let z = model.ball_count;
         let lim = model.max_deflection_m + model.clearance_m;
+        let z_held = model
+            .axial
+            .as_ref()
+            .map_or(0.0, |a| a.state.displacement_m[2]);
         Self {
             state: [0.0; 4],
+            axial: [z_held, 0.0],
             time_s: 0.0,
             angles: Angles::default(),
             shaft_speed_rad_s: 0.0,
@@ -119,7 +127,8 @@ impl Simulation {
     /// no defects, no slip, the speed at its target. The batch integrates such simulations
     /// with its bookkeeping on lane arrays too ([`super::batch`]).
     pub(crate) fn is_steady(&self) -> bool {
-        self.model.defects.is_empty()
+        !self.model.axial_freedom
+            && self.model.defects.is_empty()
             && self.model.slip.fraction == 0.0
             && self.shaft_speed_rad_s == self.target_shaft_speed_rad_s
     }
@@ -194,6 +203,16 @@ impl Simulation {
         self.outer_speed_rad_s = model.outer_speed_rad_s;
         self.cage = Phasor::at(self.angles.cage_rad);
         self.unbalance = Phasor::at(self.angles.shaft_rad + model.shaft.unbalance_phase_rad);
+        if !model.axial_freedom {
+            // The held axial position of the new loads.
+            self.axial = [
+                model
+                    .axial
+                    .as_ref()
+                    .map_or(0.0, |a| a.state.displacement_m[2]),
+                0.0,
+            ];
+        }
         self.model = model;
     }
 
@@ -205,6 +224,17 @@ impl Simulation {
     /// Sets (x, y, ẋ, ẏ).
     pub fn set_state(&mut self, state: [f64; 4]) {
         self.state = state;
+    }
+
+    /// (z, ż): the shaft's axial position (m, from the unloaded bearing's centre) and speed
+    /// (m/s). Moves only with the model's axial freedom; else the held static position.
+    pub fn axial_state(&self) -> [f64; 2] {
+        self.axial
+    }
+
+    /// Sets (z, ż) (used only with the model's axial freedom).
+    pub fn set_axial_state(&mut self, axial: [f64; 2]) {
+        self.axial = axial;
     }
 
     /// Simulated time, s.
@@ -277,6 +307,15 @@ impl Simulation {
         mut each: F,
     ) -> Result<(), PhysicsError> {
         let model = Arc::clone(&self.model);
+        if model.axial_freedom
+            && let Some(a) = &model.axial
+        {
+            for _ in 0..n {
+                self.axial_step(&a.mounting)?;
+                each(self);
+            }
+            return Ok(());
+        }
         let consts = LaneConsts::of(&model);
         macro_rules! go {
             ($law:expr, $def:literal) => {{

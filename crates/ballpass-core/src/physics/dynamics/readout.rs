@@ -33,6 +33,11 @@ impl Simulation {
         let m = &*self.model;
         let beta = self.defect_clearance_m();
         let [x, y, _, _] = self.state;
+        if m.axial_freedom
+            && let Some(a) = &m.axial
+        {
+            return self.axial_ball_contacts(a, x, y);
+        }
         (0..m.ball_count)
             .map(|j| {
                 let th = self.angles.cage_rad + self.ball_offsets[j];
@@ -43,9 +48,51 @@ impl Simulation {
             .collect()
     }
 
+    /// With axial freedom: each ball's contact at the current z (the held law's table is the
+    /// static z's): its radial load Σ_rows Q cos α and the first row's angle, from the mounting.
+    fn axial_ball_contacts(
+        &self,
+        a: &crate::physics::model::AxialModel,
+        x: f64,
+        y: f64,
+    ) -> Vec<BallContact> {
+        let m = &*self.model;
+        let z = m.ball_count;
+        let mut load = vec![0.0; z];
+        let mut angle = vec![0.0; z];
+        a.mounting
+            .force_visit([x, y, self.axial[0]], self.angles.cage_rad, |r, j, b| {
+                load[j] += b.load_n * b.contact_angle_rad.cos();
+                if r == 0 {
+                    angle[j] = b.contact_angle_rad;
+                }
+            });
+        (0..z)
+            .map(|j| {
+                let th = self.angles.cage_rad + self.ball_offsets[j];
+                let (s, c) = th.sin_cos();
+                let d = x * c + y * s - m.clearance_m;
+                BallContact {
+                    load_n: load[j],
+                    contact_angle_rad: angle[j],
+                    ..m.ball_contact(th, d, 0.0)
+                }
+            })
+            .collect()
+    }
+
     /// The net contact force on the shaft now, (F_x, F_y), N.
     pub fn contact_force_n(&self) -> [f64; 2] {
         let m = &*self.model;
+        if m.axial_freedom
+            && let Some(a) = &m.axial
+        {
+            let [x, y, _, _] = self.state;
+            let f =
+                a.mounting
+                    .force_visit([x, y, self.axial[0]], self.angles.cage_rad, |_, _, _| {});
+            return [-f[0], -f[1]];
+        }
         let beta = self.defect_clearance_m();
         let [x, y, _, _] = self.state;
         let mut f = [0.0; 2];

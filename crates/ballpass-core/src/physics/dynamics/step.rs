@@ -182,6 +182,43 @@ impl Simulation {
         self.finish_step(&plan)
     }
 
+    /// A step of the shaft with axial freedom ([`super::super::kernel::rk4_axial`]): the same
+    /// bookkeeping, the (x, y, z) state (validation keeps defects out of such a model).
+    pub(super) fn axial_step(
+        &mut self,
+        mounting: &crate::physics::axial::Mounting,
+    ) -> Result<(), PhysicsError> {
+        let plan = match self.prepare_step::<false>() {
+            Prepared::Plan(p) => p,
+            Prepared::Split(_) => {
+                return Err(PhysicsError::Model(
+                    "a defect with operation.axial_freedom is not modelled".into(),
+                ));
+            }
+        };
+        let stages: [StageIn<1>; 3] = std::array::from_fn(|k| StageIn {
+            sin: [plan.cage[k].0],
+            cos: [plan.cage[k].1],
+            ux: [plan.unbalance_n[k][0]],
+            uy: [plan.unbalance_n[k][1]],
+        });
+        let [x, y, vx, vy] = self.state;
+        let [z, vz] = self.axial;
+        let out = crate::physics::kernel::rk4_axial(
+            &self.model,
+            mounting,
+            self.model.time_step_s,
+            &[x, y, vx, vy, z, vz],
+            &stages,
+        );
+        self.state = [out[0], out[1], out[2], out[3]];
+        self.axial = [out[4], out[5]];
+        if !(out[4].is_finite() && out[5].is_finite()) {
+            return Err(self.divergence());
+        }
+        self.finish_step(&plan)
+    }
+
     /// The step kernel at one lane from the current state over `dt`: the extra clearances of
     /// the three stage times from `self.beta`, or `constant_beta` for all three (a split step's
     /// sub-step), applied when `defects`.
