@@ -354,6 +354,59 @@ fn spectrum_json_peaks_at_the_bpf() {
     );
 }
 
+/// `simulate` with `operation.axial_freedom` writes the axial position last: the header ends
+/// in `z_m`, and from the static equilibrium of the 7205 B (1 kN axial) z starts at the static
+/// state's 8.258 µm (`modal`'s axial displacement) and stays within 1 % of it while the balls
+/// pass (the axial vibration at the BPF is nanometres). Without the key there is no column.
+#[test]
+fn simulate_writes_the_axial_position_with_axial_freedom() {
+    let dir = std::env::temp_dir().join(format!("ballpass-cli-axial-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let path = dir.join("z.csv");
+    let p = path.to_str().expect("utf8");
+    let args = |free: bool| {
+        let mut v = vec!["--preset", "7205-b-steel"];
+        if free {
+            v.extend(["--set", "operation.axial_freedom=true"]);
+        }
+        v.extend([
+            "simulate",
+            "--duration",
+            "0.01",
+            "--from-equilibrium",
+            "--out",
+            p,
+        ]);
+        v
+    };
+    let out = ballpass(&args(true));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&path).expect("csv");
+    let mut lines = text.lines();
+    assert!(lines.next().expect("header").ends_with(",force_12_n,z_m"));
+    let z: Vec<f64> = lines
+        .map(|l| l.rsplit(',').next().expect("z").parse().expect("number"))
+        .collect();
+    assert!(z.len() > 1000);
+    assert!((z[0] / 8.258e-6 - 1.0).abs() < 1e-3, "z(0) = {:e} m", z[0]);
+    for v in &z {
+        assert!((v / z[0] - 1.0).abs() < 0.01, "{v:e} against {:e}", z[0]);
+    }
+    let out = ballpass(&args(false));
+    assert!(out.status.success());
+    let text = std::fs::read_to_string(&path).expect("csv");
+    assert!(
+        text.lines()
+            .next()
+            .expect("header")
+            .ends_with(",force_12_n")
+    );
+}
+
 /// A failed export leaves no file behind (write, then rename).
 #[test]
 fn failed_export_leaves_no_file() {

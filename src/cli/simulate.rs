@@ -53,7 +53,7 @@ pub(super) fn run(s: &Scenario, a: &SimulateArgs, allow_large: bool) -> Result<E
     let n = analysis::steps_for(a.duration, model.time_step_s);
     let mut rows = 0usize;
     write_atomic_with(&a.out, |w| -> Result<()> {
-        csv::history_header(w, model.ball_count)?;
+        csv::history_header(w, model.ball_count, model.axial_freedom)?;
         csv::history_row(w, &sim)?;
         rows += 1;
         for i in 0..n {

@@ -79,10 +79,14 @@ pub fn runup(w: &mut dyn Write, frames: &[SpeedSpectrum]) -> io::Result<()> {
 }
 
 /// The time-history header: `time_s,x_m,y_m,cage_angle_rad,force_0_n,…` for `balls` balls.
-pub fn history_header(w: &mut dyn Write, balls: usize) -> io::Result<()> {
+pub fn history_header(w: &mut dyn Write, balls: usize, axial: bool) -> io::Result<()> {
     write!(w, "time_s,x_m,y_m,cage_angle_rad")?;
     for j in 0..balls {
         write!(w, ",force_{j}_n")?;
+    }
+    if axial {
+        // The axial position, last: a model with axial freedom moves it.
+        write!(w, ",z_m")?;
     }
     writeln!(w)
 }
@@ -100,6 +104,9 @@ pub fn history_row(w: &mut dyn Write, sim: &Simulation) -> io::Result<()> {
     )?;
     for b in sim.ball_contacts() {
         write!(w, ",{:.6e}", b.load_n)?;
+    }
+    if sim.model().axial_freedom {
+        write!(w, ",{:.8e}", sim.axial_state()[0])?;
     }
     writeln!(w)
 }
