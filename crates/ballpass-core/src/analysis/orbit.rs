@@ -101,8 +101,9 @@ impl<'a> BearingFlow<'a> {
         }
         if model.axial_freedom {
             return Err(AnalysisError::Invalid(
-                "operation.axial_freedom: the shooting has the radial state (x, y, ẋ, ẏ) only; \
-                 set operation.axial_freedom = false (the axial position held) for orbits"
+                "operation.axial_freedom: the shooting has the radial state (x, y and their \
+                 speeds) only; set operation.axial_freedom = false (the axial position held) \
+                 for orbits"
                     .into(),
             ));
         }
