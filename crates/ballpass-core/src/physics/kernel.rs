@@ -21,6 +21,11 @@
 //! trajectory is the same to the last bit in a batch of eight and alone. One opt-in exception:
 //! `FAST` (the AVX-512 kernel of eight lanes) takes d^{3/2} through a reciprocal square root and
 //! two Newton steps, about 2⁻⁵⁰ relative per contact force.
+//!
+//! A model with axial freedom (`operation.axial_freedom`) steps (x, y, z) through
+//! [`rk4_axial`] instead, one trajectory at a time: every ball of every row at its own contact
+//! angle, by [`axial_force`], the trigonometry-free form of the force the static state balances
+//! ([`super::axial::Mounting::force_visit`]; a test holds the two equal to 1e-12).
 
 // Lane loops index several arrays by the lane in step, the shape LLVM vectorises.
 #![allow(clippy::needless_range_loop)]
@@ -316,8 +321,7 @@ pub(crate) fn rk4_axial(
     let c = m.total_damping_n_s_per_m;
     let ks = m.support_stiffness_n_per_m;
     let pz = m.shaft.load_z_n;
-    super::dynamics::rk4_step(y0, dt, |stage, y| {
-        let inp = &stages[[0, 1, 1, 2][stage]];
+    let rhs = |inp: &StageIn<1>, y: &[f64; 6]| {
         let [x, yy, vx, vy, z, vz] = *y;
         let f = axial_force(m, mounting, [x, yy, z], inp.sin[0], inp.cos[0]);
         [
@@ -328,7 +332,16 @@ pub(crate) fn rk4_axial(
             vz,
             (pz - c * vz + f[2]) * inv_m,
         ]
-    })
+    };
+    // Classical RK4, the stages at t, t + dt/2 (twice) and t + dt.
+    let half = 0.5 * dt;
+    let axpy = |h: f64, k: &[f64; 6]| -> [f64; 6] { std::array::from_fn(|i| y0[i] + h * k[i]) };
+    let k1 = rhs(&stages[0], y0);
+    let k2 = rhs(&stages[1], &axpy(half, &k1));
+    let k3 = rhs(&stages[1], &axpy(half, &k2));
+    let k4 = rhs(&stages[2], &axpy(dt, &k3));
+    let sixth = dt / 6.0;
+    std::array::from_fn(|i| y0[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]))
 }
 
 /// The force of `mounting`'s balls on the shaft at displacement `u` (x, y, z), N, with the cage
@@ -369,7 +382,7 @@ pub(crate) fn axial_force(
 }
 
 #[cfg(test)]
-mod axial_tests {
+mod tests {
     use super::*;
     use crate::scenario::Scenario;
 
