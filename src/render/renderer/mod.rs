@@ -573,27 +573,30 @@ impl SceneRenderer {
         pass.set_vertex_buffer(1, self.instances.slice(..));
         pass.set_pipeline(if section { opaque } else { opaque_culled });
         for (kind, range) in &ranges.opaque {
-            if let Some(m) = self.meshes.get(kind) {
-                pass.set_vertex_buffer(0, m.vertices.slice(..));
-                pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..m.count, 0, range.clone());
+            self.draw_mesh(pass, *kind, range);
+        }
+        for (pipeline, kind, range) in [
+            (transparent, MeshKind::Quad, &ranges.trail),
+            (overlay, MeshKind::Cube, &ranges.overlay),
+        ] {
+            if !range.is_empty() {
+                pass.set_pipeline(pipeline);
+                self.draw_mesh(pass, kind, range);
             }
         }
-        if !ranges.trail.is_empty()
-            && let Some(m) = self.meshes.get(&MeshKind::Quad)
-        {
-            pass.set_pipeline(transparent);
+    }
+
+    /// The instances `range` of mesh `kind`, with the pipeline set.
+    fn draw_mesh(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        kind: MeshKind,
+        range: &std::ops::Range<u32>,
+    ) {
+        if let Some(m) = self.meshes.get(&kind) {
             pass.set_vertex_buffer(0, m.vertices.slice(..));
             pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..m.count, 0, ranges.trail.clone());
-        }
-        if !ranges.overlay.is_empty()
-            && let Some(m) = self.meshes.get(&MeshKind::Cube)
-        {
-            pass.set_pipeline(overlay);
-            pass.set_vertex_buffer(0, m.vertices.slice(..));
-            pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..m.count, 0, ranges.overlay.clone());
+            pass.draw_indexed(0..m.count, 0, range.clone());
         }
     }
 

@@ -64,6 +64,18 @@ pub trait PeriodicSystem {
     fn rhs_held(&self, t_s: f64, held_s: f64, s: &[f64; 4]) -> [f64; 4];
     /// ∂f/∂s as [`Self::rhs_held`] sees it.
     fn jacobian_held(&self, t_s: f64, held_s: f64, s: &[f64; 4]) -> [[f64; 4]; 4];
+    /// Both at once, for a system whose two share their work (the bearing's contacts).
+    fn rhs_and_jacobian_held(
+        &self,
+        t_s: f64,
+        held_s: f64,
+        s: &[f64; 4],
+    ) -> ([f64; 4], [[f64; 4]; 4]) {
+        (
+            self.rhs_held(t_s, held_s, s),
+            self.jacobian_held(t_s, held_s, s),
+        )
+    }
     /// Pushes onto `out` the times τ ∈ (0, `h_s`) after `t_s` at which f jumps (at times the
     /// excitation sets, not the state: a ball crossing a rectangular defect's edge). The flow
     /// steps to each; the monodromy needs no saltation there, the switching times being
@@ -284,27 +296,37 @@ fn common_passes(clocks: &[(&str, f64)]) -> Result<usize, AnalysisError> {
 
 impl PeriodicSystem for BearingFlow<'_> {
     fn rhs_held(&self, t_s: f64, held_s: f64, s: &[f64; 4]) -> [f64; 4] {
-        let m = self.model;
-        let (f_ext, f, _) = self.contacts(t_s, held_s, s[0], s[1]);
-        let c = m.total_damping_n_s_per_m;
-        [
-            s[2],
-            s[3],
-            (f_ext[0] - c * s[2] - f[0]) / m.mass_kg,
-            (f_ext[1] - c * s[3] - f[1]) / m.mass_kg,
-        ]
+        self.rhs_and_jacobian_held(t_s, held_s, s).0
     }
 
     fn jacobian_held(&self, t_s: f64, held_s: f64, s: &[f64; 4]) -> [[f64; 4]; 4] {
+        self.rhs_and_jacobian_held(t_s, held_s, s).1
+    }
+
+    fn rhs_and_jacobian_held(
+        &self,
+        t_s: f64,
+        held_s: f64,
+        s: &[f64; 4],
+    ) -> ([f64; 4], [[f64; 4]; 4]) {
         let m = self.model;
-        let (_, _, k) = self.contacts(t_s, held_s, s[0], s[1]);
-        let (im, cm) = (1.0 / m.mass_kg, m.total_damping_n_s_per_m / m.mass_kg);
-        [
-            [0.0, 0.0, 1.0, 0.0],
-            [0.0, 0.0, 0.0, 1.0],
-            [-k[0][0] * im, -k[0][1] * im, -cm, 0.0],
-            [-k[1][0] * im, -k[1][1] * im, 0.0, -cm],
-        ]
+        let (f_ext, f, k) = self.contacts(t_s, held_s, s[0], s[1]);
+        let c = m.total_damping_n_s_per_m;
+        let (im, cm) = (1.0 / m.mass_kg, c / m.mass_kg);
+        (
+            [
+                s[2],
+                s[3],
+                (f_ext[0] - c * s[2] - f[0]) / m.mass_kg,
+                (f_ext[1] - c * s[3] - f[1]) / m.mass_kg,
+            ],
+            [
+                [0.0, 0.0, 1.0, 0.0],
+                [0.0, 0.0, 0.0, 1.0],
+                [-k[0][0] * im, -k[0][1] * im, -cm, 0.0],
+                [-k[1][0] * im, -k[1][1] * im, 0.0, -cm],
+            ],
+        )
     }
 
     fn jumps(&self, t_s: f64, h_s: f64, out: &mut Vec<f64>) {
@@ -377,24 +399,30 @@ fn rk4_with<S: PeriodicSystem>(
     phi: Option<&mut Matrix4<f64>>,
 ) {
     let add = |a: &[f64; 4], b: &[f64; 4], k: f64| [0, 1, 2, 3].map(|i| a[i] + k * b[i]);
-    let f = |tt: f64, x: &[f64; 4]| sys.rhs_held(tt, held.unwrap_or(tt), x);
-    let jac = |tt: f64, x: &[f64; 4]| {
-        let j = sys.jacobian_held(tt, held.unwrap_or(tt), x);
-        Matrix4::from_fn(|r, c| j[r][c])
+    // Each stage's f, and with Φ its Jacobian at the same point (one evaluation of both).
+    let want_j = phi.is_some();
+    let eval = |tt: f64, x: &[f64; 4]| {
+        let hs = held.unwrap_or(tt);
+        if want_j {
+            let (k, j) = sys.rhs_and_jacobian_held(tt, hs, x);
+            (k, Matrix4::from_fn(|r, c| j[r][c]))
+        } else {
+            (sys.rhs_held(tt, hs, x), Matrix4::zeros())
+        }
     };
-    let k1 = f(t, s);
+    let (k1, j1) = eval(t, s);
     let s2 = add(s, &k1, 0.5 * h);
-    let k2 = f(t + 0.5 * h, &s2);
+    let (k2, j2) = eval(t + 0.5 * h, &s2);
     let s3 = add(s, &k2, 0.5 * h);
-    let k3 = f(t + 0.5 * h, &s3);
+    let (k3, j3) = eval(t + 0.5 * h, &s3);
     let s4 = add(s, &k3, h);
-    let k4 = f(t + h, &s4);
+    let (k4, j4) = eval(t + h, &s4);
     if let Some(phi) = phi {
         let p = *phi;
-        let a1 = jac(t, s) * p;
-        let a2 = jac(t + 0.5 * h, &s2) * (p + a1 * (0.5 * h));
-        let a3 = jac(t + 0.5 * h, &s3) * (p + a2 * (0.5 * h));
-        let a4 = jac(t + h, &s4) * (p + a3 * h);
+        let a1 = j1 * p;
+        let a2 = j2 * (p + a1 * (0.5 * h));
+        let a3 = j3 * (p + a2 * (0.5 * h));
+        let a4 = j4 * (p + a3 * h);
         *phi = p + (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (h / 6.0);
     }
     *s = [0, 1, 2, 3].map(|j| s[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]));

@@ -291,6 +291,14 @@ impl BearingModel {
             .any(|d| d.profile == crate::bearing::DefectProfile::Rectangular)
     }
 
+    /// The axial position the dynamics hold (or start from, with axial freedom): the static
+    /// state's z, m; 0 without the axial model.
+    pub fn held_axial_m(&self) -> f64 {
+        self.axial
+            .as_ref()
+            .map_or(0.0, |a| a.state.displacement_m[2])
+    }
+
     /// Outer race speed, rpm.
     pub fn outer_rpm(&self) -> f64 {
         self.outer_speed_rad_s * 60.0 / std::f64::consts::TAU

@@ -84,13 +84,9 @@ impl Simulation {
     pub fn new(model: Arc<BearingModel>) -> Self {
         let z = model.ball_count;
         let lim = model.max_deflection_m + model.clearance_m;
-        let z_held = model
-            .axial
-            .as_ref()
-            .map_or(0.0, |a| a.state.displacement_m[2]);
         Self {
             state: [0.0; 4],
-            axial: [z_held, 0.0],
+            axial: [model.held_axial_m(), 0.0],
             time_s: 0.0,
             angles: Angles::default(),
             shaft_speed_rad_s: 0.0,
@@ -205,13 +201,7 @@ impl Simulation {
         self.unbalance = Phasor::at(self.angles.shaft_rad + model.shaft.unbalance_phase_rad);
         if !model.axial_freedom {
             // The held axial position of the new loads.
-            self.axial = [
-                model
-                    .axial
-                    .as_ref()
-                    .map_or(0.0, |a| a.state.displacement_m[2]),
-                0.0,
-            ];
+            self.axial = [model.held_axial_m(), 0.0];
         }
         self.model = model;
     }
