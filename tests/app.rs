@@ -650,3 +650,49 @@ fn the_lab_follows_a_branch_of_orbits_in_the_background() {
     assert_eq!(data.status.as_deref(), Some("branch cancelled"));
     assert!(data.continuation.is_some());
 }
+
+/// #31: the axial switches in the editor, clicked as a user would. The seed's radial bearing
+/// shows none; the preloaded pair shows "free" and "speed effects"; "free" makes z a degree of
+/// freedom of the running model; "speed effects" is taken too. A defect with axial freedom is
+/// refused with a message naming the switch, the running bearing kept.
+#[test]
+fn the_axial_switches_free_the_shaft_along_its_axis() {
+    use ballpass::ui::UiAction;
+    let mut h = harness();
+    h.step();
+    assert!(
+        h.query_by_label("speed effects").is_none(),
+        "the seed has no axial model"
+    );
+    h.state_mut()
+        .0
+        .handle(UiAction::LoadPreset("7205-b-pair".into()));
+    h.step();
+    assert!(!h.state().0.model().axial_freedom);
+    h.get_by_label("free").click();
+    h.step();
+    h.step();
+    assert!(h.state().0.running_file().operation.axial_freedom);
+    assert!(
+        h.state().0.model().axial_freedom,
+        "the running model is free"
+    );
+    assert!(h.state().0.error().is_none(), "{:?}", h.state().0.error());
+    // The speed effects' switch is taken as well (a rebuild of the model).
+    h.get_by_label("speed effects").click();
+    h.step();
+    h.step();
+    assert!(h.state().0.running_file().operation.speed_effects);
+    assert!(h.state().0.error().is_none(), "{:?}", h.state().0.error());
+    // A defect is refused with the switch on, naming it; the running file keeps no defect.
+    h.state_mut()
+        .0
+        .state
+        .scenario
+        .apply("defect.0.kind=inner")
+        .expect("defect");
+    h.state_mut().0.handle(UiAction::ScenarioEdited);
+    let err = h.state().0.error().expect("refused").to_string();
+    assert!(err.contains("operation.axial_freedom"), "{err}");
+    assert!(h.state().0.running_file().defects.is_empty());
+}

@@ -1,6 +1,6 @@
 """The native module: see ``ballpass`` for the documented functions."""
 
-from typing import Any, Callable, Dict, List, Optional, Tuple
+from typing import Any, Callable, Dict, List, Optional, Tuple, Union
 
 import numpy as np
 
@@ -33,10 +33,11 @@ class Scenario:
     @property
     def name(self) -> str:
         """The scenario's name."""
-    def __getitem__(self, key: str) -> Optional[float]:
-        """The value of a numeric key (``"shaft.mass_kg"``, ``"defect.0.depth_m"``)."""
-    def __setitem__(self, key: str, value: float) -> None:
-        """Sets a numeric key; its range is checked when an analysis validates."""
+    def __getitem__(self, key: str) -> Union[float, int, bool, str, None]:
+        """A number for a numeric key (``"shaft.mass_kg"``, ``"defect.0.depth_m"``), a bool for a
+        switch (``"operation.axial_freedom"``), a str for a choice (``"geometry.arrangement"``)."""
+    def __setitem__(self, key: str, value: Union[float, int, bool, str]) -> None:
+        """Sets a key as ``--set`` does; its range is checked when an analysis validates."""
     def keys(self) -> List[str]:
         """The numeric keys, in file order."""
     def to_toml(self) -> str:

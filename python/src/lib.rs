@@ -79,7 +79,18 @@ pub(crate) struct Scenario {
     pub(crate) origin: String,
 }
 
+fn unknown_key(key: &str) -> PyErr {
+    PyKeyError::new_err(format!(
+        "{key}: not a key of a scenario (`ballpass.keys()` lists the numeric ones; the \
+         switches and choices are in docs/scenario.md)"
+    ))
+}
+
 impl Scenario {
+    fn mark_edited(&mut self) {
+        self.origin = format!("{} (edited)", self.origin.trim_end_matches(" (edited)"));
+    }
+
     /// The validated scenario, or the validator's message naming every bad key.
     pub(crate) fn checked(&self) -> PyResult<sc::Scenario> {
         sc::Scenario::from_file(self.file.clone(), &self.origin).map_err(scenario_err)
@@ -133,19 +144,55 @@ impl Scenario {
         self.file.name.clone()
     }
 
-    /// The value of a numeric key (`"shaft.mass_kg"`, `"defect.0.depth_m"`); None for an
-    /// optional key left out.
-    fn __getitem__(&self, key: &str) -> PyResult<Option<f64>> {
-        let k: ParamKey = key.parse().map_err(PyKeyError::new_err)?;
-        Ok(k.get(&self.file))
+    /// The value of a key: a number for a numeric key (`"shaft.mass_kg"`, `"defect.0.depth_m"`;
+    /// None for an optional one left out), a bool for a switch (`"operation.axial_freedom"`), a
+    /// str for a choice (`"geometry.arrangement"`, `"defect.0.kind"`, `"materials.ball"`).
+    fn __getitem__<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Bound<'py, PyAny>> {
+        if let Ok(k) = key.parse::<ParamKey>() {
+            return Ok(k.get(&self.file).into_pyobject(py)?.into_any());
+        }
+        match self.file.value_at(key) {
+            Some(toml::Value::Boolean(b)) => Ok(b.into_pyobject(py)?.to_owned().into_any()),
+            Some(toml::Value::String(t)) => Ok(t.into_pyobject(py)?.into_any()),
+            Some(toml::Value::Integer(i)) => Ok(i.into_pyobject(py)?.into_any()),
+            Some(toml::Value::Float(x)) => Ok(x.into_pyobject(py)?.into_any()),
+            Some(other) => Ok(other.to_string().into_pyobject(py)?.into_any()),
+            None => Err(unknown_key(key)),
+        }
     }
 
-    /// Sets a numeric key; its range is checked when an analysis validates the scenario.
-    fn __setitem__(&mut self, key: &str, value: f64) -> PyResult<()> {
-        let k: ParamKey = key.parse().map_err(PyKeyError::new_err)?;
-        k.set(&mut self.file, value)
-            .map_err(BallpassError::new_err)?;
-        self.origin = format!("{} (edited)", self.origin.trim_end_matches(" (edited)"));
+    /// Sets a key: a number for a numeric key, a bool for a switch, a str for a choice (the
+    /// values `--set` takes). Ranges are checked when an analysis validates the scenario; a
+    /// value of the wrong type is refused here, naming the key.
+    fn __setitem__(&mut self, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let literal = if value.is_instance_of::<pyo3::types::PyBool>() {
+            value.extract::<bool>()?.to_string()
+        } else if let Ok(text) = value.extract::<String>() {
+            toml::Value::String(text).to_string()
+        } else if let Ok(x) = value.extract::<f64>() {
+            if let Ok(k) = key.parse::<ParamKey>() {
+                k.set(&mut self.file, x).map_err(BallpassError::new_err)?;
+                self.mark_edited();
+                return Ok(());
+            }
+            if x.fract() == 0.0 && x.abs() < 9.0e15 {
+                format!("{}", x as i64)
+            } else {
+                format!("{x:?}")
+            }
+        } else {
+            return Err(BallpassError::new_err(format!(
+                "{key}: a scenario value is a number, a bool or a str, not {}",
+                value.get_type().name()?
+            )));
+        };
+        self.file
+            .apply(&format!("{key}={literal}"))
+            .map_err(|e| match e.to_string() {
+                m if m.contains("unknown field") => unknown_key(key),
+                m => BallpassError::new_err(m),
+            })?;
+        self.mark_edited();
         Ok(())
     }
 

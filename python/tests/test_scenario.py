@@ -22,6 +22,34 @@ def test_keys_get_set_and_round_trip_through_toml():
     assert copy.deepcopy(s).to_toml() == s.to_toml()
 
 
+def test_switches_and_choices_are_set_as_set_sets_them():
+    """The bool and str keys (#31's axial freedom, a pair's arrangement, a defect's kind) are
+    read and written from Python as `--set` writes them, saved in the TOML, and reach the
+    validator: a preload is refused until the arrangement is a pair."""
+    s = ballpass.Scenario.preset("7205-b-steel")
+    assert s["operation.axial_freedom"] is False
+    assert s["geometry.arrangement"] == "single"
+    s["operation.axial_freedom"] = True
+    assert s["operation.axial_freedom"] is True
+    assert "axial_freedom = true" in s.to_toml()
+    back = ballpass.Scenario.from_toml(s.to_toml())
+    assert back["operation.axial_freedom"] is True
+    pair = ballpass.Scenario.preset("7205-b-steel")
+    pair["shaft.preload_n"] = 400.0
+    with pytest.raises(ballpass.ScenarioError, match="geometry.arrangement"):
+        pair.validate()  # a preload needs a pair
+    pair["geometry.arrangement"] = "back-to-back"
+    assert pair["geometry.arrangement"] == "back-to-back"
+    pair.validate()
+    d = ballpass.Scenario()
+    d["defect.0.kind"] = "inner"
+    d["defect.0.depth_m"] = 1e-5
+    assert d["defect.0.kind"] == "inner" and d["defect.0.depth_m"] == 1e-5
+    d.validate()
+    with pytest.raises(ballpass.BallpassError, match="defect.0.kind"):
+        d["defect.0.kind"] = "sideways"
+
+
 def test_the_parameter_table_and_presets():
     table = {k["key"]: k for k in ballpass.keys()}
     assert table["shaft.mass_kg"]["unit"] == "kg"
@@ -37,8 +65,12 @@ def test_errors_are_value_errors_naming_the_key_and_range(tmp_path):
     with pytest.raises(ballpass.ScenarioError, match=r"shaft.mass_kg = -1: must be in \[1e-6, 10000\] kg"):
         ballpass.modal(s)
     assert issubclass(ballpass.ScenarioError, ValueError)
-    with pytest.raises(KeyError, match="not a numeric scenario key"):
+    with pytest.raises(KeyError, match="shaft.mass: not a key of a scenario"):
         s["shaft.mass"] = 1.0
+    with pytest.raises(KeyError, match="shaft.mass: not a key"):
+        s["shaft.mass"]
+    with pytest.raises(ballpass.BallpassError, match="operation.axial_freedom"):
+        s["operation.axial_freedom"] = "yes"
     with pytest.raises(ballpass.BallpassError, match="whole number"):
         s["geometry.ball_count"] = 8.5
     with pytest.raises(FileNotFoundError):

@@ -11,6 +11,13 @@ pub fn classify(running: &ScenarioFile, edited: &ScenarioFile) -> Option<Change>
     if running == edited {
         return None;
     }
+    // With the speed effects on, the static state and the ball law are solved at the speed
+    // (docs/model.md §7): another speed is another model.
+    if edited.operation.speed_effects
+        && edited.operation.shaft_speed_rpm != running.operation.shaft_speed_rpm
+    {
+        return Some(Change::Model);
+    }
     // Copy the keys of each kind from the edit into the running file, cheapest first: when the
     // files then agree, that kind (and the cheaper ones before it) covers the edit.
     let mut probe = running.clone();
@@ -64,5 +71,23 @@ mod tests {
             ball: None,
         });
         assert_eq!(classify(&base(), &f), Some(Change::Model));
+    }
+
+    /// The speed effects make the model depend on the speed; the axial freedom is a new model.
+    #[test]
+    fn a_speed_change_rebuilds_a_model_with_speed_effects() {
+        let a = ScenarioFile::from_preset("7205-b-steel", &[]).expect("preset");
+        let mut b = a.clone();
+        b.operation.shaft_speed_rpm += 500.0;
+        assert_eq!(classify(&a, &b), Some(Change::Speed));
+        let mut fast = a.clone();
+        fast.operation.speed_effects = true;
+        let mut faster = fast.clone();
+        faster.operation.shaft_speed_rpm += 500.0;
+        assert_eq!(classify(&fast, &faster), Some(Change::Model));
+        assert_eq!(classify(&a, &fast), Some(Change::Model));
+        let mut free = a.clone();
+        free.operation.axial_freedom = true;
+        assert_eq!(classify(&a, &free), Some(Change::Model));
     }
 }

@@ -270,6 +270,17 @@ pub struct OperationFile {
     pub axial_freedom: bool,
 }
 
+/// The value of a non-numeric key that a file leaves out while it holds its default (so that
+/// files written before the key read and save as they did); None for any other key.
+pub(crate) fn left_out_default(key: &str) -> Option<toml::Value> {
+    match key {
+        "operation.speed_effects" | "operation.axial_freedom" => Some(toml::Value::Boolean(false)),
+        "geometry.arrangement" => Some(toml::Value::String("single".into())),
+        "description" => Some(toml::Value::String(String::new())),
+        _ => None,
+    }
+}
+
 fn is_false(v: &bool) -> bool {
     !*v
 }

@@ -277,6 +277,45 @@ impl ScenarioFile {
         toml::to_string(self)
     }
 
+    /// Applies one `KEY=VALUE` override in place, as `--set` does: any key, numbers, booleans
+    /// (`operation.axial_freedom=true`) and strings (`geometry.arrangement="back-to-back"`,
+    /// `defect.0.kind=inner`). Refused with the key's message (a type error, an unknown key)
+    /// and the file left as it was. Ranges are checked when the file is validated.
+    pub fn apply(&mut self, spec: &str) -> Result<(), ScenarioError> {
+        let mut table = toml::Table::try_from(&*self).map_err(|e| ScenarioError::Override {
+            key: spec.split_once('=').map_or(spec, |(k, _)| k).trim().into(),
+            message: e.to_string(),
+        })?;
+        apply_override(&mut table, spec)?;
+        *self = Self::from_table(table, "the scenario")?;
+        Ok(())
+    }
+
+    /// The value at a dotted key (`geometry.arrangement`, `defect.0.kind`, `materials.ball`)
+    /// as the file would write it, or the default of a switch the file leaves out
+    /// (`operation.axial_freedom`); None for an optional value left out or no such key.
+    pub fn value_at(&self, key: &str) -> Option<toml::Value> {
+        self.written_at(key).or_else(|| file::left_out_default(key))
+    }
+
+    fn written_at(&self, key: &str) -> Option<toml::Value> {
+        let mut node = toml::Value::Table(toml::Table::try_from(self).ok()?);
+        for part in key.split('.') {
+            node = match node {
+                toml::Value::Table(mut t) => t.remove(part)?,
+                toml::Value::Array(mut a) => {
+                    let i: usize = part.parse().ok()?;
+                    if i >= a.len() {
+                        return None;
+                    }
+                    a.swap_remove(i)
+                }
+                _ => return None,
+            };
+        }
+        Some(node)
+    }
+
     /// The default preset's file form.
     pub fn default_preset() -> Result<Self, ScenarioError> {
         Self::from_preset(DEFAULT_PRESET, &[])
@@ -364,6 +403,46 @@ mod tests {
         assert_eq!(f.selector_label(None), "custom");
         f.shaft.damping_n_s_per_m += 1.0;
         assert_eq!(f.selector_label(Some("6203-inner-race-fault")), "custom");
+    }
+
+    /// `apply` edits any key as `--set` does, and leaves the file as it was when refused;
+    /// `value_at` reads back what it wrote.
+    #[test]
+    fn apply_sets_booleans_and_strings_and_refuses_by_key() {
+        let mut f = ScenarioFile::from_preset("7205-b-steel", &[]).expect("preset");
+        assert_eq!(
+            f.value_at("operation.axial_freedom"),
+            Some(toml::Value::Boolean(false))
+        );
+        assert_eq!(
+            f.value_at("geometry.arrangement"),
+            Some(toml::Value::String("single".into()))
+        );
+        f.apply("operation.axial_freedom=true").expect("bool");
+        assert!(f.operation.axial_freedom);
+        f.apply("geometry.arrangement=\"back-to-back\"")
+            .expect("string");
+        assert_eq!(
+            f.geometry.arrangement,
+            crate::bearing::Arrangement::BackToBack
+        );
+        assert_eq!(
+            f.value_at("geometry.arrangement"),
+            Some(toml::Value::String("back-to-back".into()))
+        );
+        f.apply("defect.0.kind=inner").expect("a new defect");
+        assert_eq!(
+            f.value_at("defect.0.kind"),
+            Some(toml::Value::String("inner".into()))
+        );
+        let before = f.clone();
+        let e = f.apply("operation.axial_freedom=3").expect_err("type");
+        assert!(e.to_string().contains("operation.axial_freedom"), "{e}");
+        let e = f.apply("shaft.no_such_key=1").expect_err("unknown");
+        assert!(e.to_string().contains("no_such_key"), "{e}");
+        assert_eq!(f, before);
+        assert_eq!(f.value_at("shaft.no_such_key"), None);
+        assert_eq!(f.value_at("defect.5.kind"), None);
     }
 
     #[test]

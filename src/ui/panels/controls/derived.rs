@@ -134,7 +134,7 @@ pub fn derived(ui: &mut egui::Ui, data: &PanelData) {
                     "{:.3e} N/m, f_z {:.0} Hz",
                     b.axial_stiffness_n_per_m, b.axial_natural_frequency_hz
                 ),
-                "∂F_z/∂z at the static state and the axial natural frequency √(k_z/M)/2π (the dynamics hold the axial position).",
+                "∂F_z/∂z at the static state and the axial natural frequency √(k_z/M)/2π (the dynamics hold the axial position unless axial freedom is on; then z rings near f_z).",
             );
         }
         let rpm = f.shaft_hz * 60.0;

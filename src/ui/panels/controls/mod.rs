@@ -386,6 +386,35 @@ fn bearing(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &m
         if sc.geometry.arrangement == crate::bearing::Arrangement::BackToBack {
             apply |= param_row(ui, sc, Key::PreloadN);
         }
+        // The two switches of the axial model, where the bearing has one (docs/model.md §7).
+        let axial_model = sc.geometry.contact_angle_deg > 0.0
+            || sc.shaft.load_z_n != 0.0
+            || sc.geometry.arrangement == crate::bearing::Arrangement::BackToBack
+            || sc.operation.speed_effects
+            || sc.operation.axial_freedom;
+        if axial_model {
+            ui.label("axial");
+            ui.horizontal(|ui| {
+                apply |= ui
+                    .checkbox(&mut sc.operation.axial_freedom, "free")
+                    .on_hover_text(
+                        "The shaft free along its axis: z is a third degree of freedom of the \
+                         dynamics, so under combined load the axial motion couples with x and y \
+                         (docs/model.md §7). Off: z held at its static value. Refused with a \
+                         defect.",
+                    )
+                    .changed();
+                apply |= ui
+                    .checkbox(&mut sc.operation.speed_effects, "speed effects")
+                    .on_hover_text(
+                        "Each ball's centrifugal force and gyroscopic moment at the target \
+                         speed: the inner and outer contact angles split (Jones's race \
+                         control), in the static state, the angles and the life.",
+                    )
+                    .changed();
+            });
+            ui.end_row();
+        }
         ui.label("contact law");
         let before = sc.contact.model;
         egui::ComboBox::from_id_salt("contact")
