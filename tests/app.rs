@@ -653,8 +653,9 @@ fn the_lab_follows_a_branch_of_orbits_in_the_background() {
 
 /// #31: the axial switches in the editor, clicked as a user would. The seed's radial bearing
 /// shows none; the preloaded pair shows "free" and "speed effects"; "free" makes z a degree of
-/// freedom of the running model; "speed effects" is taken too. A defect with axial freedom is
-/// refused with a message naming the switch, the running bearing kept.
+/// freedom of the running model; "speed effects" is taken too; a defect then runs with the
+/// shaft free, and an edit the validator refuses (a negative mass) is shown, the running
+/// bearing kept.
 #[test]
 fn the_axial_switches_free_the_shaft_along_its_axis() {
     use ballpass::ui::UiAction;
@@ -684,15 +685,25 @@ fn the_axial_switches_free_the_shaft_along_its_axis() {
     h.step();
     assert!(h.state().0.running_file().operation.speed_effects);
     assert!(h.state().0.error().is_none(), "{:?}", h.state().0.error());
-    // A defect is refused with the switch on, naming it; the running file keeps no defect.
+    // A defect with the shaft free.
     h.state_mut()
         .0
         .state
         .scenario
-        .apply("defect.0.kind=inner")
+        .apply("defect.0.kind=outer")
         .expect("defect");
     h.state_mut().0.handle(UiAction::ScenarioEdited);
+    assert!(h.state().0.error().is_none(), "{:?}", h.state().0.error());
+    assert_eq!(h.state().0.model().defects.len(), 1);
+    assert!(h.state().0.model().axial_freedom);
+    run_for(&mut h, 0.5);
+    assert!(h.state().0.error().is_none(), "{:?}", h.state().0.error());
+    h.state_mut().0.state.scenario.shaft.mass_kg = -1.0;
+    h.state_mut().0.handle(UiAction::ScenarioEdited);
     let err = h.state().0.error().expect("refused").to_string();
-    assert!(err.contains("operation.axial_freedom"), "{err}");
-    assert!(h.state().0.running_file().defects.is_empty());
+    assert!(err.contains("shaft.mass_kg"), "{err}");
+    assert!(
+        h.state().0.model().axial_freedom,
+        "the running bearing kept"
+    );
 }

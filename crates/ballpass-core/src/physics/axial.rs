@@ -545,6 +545,18 @@ impl Mounting {
         &self,
         u: [f64; 3],
         cage_rad: f64,
+        visit: impl FnMut(usize, usize, &BallState),
+    ) -> [f64; 3] {
+        self.force_visit_cleared(u, cage_rad, None, visit)
+    }
+
+    /// [`Self::force_visit`] with a defect's extra clearance `beta[j]` at ball position j,
+    /// which lowers the radial approach of that position's balls in every row, m.
+    pub fn force_visit_cleared(
+        &self,
+        u: [f64; 3],
+        cage_rad: f64,
+        beta: Option<&[f64]>,
         mut visit: impl FnMut(usize, usize, &BallState),
     ) -> [f64; 3] {
         let z = self.race.ball_count;
@@ -554,7 +566,8 @@ impl Mounting {
             for j in 0..z {
                 let psi = cage_rad + TAU * j as f64 / z as f64;
                 let (sp, cp) = psi.sin_cos();
-                let b = ball_of(&self.race, self.speed.as_ref(), u[0] * cp + u[1] * sp, ua);
+                let ur = u[0] * cp + u[1] * sp - beta.map_or(0.0, |b| b[j]);
+                let b = ball_of(&self.race, self.speed.as_ref(), ur, ua);
                 let (sa, ca) = b.contact_angle_rad.sin_cos();
                 f[0] -= b.load_n * ca * cp;
                 f[1] -= b.load_n * ca * sp;
@@ -1131,7 +1144,7 @@ mod tests {
     }
 
     /// `operation.axial_freedom` is refused by name where there is no axial model (a radial
-    /// deep-groove bearing has no axial stiffness at its static position) and with a defect.
+    /// deep-groove bearing has no axial stiffness at its static position).
     #[test]
     fn axial_freedom_is_refused_where_it_has_no_meaning() {
         let e = Scenario::from_preset(
@@ -1140,17 +1153,65 @@ mod tests {
         )
         .expect_err("radial");
         assert!(e.to_string().contains("operation.axial_freedom"), "{e}");
-        let e = Scenario::from_preset(
-            "7205-b-steel",
-            &[
-                "operation.axial_freedom=true".into(),
-                "defect.0.kind=outer".into(),
-            ],
-        )
-        .expect_err("defect");
+    }
+
+    /// A defect with axial freedom: a rectangular outer-race pit (20 µm deep, 2°) under the most
+    /// loaded balls of the single 7205 B (1 kN axial, its weight plus 500 N radial, 3000 rpm).
+    /// A ball over the pit unloads, the axial force dips, and z rings at BPFO (274.2 Hz at the
+    /// operating contact angle) and its harmonics. Measured: 7.1e-8 m at BPFO against 2.6e-13 m
+    /// at 1.37 BPFO, between the harmonics; the healthy bearing's z line at BPF (its varying
+    /// compliance alone) is 2.6e-14 m. The test asks for a factor of 100 in both, far inside
+    /// the five orders seen and far outside what a pit the step ignored would give (a ratio
+    /// near 1). Held, z does not move at all.
+    #[test]
+    fn a_pit_rings_the_free_axial_position_at_bpfo() {
+        use crate::analysis::spectrum::{Window, amplitude_at};
+        use crate::physics::Simulation;
+        use std::sync::Arc;
+        let run = |sets: &[&str]| {
+            let a = assembly("7205-b-steel", sets);
+            let m = Arc::new(BearingModel::new(&a).expect("model"));
+            let [xs, ys, zs] = m.axial.as_ref().expect("axial").state.displacement_m;
+            let mut sim = Simulation::with_displacement(Arc::clone(&m), xs, ys);
+            sim.set_axial_state([zs, 0.0]);
+            sim.set_shaft_speed_rpm(3000.0);
+            let dt = m.time_step_s;
+            let settle = (0.05 / dt) as usize;
+            let record = (0.4 / dt) as usize;
+            let mut z = Vec::with_capacity(record / 10);
+            sim.run(settle, |_| {}).expect("settle");
+            let mut i = 0;
+            sim.run(record, |s| {
+                if i % 10 == 0 {
+                    z.push(s.axial_state()[0]);
+                }
+                i += 1;
+            })
+            .expect("record");
+            let bpfo = m.kinematics.frequencies(3000.0, 0.0).bpfo_hz;
+            (z, 10.0 * dt, bpfo, zs)
+        };
+        let pit = [
+            "operation.axial_freedom=true",
+            "defect.0.kind=outer",
+            "defect.0.angle_deg=0",
+            "defect.0.depth_m=2e-5",
+        ];
+        let (z, dt, bpfo, _) = run(&pit);
+        assert!((bpfo - 274.2).abs() < 0.1, "BPFO {bpfo} Hz");
+        let at = amplitude_at(&z, dt, bpfo, Window::Hann);
+        let off = amplitude_at(&z, dt, 1.37 * bpfo, Window::Hann);
         assert!(
-            e.to_string().contains("operation.axial_freedom") && e.to_string().contains("defect"),
-            "{e}"
+            at > 100.0 * off,
+            "z at BPFO {at:e} m, at 1.37 BPFO {off:e} m"
         );
+        let (healthy, _, _, _) = run(&["operation.axial_freedom=true"]);
+        let h = amplitude_at(&healthy, dt, bpfo, Window::Hann);
+        assert!(
+            h < 0.01 * at,
+            "healthy z at BPFO {h:e} m against the pit's {at:e} m"
+        );
+        let (held, _, _, zs) = run(&pit[1..]);
+        assert!(held.iter().all(|&v| v == zs), "held z moved");
     }
 }

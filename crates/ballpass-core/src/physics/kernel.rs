@@ -309,21 +309,25 @@ unsafe fn hertz8_avx512(k: *const f64, d: *const f64, out: *mut f64) {
 /// M z̈ = P_z − c ż + F_z,
 ///
 /// F the bearing's force on the shaft. No table and no lanes: each ball costs a square root and
-/// its Hertz power, at each of the stages.
+/// its Hertz power, at each of the stages. `betas`: the defects' extra clearance of each ball
+/// position at the three stage times (None: a healthy step), as [`rk4_lanes`] takes them.
 pub(crate) fn rk4_axial(
     m: &BearingModel,
     mounting: &super::axial::Mounting,
     dt: f64,
     y0: &[f64; 6],
     stages: &[StageIn<1>; 3],
+    betas: Option<[&[f64]; 3]>,
 ) -> [f64; 6] {
     let inv_m = 1.0 / m.mass_kg;
     let c = m.total_damping_n_s_per_m;
     let ks = m.support_stiffness_n_per_m;
     let pz = m.shaft.load_z_n;
-    let rhs = |inp: &StageIn<1>, y: &[f64; 6]| {
+    let rhs = |k: usize, y: &[f64; 6]| {
+        let inp = &stages[k];
         let [x, yy, vx, vy, z, vz] = *y;
-        let f = axial_force(m, mounting, [x, yy, z], inp.sin[0], inp.cos[0]);
+        let beta = betas.map(|b| b[k]);
+        let f = axial_force(m, mounting, [x, yy, z], inp.sin[0], inp.cos[0], beta);
         [
             vx,
             vy,
@@ -336,10 +340,10 @@ pub(crate) fn rk4_axial(
     // Classical RK4, the stages at t, t + dt/2 (twice) and t + dt.
     let half = 0.5 * dt;
     let axpy = |h: f64, k: &[f64; 6]| -> [f64; 6] { std::array::from_fn(|i| y0[i] + h * k[i]) };
-    let k1 = rhs(&stages[0], y0);
-    let k2 = rhs(&stages[1], &axpy(half, &k1));
-    let k3 = rhs(&stages[1], &axpy(half, &k2));
-    let k4 = rhs(&stages[2], &axpy(dt, &k3));
+    let k1 = rhs(0, y0);
+    let k2 = rhs(1, &axpy(half, &k1));
+    let k3 = rhs(1, &axpy(half, &k2));
+    let k4 = rhs(2, &axpy(dt, &k3));
     let sixth = dt / 6.0;
     std::array::from_fn(|i| y0[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]))
 }
@@ -348,7 +352,9 @@ pub(crate) fn rk4_axial(
 /// at the angle whose sine and cosine are given: [`super::axial::Mounting::force_visit`]'s
 /// force of massless balls, without trigonometry. Ball j's direction is the model's fixed
 /// (cos φ_j, sin φ_j) turned by the cage; the centre line s = (s_r, s_a) gives cos α = s_r/|s|
-/// and sin α = s_a/|s|, δ_n = |s| − A and Q = K_n δ_n^{3/2}.
+/// and sin α = s_a/|s|, δ_n = |s| − A and Q = K_n δ_n^{3/2}. A defect's extra clearance β_j at
+/// ball position j (`beta`) lowers the radial approach of that position's balls in every row,
+/// as the held law's d = u_r − c − β_j does (a pair's rows share one axial station).
 #[inline]
 pub(crate) fn axial_force(
     m: &BearingModel,
@@ -356,16 +362,17 @@ pub(crate) fn axial_force(
     u: [f64; 3],
     sin: f64,
     cos: f64,
+    beta: Option<&[f64]>,
 ) -> [f64; 3] {
     let race = &mounting.race;
     let a = race.centre_distance_m;
     let sr0 = a * race.free_contact_angle_rad.cos();
     let kn = race.normal_stiffness_n_per_m1_5;
     let mut f = [0.0; 3];
-    for (&bc, &bs) in m.ball_cos.iter().zip(&m.ball_sin) {
+    for (j, (&bc, &bs)) in m.ball_cos.iter().zip(&m.ball_sin).enumerate() {
         let cj = cos * bc - sin * bs;
         let sj = sin * bc + cos * bs;
-        let sr = sr0 + u[0] * cj + u[1] * sj;
+        let sr = sr0 + u[0] * cj + u[1] * sj - beta.map_or(0.0, |b| b[j]);
         for row in &mounting.rows {
             let sa = race.axial_offset_m + row.preset_m + row.direction * u[2];
             let len = (sr * sr + sa * sa).sqrt();
@@ -407,7 +414,7 @@ mod tests {
                 ];
                 let cage = 0.9 * t;
                 let want = mounting.force_visit(u, cage, |_, _, _| {});
-                let got = axial_force(&m, mounting, u, cage.sin(), cage.cos());
+                let got = axial_force(&m, mounting, u, cage.sin(), cage.cos(), None);
                 let size = want.iter().map(|v| v.abs()).fold(1e-3, f64::max);
                 for d in 0..3 {
                     assert!(
@@ -433,12 +440,44 @@ mod tests {
             let (x, y) = (xs + 2e-6 * (0.9 * t).sin(), ys + 2e-6 * (1.3 * t).cos());
             let cage = 0.41 * t;
             let (held, _) = m.restoring_force_and_stiffness(x, y, cage);
-            let free = axial_force(&m, &a.mounting, [x, y, zs], cage.sin(), cage.cos());
+            let free = axial_force(&m, &a.mounting, [x, y, zs], cage.sin(), cage.cos(), None);
             let size = held[0].hypot(held[1]);
             for d in 0..2 {
                 assert!(
                     (held[d] + free[d]).abs() < 1e-5 * size,
                     "at ({x:e}, {y:e}): held {held:?}, free {free:?}"
+                );
+            }
+            // A defect's extra clearance at two ball positions (3 and 1 µm: a pit under the
+            // most loaded balls) takes the same load off both models.
+            let mut beta = vec![0.0; m.ball_count];
+            beta[k % m.ball_count] = 3e-6;
+            beta[(k + 1) % m.ball_count] = 1e-6;
+            let mut held = [0.0; 2];
+            for j in 0..m.ball_count {
+                let (sn, cs) =
+                    (cage + std::f64::consts::TAU * j as f64 / m.ball_count as f64).sin_cos();
+                let q = m.law.load_n(x * cs + y * sn - m.clearance_m - beta[j]);
+                held[0] += q * cs;
+                held[1] += q * sn;
+            }
+            let free = axial_force(
+                &m,
+                &a.mounting,
+                [x, y, zs],
+                cage.sin(),
+                cage.cos(),
+                Some(&beta),
+            );
+            let healthy = axial_force(&m, &a.mounting, [x, y, zs], cage.sin(), cage.cos(), None);
+            assert!(
+                (healthy[0] - free[0]).hypot(healthy[1] - free[1]) > 1e-3 * size,
+                "the pit changes the force"
+            );
+            for d in 0..2 {
+                assert!(
+                    (held[d] + free[d]).abs() < 1e-5 * size,
+                    "with a pit at ({x:e}, {y:e}): held {held:?}, free {free:?}"
                 );
             }
         }

@@ -129,14 +129,6 @@ fn check_mounting(c: &mut Checker, file: &ScenarioFile) {
              its static position, and the shaft would drift along its axis)",
         );
     }
-    if file.operation.axial_freedom && !file.defects.is_empty() {
-        c.push(
-            "operation.axial_freedom",
-            "true",
-            "is not modelled with a defect yet: remove the [[defect]] entries or set \
-             operation.axial_freedom = false (the axial position held)",
-        );
-    }
     if axial && file.contact.model != crate::bearing::ContactModelKind::Hertz {
         // Named at the key that asks for the axial model (contact.model is not a numeric key).
         let (key, value) = if g.contact_angle_deg != 0.0 {

@@ -301,7 +301,11 @@ impl Simulation {
             && let Some(a) = &model.axial
         {
             for _ in 0..n {
-                self.axial_step(&a.mounting)?;
+                if model.defects.is_empty() {
+                    self.axial_step::<false>(&a.mounting)?;
+                } else {
+                    self.axial_step::<true>(&a.mounting)?;
+                }
                 each(self);
             }
             return Ok(());

@@ -60,22 +60,27 @@ impl Simulation {
         let z = m.ball_count;
         let mut load = vec![0.0; z];
         let mut angle = vec![0.0; z];
-        a.mounting
-            .force_visit([x, y, self.axial[0]], self.angles.cage_rad, |r, j, b| {
+        let beta = self.defect_clearance_m();
+        a.mounting.force_visit_cleared(
+            [x, y, self.axial[0]],
+            self.angles.cage_rad,
+            Some(&beta),
+            |r, j, b| {
                 load[j] += b.load_n * b.contact_angle_rad.cos();
                 if r == 0 {
                     angle[j] = b.contact_angle_rad;
                 }
-            });
+            },
+        );
         (0..z)
             .map(|j| {
                 let th = self.angles.cage_rad + self.ball_offsets[j];
                 let (s, c) = th.sin_cos();
-                let d = x * c + y * s - m.clearance_m;
+                let d = x * c + y * s - m.clearance_m - beta[j];
                 BallContact {
                     load_n: load[j],
                     contact_angle_rad: angle[j],
-                    ..m.ball_contact(th, d, 0.0)
+                    ..m.ball_contact(th, d, beta[j])
                 }
             })
             .collect()
@@ -88,9 +93,13 @@ impl Simulation {
             && let Some(a) = &m.axial
         {
             let [x, y, _, _] = self.state;
-            let f =
-                a.mounting
-                    .force_visit([x, y, self.axial[0]], self.angles.cage_rad, |_, _, _| {});
+            let beta = self.defect_clearance_m();
+            let f = a.mounting.force_visit_cleared(
+                [x, y, self.axial[0]],
+                self.angles.cage_rad,
+                Some(&beta),
+                |_, _, _| {},
+            );
             return [-f[0], -f[1]];
         }
         let beta = self.defect_clearance_m();

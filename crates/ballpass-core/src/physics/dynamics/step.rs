@@ -183,17 +183,19 @@ impl Simulation {
     }
 
     /// A step of the shaft with axial freedom ([`super::super::kernel::rk4_axial`]): the same
-    /// bookkeeping, the (x, y, z) state (validation keeps defects out of such a model).
-    pub(super) fn axial_step(
+    /// bookkeeping, the (x, y, z) state, the defects' extra clearances as the held step takes
+    /// them, and a step across a rectangular defect's edge split there as [`Self::split_step`]
+    /// splits it.
+    pub(super) fn axial_step<const DEFECTS: bool>(
         &mut self,
         mounting: &crate::physics::axial::Mounting,
     ) -> Result<(), PhysicsError> {
-        let plan = match self.prepare_step::<false>() {
+        let plan = match self.prepare_step::<DEFECTS>() {
             Prepared::Plan(p) => p,
-            Prepared::Split(_) => {
-                return Err(PhysicsError::Model(
-                    "a defect with operation.axial_freedom is not modelled".into(),
-                ));
+            Prepared::Split(speeds) => {
+                return self.split_by(speeds, |sim, h, stages, beta| {
+                    sim.axial_substep(mounting, h, stages, Some([beta; 3]));
+                });
             }
         };
         let stages: [StageIn<1>; 3] = std::array::from_fn(|k| StageIn {
@@ -202,21 +204,39 @@ impl Simulation {
             ux: [plan.unbalance_n[k][0]],
             uy: [plan.unbalance_n[k][1]],
         });
+        let z = self.model.ball_count;
+        let beta = std::mem::take(&mut self.beta);
+        let betas = plan
+            .defects
+            .then(|| [&beta[..z], &beta[z..2 * z], &beta[2 * z..3 * z]]);
+        self.axial_substep(mounting, self.model.time_step_s, &stages, betas);
+        self.beta = beta;
+        if !(self.axial[0].is_finite() && self.axial[1].is_finite()) {
+            return Err(self.divergence());
+        }
+        self.finish_step(&plan)
+    }
+
+    /// One RK4 step of the (x, y, z) state over `dt`.
+    fn axial_substep(
+        &mut self,
+        mounting: &crate::physics::axial::Mounting,
+        dt: f64,
+        stages: &[StageIn<1>; 3],
+        betas: Option<[&[f64]; 3]>,
+    ) {
         let [x, y, vx, vy] = self.state;
         let [z, vz] = self.axial;
         let out = crate::physics::kernel::rk4_axial(
             &self.model,
             mounting,
-            self.model.time_step_s,
+            dt,
             &[x, y, vx, vy, z, vz],
-            &stages,
+            stages,
+            betas,
         );
         self.state = [out[0], out[1], out[2], out[3]];
         self.axial = [out[4], out[5]];
-        if !(out[4].is_finite() && out[5].is_finite()) {
-            return Err(self.divergence());
-        }
-        self.finish_step(&plan)
     }
 
     /// The step kernel at one lane from the current state over `dt`: the extra clearances of
@@ -382,8 +402,20 @@ impl Simulation {
         law: &L,
         speeds: Angles,
     ) -> Result<(), PhysicsError> {
+        let consts = LaneConsts::of(&self.model);
+        self.split_by(speeds, |sim, h, stages, beta| {
+            sim.state = sim.kernel_step(law, &consts, h, stages, Some(beta), true);
+        })
+    }
+
+    /// The split step's sub-steps between the crossing times, each integrated by `substep(self,
+    /// h, stages, beta)` with the clearances held at its middle, then the step's bookkeeping.
+    fn split_by(
+        &mut self,
+        speeds: Angles,
+        mut substep: impl FnMut(&mut Self, f64, &[StageIn<1>; 3], &[f64]),
+    ) -> Result<(), PhysicsError> {
         let m = Arc::clone(&self.model);
-        let consts = LaneConsts::of(&m);
         let dt = m.time_step_s;
         let z = m.ball_count;
         let mut times = std::mem::take(&mut self.crossings);
@@ -421,7 +453,7 @@ impl Simulation {
                 ux: [unb[k][0]],
                 uy: [unb[k][1]],
             });
-            self.state = self.kernel_step(law, &consts, h, &stages, Some(&beta), true);
+            substep(self, h, &stages, &beta);
             t0 = t1;
         }
         times.clear();
@@ -431,6 +463,9 @@ impl Simulation {
         // The cached rotations start again from the exact angles.
         self.cage = Phasor::at(self.angles.cage_rad);
         self.unbalance = Phasor::at(self.angles.shaft_rad + m.shaft.unbalance_phase_rad);
+        if !(self.axial[0].is_finite() && self.axial[1].is_finite()) {
+            return Err(self.divergence());
+        }
         self.check_state()
     }
 
