@@ -70,6 +70,18 @@ fn every_lesson_step_holds() {
             if let Some(r) = step.rpm {
                 assert_eq!(h.state().0.state.target_rpm(), r, "{at}");
             }
+            // The step's view ("iso" fell back to the front view once).
+            assert!(
+                h.state()
+                    .0
+                    .state
+                    .view
+                    .label()
+                    .starts_with(step.view.as_str()),
+                "{at}: view {:?}, the step asks for {}",
+                h.state().0.state.view,
+                step.view
+            );
             run_for(&mut h, 1.2);
             let data = h.state_mut().0.panel_data(None);
             let lv = data.lesson.clone().expect("the lesson panel");

@@ -244,6 +244,20 @@ pub(super) fn modal(s: &Scenario, json_out: bool) -> Result<ExitCode> {
                 "the axial position held in the dynamics"
             }
         );
+        let k = st.tilting_stiffness_n_m_per_rad;
+        println!(
+            "Tilt (held at 0): tilting stiffness k_θx {:.4e}, k_θy {:.4e} N·m/rad about the {} \
+             centre; the balls' moment on the shaft (M_x, M_y) = ({:.3}, {:.3}) N·m",
+            k[0][0],
+            k[1][1],
+            if a.mounting.rows.len() > 1 {
+                "pair's"
+            } else {
+                "bearing's"
+            },
+            st.moment_n_m[0] + 0.0,
+            st.moment_n_m[1] + 0.0,
+        );
     }
     Ok(ExitCode::SUCCESS)
 }

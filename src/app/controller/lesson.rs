@@ -22,9 +22,11 @@ impl Controller {
         self.state.preset = preset;
         self.state.defects_enabled = true;
         self.apply_edit("the lesson step");
+        // The lesson file says front, iso or section (the validator's words); "iso" is the
+        // view labelled "isometric".
         let view = View::ALL
             .into_iter()
-            .find(|v| v.label().eq_ignore_ascii_case(&step.view))
+            .find(|v| v.label().starts_with(step.view.as_str()))
             .unwrap_or_default();
         self.state.set_view(view);
         if let Some(m) = step.slow_motion {

@@ -34,6 +34,9 @@ pub struct Geometry {
     pub width_m: f64,
     /// One bearing, or a preloaded pair (docs/model.md §7).
     pub arrangement: Arrangement,
+    /// The axial distance between a pair's two rows of balls, m (0 for one bearing): the
+    /// moment base of the tilting stiffness (docs/model.md §7).
+    pub row_spacing_m: f64,
 }
 
 /// How the bearing is mounted (docs/model.md §7).
@@ -43,9 +46,13 @@ pub enum Arrangement {
     /// One bearing.
     #[default]
     Single,
-    /// Two of it back to back (DB), preloaded axially by `shaft.preload_n`: the rows carry
-    /// axial load in opposite directions, their cages in step.
+    /// Two of it back to back (DB, the "O" arrangement), preloaded axially by
+    /// `shaft.preload_n`: the rows carry axial load in opposite directions, their cages in
+    /// step, and their lines of contact meet the axis outside the rows (a wide moment base).
     BackToBack,
+    /// Two of it face to face (DF, the "X" arrangement): as back to back, but the lines of
+    /// contact meet the axis between the rows (a narrow moment base, tolerant of misalignment).
+    FaceToFace,
 }
 
 impl Arrangement {
@@ -54,7 +61,13 @@ impl Arrangement {
         match self {
             Arrangement::Single => "single",
             Arrangement::BackToBack => "back-to-back",
+            Arrangement::FaceToFace => "face-to-face",
         }
+    }
+
+    /// Whether this is a preloaded pair (back to back or face to face).
+    pub fn is_pair(self) -> bool {
+        self != Arrangement::Single
     }
 
     /// Whether this is the default, a single bearing.

@@ -414,6 +414,10 @@ pub struct Row {
     pub direction: f64,
     /// The row's axial approach at z = 0 (the preload's), m.
     pub preset_m: f64,
+    /// The plane of the row's ball centres, from the mounting's centre along z, m: 0 for one
+    /// bearing; for a pair ∓L/2 (back to back) or ±L/2 (face to face) for the row loaded by a
+    /// shaft moving towards ±z, L the row spacing.
+    pub station_m: f64,
 }
 
 /// The bearing as mounted: one row (a single bearing) or two opposed rows (a preloaded
@@ -439,6 +443,12 @@ pub struct StaticState {
     pub rows: Vec<Vec<BallState>>,
     /// −∂F/∂u at the solution, N/m (rows and columns x, y, z).
     pub stiffness_n_per_m: [[f64; 3]; 3],
+    /// −∂M/∂θ at the solution, N·m/rad (rows and columns θ_x, θ_y): the tilting stiffness
+    /// about the mounting's centre, with the shaft's tilt held at 0 ([`Mounting::tilting`]).
+    pub tilting_stiffness_n_m_per_rad: [[f64; 2]; 2],
+    /// The moment of the balls on the shaft at the solution, (M_x, M_y), N·m: what holds the
+    /// tilt at 0 (the shaft's other support, or the pair itself) must take it.
+    pub moment_n_m: [f64; 2],
     /// Newton iterations used.
     pub iterations: usize,
 }
@@ -485,17 +495,30 @@ impl Mounting {
             Arrangement::Single => vec![Row {
                 direction: 1.0,
                 preset_m: 0.0,
+                station_m: 0.0,
             }],
-            Arrangement::BackToBack => {
+            pair @ (Arrangement::BackToBack | Arrangement::FaceToFace) => {
                 let p = race.axial_approach_m(preload)?;
+                // A row's line of contact, through its ball centre at (d_m/2, station) along
+                // (cos α, dir sin α), meets the axis at station − dir (d_m/2) tan α: outside
+                // the rows back to back (the row loaded towards +z at −L/2), between them face
+                // to face (at +L/2).
+                let side = if pair == Arrangement::BackToBack {
+                    -0.5
+                } else {
+                    0.5
+                };
+                let l = s.geometry.row_spacing_m;
                 vec![
                     Row {
                         direction: 1.0,
                         preset_m: p,
+                        station_m: side * l,
                     },
                     Row {
                         direction: -1.0,
                         preset_m: p,
+                        station_m: -side * l,
                     },
                 ]
             }
@@ -557,25 +580,81 @@ impl Mounting {
         u: [f64; 3],
         cage_rad: f64,
         beta: Option<&[f64]>,
-        mut visit: impl FnMut(usize, usize, &BallState),
+        visit: impl FnMut(usize, usize, &BallState),
     ) -> [f64; 3] {
+        let f = self.tilted_force_visit([u[0], u[1], u[2], 0.0, 0.0], cage_rad, beta, visit);
+        [f[0], f[1], f[2]]
+    }
+
+    /// The inner groove's curvature centre of a row's balls, in the (radial, axial) plane of
+    /// each ball, m: the ball centre (d_m/2, station) moved (f_i − ½) D along the free contact
+    /// angle's line, (cos α₀, dir sin α₀). The point whose rigid-body motion with the inner
+    /// ring sets the ball's approach (Jones 1960; Harris & Kotzalas vol. 2 §1.3).
+    pub fn inner_centre_m(&self, row: &Row) -> (f64, f64) {
+        let e = (self.race.inner_conformity - 0.5) * self.race.ball_diameter_m;
+        let (s, c) = self.race.free_contact_angle_rad.sin_cos();
+        (
+            0.5 * self.race.pitch_diameter_m + e * c,
+            row.station_m + row.direction * e * s,
+        )
+    }
+
+    /// The generalised force of the bearing on the shaft, (F_x, F_y, F_z, M_x, M_y) in N and
+    /// N·m about the mounting's centre, at displacement and small tilt `q` = (x, y, z, θ_x,
+    /// θ_y) in m and rad. The inner groove centre of ball j of row r, at (ℜ, z_r) in its plane
+    /// at ψ_j, moves by u + θ × p: radially x cos ψ + y sin ψ + z_r (θ_y cos ψ − θ_x sin ψ),
+    /// axially z + ℜ (θ_x sin ψ − θ_y cos ψ). With the potential V = Σ (2/5) K_n δ_n^{5/2} the
+    /// force is −∂V/∂q = −Σ Q ∂δ_n/∂q, ∂δ_n = cos α ∂(radial) + dir sin α ∂(axial), so the
+    /// stiffness −∂²V/∂q² is symmetric. At θ = 0 this is [`Self::force_visit_cleared`] to the
+    /// last bit.
+    pub fn tilted_force_visit(
+        &self,
+        q: [f64; 5],
+        cage_rad: f64,
+        beta: Option<&[f64]>,
+        mut visit: impl FnMut(usize, usize, &BallState),
+    ) -> [f64; 5] {
         let z = self.race.ball_count;
-        let mut f = [0.0; 3];
+        let mut f = [0.0; 5];
+        let [ux, uy, uz, tx, ty] = q;
         for (r, row) in self.rows.iter().enumerate() {
-            let ua = row.preset_m + row.direction * u[2];
+            let (rc, zc) = self.inner_centre_m(row);
             for j in 0..z {
                 let psi = cage_rad + TAU * j as f64 / z as f64;
                 let (sp, cp) = psi.sin_cos();
-                let ur = u[0] * cp + u[1] * sp - beta.map_or(0.0, |b| b[j]);
+                let dr_tx = -zc * sp;
+                let dr_ty = zc * cp;
+                let da_tx = rc * sp;
+                let da_ty = -rc * cp;
+                let ur = ux * cp + uy * sp + (dr_ty * ty + dr_tx * tx) - beta.map_or(0.0, |b| b[j]);
+                let ua = row.preset_m + row.direction * (uz + (da_tx * tx + da_ty * ty));
                 let b = ball_of(&self.race, self.speed.as_ref(), ur, ua);
                 let (sa, ca) = b.contact_angle_rad.sin_cos();
-                f[0] -= b.load_n * ca * cp;
-                f[1] -= b.load_n * ca * sp;
-                f[2] -= row.direction * b.load_n * sa;
+                let (qc, qs) = (b.load_n * ca, row.direction * b.load_n * sa);
+                f[0] -= qc * cp;
+                f[1] -= qc * sp;
+                f[2] -= qs;
+                f[3] -= qc * dr_tx + qs * da_tx;
+                f[4] -= qc * dr_ty + qs * da_ty;
                 visit(r, j, &b);
             }
         }
         f
+    }
+
+    /// The tilting stiffness at displacement `u` (tilt 0), −∂M/∂θ, N·m/rad (rows and columns
+    /// θ_x, θ_y), by central differences of [`Self::tilted_force_visit`]; and the moment the
+    /// balls put on the shaft there, (M_x, M_y), N·m.
+    pub fn tilting(&self, u: [f64; 3], cage_rad: f64) -> ([[f64; 2]; 2], [f64; 2]) {
+        let h = self.race.ball_diameter_m * 1e-8 / (0.5 * self.race.pitch_diameter_m);
+        let at = |tx: f64, ty: f64| {
+            self.tilted_force_visit([u[0], u[1], u[2], tx, ty], cage_rad, None, |_, _, _| {})
+        };
+        let m0 = at(0.0, 0.0);
+        let column = |p: [f64; 5], n: [f64; 5]| [3, 4].map(|r| -(p[r] - n[r]) / (2.0 * h));
+        let kx = column(at(h, 0.0), at(-h, 0.0));
+        let ky = column(at(0.0, h), at(0.0, -h));
+        ([[kx[0], ky[0]], [kx[1], ky[1]]], [m0[3], m0[4]])
     }
 
     /// The static state under the external force `load_n` (x, y, z; gravity included), N.
@@ -652,6 +731,7 @@ impl Mounting {
             if g.norm() <= tol {
                 let jac = jacobian(&u);
                 let (_, rows) = self.force_n([u.x, u.y, u.z], cage_rad);
+                let (tilting, moment) = self.tilting([u.x, u.y, u.z], cage_rad);
                 let mut kmat = [[0.0; 3]; 3];
                 for (r, row) in kmat.iter_mut().enumerate() {
                     for (c, v) in row.iter_mut().enumerate() {
@@ -662,6 +742,8 @@ impl Mounting {
                     displacement_m: [u.x, u.y, u.z],
                     rows,
                     stiffness_n_per_m: kmat,
+                    tilting_stiffness_n_m_per_rad: tilting,
+                    moment_n_m: moment,
                     iterations: it,
                 });
             }
@@ -968,6 +1050,109 @@ mod tests {
             "the opposed row lifts off"
         );
         assert!(st.displacement_m[2] > 0.0);
+    }
+
+    /// The tilting stiffness of a preloaded pair without external load, where every ball carries
+    /// the same Q at the same α, against the tangent of the Jones potential written out by hand
+    /// (Harris & Kotzalas vol. 2 §1.3 with the geometric term): ball j of row r, its inner
+    /// groove centre at (ℜ, z_r) = (d_m/2 + e cos α₀, ∓L/2 ± e sin α₀), e = (f_i − ½)D, has
+    /// ∂δ_n/∂θ_y = cos ψ (cos α z_r − dir sin α ℜ) and, the line of centres turning,
+    /// ∂²δ_n/∂θ_y² = cos²ψ (sin α z_r + dir cos α ℜ)²/(A + δ_n), so with Σ cos²ψ = Z/2 over
+    /// each row
+    ///
+    /// k_θ = Σ_rows Z/2 [1.5 K_n δ_n^{1/2} (cos α z_r − dir sin α ℜ)² + Q (sin α z_r + dir cos α ℜ)²/(A + δ_n)].
+    ///
+    /// The central difference is good to about 1e-6 of it (a step of 1e-8 D at the pitch
+    /// radius); 1e-5 is asked. Back to back the lines of contact meet the axis outside the
+    /// rows, face to face between them: the same pair is stiffer in tilt back to back, by the
+    /// hand formula's own ratio; and a larger preload raises it.
+    #[test]
+    fn the_pairs_tilting_stiffness_by_hand() {
+        let hand = |arr: &str, preload: f64| {
+            let sets = [
+                format!("geometry.arrangement=\"{arr}\""),
+                format!("shaft.preload_n={preload}"),
+                "shaft.load_x_n=0".to_string(),
+                "shaft.gravity_m_s2=0".to_string(),
+            ];
+            let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
+            let a = assembly("7205-b-pair", &sets);
+            let (m, st) = static_state(&a).expect("pair");
+            let g = &a.geometry;
+            let d = g.ball_diameter_m;
+            let e = (g.inner_groove_radius_m / d - 0.5) * d;
+            let rc = 0.5 * g.pitch_diameter_m + e * g.contact_angle_rad.cos();
+            let big_a = g.inner_groove_radius_m + g.outer_groove_radius_m - d; // A = B D
+            let l = 0.015; // the ring width, the default row spacing
+            assert_eq!(g.row_spacing_m, l);
+            let side = if arr == "back-to-back" { -0.5 } else { 0.5 };
+            let kn = m.race.normal_stiffness_n_per_m1_5;
+            let z = g.ball_count as f64;
+            let mut k = 0.0;
+            for (r, dir) in [(0, 1.0), (1, -1.0)] {
+                let b = st.rows[r][0];
+                // Every ball alike (no external load).
+                assert!(
+                    st.rows[r]
+                        .iter()
+                        .all(|o| (o.load_n - b.load_n).abs() < 1e-6 * b.load_n)
+                );
+                let zr = side * dir * l + dir * e * g.contact_angle_rad.sin();
+                let (sa, ca) = b.contact_angle_rad.sin_cos();
+                let dn = b.normal_deflection_m;
+                k += 0.5
+                    * z
+                    * (1.5 * kn * dn.sqrt() * (ca * zr - dir * sa * rc).powi(2)
+                        + b.load_n * (sa * zr + dir * ca * rc).powi(2) / (big_a + dn));
+            }
+            (st.tilting_stiffness_n_m_per_rad, k)
+        };
+        let (db, db_hand) = hand("back-to-back", 300.0);
+        for i in 0..2 {
+            assert!(
+                (db[i][i] / db_hand - 1.0).abs() < 1e-5,
+                "back to back: k_θ {:?} N·m/rad, by hand {db_hand}",
+                db
+            );
+        }
+        assert!(db[0][1].abs() < 1e-6 * db_hand, "no x–y coupling: {db:?}");
+        let (df, df_hand) = hand("face-to-face", 300.0);
+        assert!(
+            (df[1][1] / df_hand - 1.0).abs() < 1e-5,
+            "face to face {df:?}, {df_hand}"
+        );
+        assert!(db[1][1] > 1.5 * df[1][1], "DB {db:?} against DF {df:?}");
+        assert!(
+            ((db[1][1] / df[1][1]) / (db_hand / df_hand) - 1.0).abs() < 1e-5,
+            "the ratio"
+        );
+        let (hi, _) = hand("back-to-back", 1000.0);
+        assert!(
+            hi[1][1] > 1.3 * db[1][1],
+            "preload stiffens the tilt: {hi:?} {db:?}"
+        );
+        // Without load the pair puts no moment on the shaft.
+        let a = assembly("7205-b-pair", &["shaft.load_x_n=0", "shaft.gravity_m_s2=0"]);
+        let (_, st) = static_state(&a).expect("pair");
+        assert!(
+            st.moment_n_m[0].abs() < 1e-9 && st.moment_n_m[1].abs() < 1e-9,
+            "{:?}",
+            st.moment_n_m
+        );
+        // A single 7205 B under combined load: its radial reaction acts where the lines of
+        // contact meet the axis, (d_m/2) tan α behind the ball plane, so the balls put
+        // M_y ≈ F_r (d_m/2) tan α on the shaft about the bearing's centre (8.51 N·m against
+        // 8.61 from the operating angle; 3 % allows the balls' spread of angles, 40.5–41.3°,
+        // and the groove centres' offset from the ball centres).
+        let a = assembly("7205-b-steel", &[]);
+        let (_, st) = static_state(&a).expect("single");
+        let fr = a.shaft.force_x_n();
+        let want = fr * 0.5 * a.geometry.pitch_diameter_m * st.operating_contact_angle_rad().tan();
+        assert!(
+            (st.moment_n_m[1] / want - 1.0).abs() < 0.03 && st.moment_n_m[0].abs() < 1e-9,
+            "M {:?} N·m against F_r (d_m/2) tan α = {want}",
+            st.moment_n_m
+        );
     }
 
     /// The centrifugal force by hand for one ball of the 7205 B at 12000 rpm: m_b = ρπD³/6,

@@ -308,6 +308,7 @@ mod tests {
             outside_diameter_m: 0.04,
             width_m: 0.012,
             arrangement: crate::bearing::Arrangement::Single,
+            row_spacing_m: 0.0,
         };
         let d = DefectModel {
             kind: DefectKind::Outer,

@@ -208,7 +208,8 @@ fn catalogue_factors(
     f0: f64,
     c0: f64,
 ) -> (f64, f64, f64, f64) {
-    let paired = arrangement == Arrangement::BackToBack;
+    // ISO 281 Table 3 gives pairs back to back and face to face the same factors.
+    let paired = arrangement.is_pair();
     if nominal_alpha_rad == 0.0 {
         // Deep groove, normal clearance: e and Y at f₀ F_a / C₀ (ISO 281 Table 3).
         const R: [f64; 9] = [0.172, 0.345, 0.689, 1.03, 1.38, 2.07, 3.45, 5.17, 6.89];

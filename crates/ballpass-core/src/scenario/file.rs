@@ -103,9 +103,14 @@ pub struct GeometryFile {
     /// Optional outer raceway diameter d_o, m; normally derived (d_m + D + c_r).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub outer_raceway_diameter_m: Option<f64>,
-    /// `"single"` (default) or `"back-to-back"`, a preloaded pair (docs/model.md §7).
+    /// `"single"` (default), `"back-to-back"` or `"face-to-face"`: a preloaded pair
+    /// (docs/model.md §7).
     #[serde(default, skip_serializing_if = "Arrangement::is_single")]
     pub arrangement: Arrangement,
+    /// A pair's row spacing: the axial distance between its two rows of balls, m. Default: the
+    /// ring width (two bearings side by side). Only with a pair.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub row_spacing_m: Option<f64>,
 }
 
 impl GeometryFile {
@@ -135,6 +140,11 @@ impl GeometryFile {
     /// The ring width drawn: as given, else 2.5 D, m.
     pub fn width_or_default_m(&self) -> f64 {
         self.width_m.unwrap_or(2.5 * self.ball_diameter_m)
+    }
+
+    /// A pair's row spacing: as given, else the ring width, m.
+    pub fn row_spacing_or_default_m(&self) -> f64 {
+        self.row_spacing_m.unwrap_or(self.width_or_default_m())
     }
 }
 

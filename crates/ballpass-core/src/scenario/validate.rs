@@ -94,13 +94,23 @@ pub(super) fn model_violation(file: &ScenarioFile, s: &Scenario, e: &PhysicsErro
 fn check_mounting(c: &mut Checker, file: &ScenarioFile) {
     let g = &file.geometry;
     let sh = &file.shaft;
-    let pair = g.arrangement == crate::bearing::Arrangement::BackToBack;
+    let pair = g.arrangement.is_pair();
     if sh.preload_n > 0.0 && !pair {
         c.push(
             Key::PreloadN,
             fmt_num(sh.preload_n),
-            "preloads a pair: set geometry.arrangement = \"back-to-back\", or 0 for a single \
-             bearing",
+            "preloads a pair: set geometry.arrangement = \"back-to-back\" or \"face-to-face\", \
+             or 0 for a single bearing",
+        );
+    }
+    if let Some(l) = g.row_spacing_m
+        && !pair
+    {
+        c.push(
+            Key::RowSpacingM,
+            fmt_num(l),
+            "spaces a pair's two rows: set geometry.arrangement = \"back-to-back\" or \
+             \"face-to-face\", or leave it out for a single bearing",
         );
     }
     if g.contact_angle_deg > 0.0 && !pair && !(sh.load_z_n > 0.0) {
@@ -518,6 +528,11 @@ pub(super) fn validate_fields(
                 outside_diameter_m: g.outside_or_default_m(),
                 width_m: g.width_or_default_m(),
                 arrangement: g.arrangement,
+                row_spacing_m: if g.arrangement.is_pair() {
+                    g.row_spacing_or_default_m()
+                } else {
+                    0.0
+                },
             },
             materials: MaterialSet {
                 inner_race: inner,

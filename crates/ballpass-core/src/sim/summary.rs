@@ -58,6 +58,10 @@ pub struct BearingSummary {
     pub axial_stiffness_n_per_m: f64,
     /// √(k_zz/M)/2π, Hz.
     pub axial_natural_frequency_hz: f64,
+    /// The tilting stiffness about θ_y (the radial load's plane), N·m/rad.
+    pub tilting_stiffness_n_m_per_rad: f64,
+    /// Whether the bearing is a pair (its tilting stiffness is then its own moment support).
+    pub pair: bool,
     /// ISO 281's C, N.
     pub dynamic_load_rating_n: f64,
     /// P from the solved load distribution, N.
@@ -97,6 +101,8 @@ impl BearingSummary {
             axial_stiffness_n_per_m: kzz,
             axial_natural_frequency_hz: (kzz.max(0.0) / a.shaft.mass_kg).sqrt()
                 / std::f64::consts::TAU,
+            tilting_stiffness_n_m_per_rad: st.tilting_stiffness_n_m_per_rad[1][1],
+            pair: a.geometry.arrangement.is_pair(),
             dynamic_load_rating_n: l.dynamic_load_rating_n,
             equivalent_load_n: l.equivalent_load_n,
             l10_million_rev: l.l10_million_rev,

@@ -136,6 +136,16 @@ pub fn derived(ui: &mut egui::Ui, data: &PanelData) {
                 ),
                 "∂F_z/∂z at the static state and the axial natural frequency √(k_z/M)/2π (the dynamics hold the axial position unless axial freedom is on; then z rings near f_z).",
             );
+            row(
+                ui,
+                "tilting stiffness k_θ",
+                format!("{:.3e} N·m/rad", b.tilting_stiffness_n_m_per_rad),
+                if b.pair {
+                    "−∂M/∂θ about the pair's centre at the static state: the moment the pair resists per radian of shaft tilt. Back to back its lines of contact meet the axis outside the rows (a wide base), face to face between them; the preload raises it (docs/model.md §7)."
+                } else {
+                    "−∂M/∂θ of the one bearing about its centre at the static state: a single bearing resists little tilt, so the shaft's other support holds it (docs/model.md §7)."
+                },
+            );
         }
         let rpm = f.shaft_hz * 60.0;
         row(

@@ -383,13 +383,41 @@ fn bearing(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &m
         if sc.geometry.contact_angle_deg > 0.0 {
             apply |= param_row(ui, sc, Key::ContactAngleDeg);
         }
-        if sc.geometry.arrangement == crate::bearing::Arrangement::BackToBack {
+        if sc.geometry.contact_angle_deg > 0.0 || sc.geometry.arrangement.is_pair() {
+            use crate::bearing::Arrangement;
+            ui.label("mounting");
+            let before = sc.geometry.arrangement;
+            egui::ComboBox::from_id_salt("arrangement")
+                .selected_text(before.as_str())
+                .width(combo_w)
+                .show_ui(ui, |ui| {
+                    for a in [
+                        Arrangement::Single,
+                        Arrangement::BackToBack,
+                        Arrangement::FaceToFace,
+                    ] {
+                        ui.selectable_value(&mut sc.geometry.arrangement, a, a.as_str());
+                    }
+                })
+                .response
+                .on_hover_text("One bearing, or two of it preloaded against each other: back to back (DB, lines of contact meeting the axis outside the rows: stiff in tilt) or face to face (DF, meeting between them: tolerant of misalignment). A single angular-contact bearing needs an axial load; a pair needs a preload.");
+            ui.end_row();
+            if sc.geometry.arrangement != before {
+                apply = true;
+                if !sc.geometry.arrangement.is_pair() {
+                    // A single bearing has neither a preload nor a row spacing.
+                    sc.shaft.preload_n = 0.0;
+                    sc.geometry.row_spacing_m = None;
+                }
+            }
+        }
+        if sc.geometry.arrangement.is_pair() {
             apply |= param_row(ui, sc, Key::PreloadN);
         }
         // The two switches of the axial model, where the bearing has one (docs/model.md §7).
         let axial_model = sc.geometry.contact_angle_deg > 0.0
             || sc.shaft.load_z_n != 0.0
-            || sc.geometry.arrangement == crate::bearing::Arrangement::BackToBack
+            || sc.geometry.arrangement.is_pair()
             || sc.operation.speed_effects
             || sc.operation.axial_freedom;
         if axial_model {

@@ -79,6 +79,7 @@ keys! {
         BoreDiameterM = "geometry.bore_diameter_m",
         OutsideDiameterM = "geometry.outside_diameter_m",
         WidthM = "geometry.width_m",
+        RowSpacingM = "geometry.row_spacing_m",
         InnerRacewayDiameterM = "geometry.inner_raceway_diameter_m",
         OuterRacewayDiameterM = "geometry.outer_raceway_diameter_m",
         ShaftMassKg = "shaft.mass_kg",

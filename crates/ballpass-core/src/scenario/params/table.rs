@@ -216,6 +216,22 @@ const SCENARIO_TABLE: [Param<ScenarioFile>; Key::COUNT] = [
         )
     },
     Param {
+        note: "(at least the ball diameter)",
+        rule: "optional, default the ring width; only with a pair",
+        ..p(
+            Key::RowSpacingM.name(),
+            "m",
+            None,
+            ClosedD(1.0),
+            Closed(10.0),
+            Change::Model,
+            "A pair's row spacing: the axial distance between its two rows of balls, the base \
+             of its tilting stiffness (default the ring width: two bearings side by side; \
+             docs/model.md §7).",
+            opt_field!(geometry.row_spacing_m),
+        )
+    },
+    Param {
         rule: "optional; d_m − D − c_r within 1 µm, and d_o − d_i = 2D + 2c_r",
         ..p(
             Key::InnerRacewayDiameterM.name(),
@@ -348,7 +364,7 @@ const SCENARIO_TABLE: [Param<ScenarioFile>; Key::COUNT] = [
         )
     },
     Param {
-        rule: "only with geometry.arrangement = \"back-to-back\"",
+        rule: "only with a pair: geometry.arrangement = \"back-to-back\" or \"face-to-face\"",
         editor: Some(Editor {
             label: "preload",
             lo: 0.0,
@@ -364,8 +380,8 @@ const SCENARIO_TABLE: [Param<ScenarioFile>; Key::COUNT] = [
             Closed(0.0),
             Closed(1e6),
             Change::Model,
-            "Axial preload of a back-to-back pair: every ball loaded at rest, the pair \
-             stiffer, its life shorter (docs/model.md §7).",
+            "Axial preload of a pair: every ball loaded at rest, the pair stiffer (radially, \
+             axially and in tilt), its life shorter (docs/model.md §7).",
             field!(shaft.preload_n),
         )
     },
