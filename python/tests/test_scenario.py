@@ -41,6 +41,13 @@ def test_switches_and_choices_are_set_as_set_sets_them():
     pair["geometry.arrangement"] = "back-to-back"
     assert pair["geometry.arrangement"] == "back-to-back"
     pair.validate()
+    # The arrangement reaches the model: back to back the pair is several times stiffer in
+    # tilt than face to face (docs/model.md §7), the same radially.
+    db = ballpass.modal(pair)["contact_angles"]
+    pair["geometry.arrangement"] = "face-to-face"
+    df = ballpass.modal(pair)["contact_angles"]
+    assert db["tilting_stiffness_n_m_per_rad"][1][1] > 3 * df["tilting_stiffness_n_m_per_rad"][1][1]
+    assert db["radial_stiffness_n_per_m"] == pytest.approx(df["radial_stiffness_n_per_m"], rel=1e-9)
     d = ballpass.Scenario()
     d["defect.0.kind"] = "inner"
     d["defect.0.depth_m"] = 1e-5
