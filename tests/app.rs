@@ -652,7 +652,9 @@ fn the_lab_follows_a_branch_of_orbits_in_the_background() {
 }
 
 /// #31: the axial switches in the editor, clicked as a user would. The seed's radial bearing
-/// shows none; the preloaded pair shows "free" and "speed effects"; "free" makes z a degree of
+/// shows none; the preloaded pair shows its mounting and row spacing, turns face to face
+/// (several times less stiff in tilt), and shows "free" and "speed
+/// effects"; "free" makes z a degree of
 /// freedom of the running model; "speed effects" is taken too; a defect then runs with the
 /// shaft free, and an edit the validator refuses (a negative mass) is shown, the running
 /// bearing kept.
@@ -670,6 +672,32 @@ fn the_axial_switches_free_the_shaft_along_its_axis() {
         .handle(UiAction::LoadPreset("7205-b-pair".into()));
     h.step();
     assert!(!h.state().0.model().axial_freedom);
+    // The pair's row spacing in the editor, the preset still named.
+    assert!(h.query_by_label("row spacing").is_some());
+    assert_eq!(h.state_mut().0.panel_data(None).preset_label, "7205-b-pair");
+    let k_db = ballpass::sim::summary::BearingSummary::of(&h.state().0.scenario().assembly)
+        .expect("summary")
+        .tilting_stiffness_n_m_per_rad;
+    // Turned face to face (the mounting's menu edits this field): the same pair, far less
+    // stiff in tilt.
+    assert!(h.query_by_label("mounting").is_some());
+    h.state_mut().0.state.scenario.geometry.arrangement =
+        ballpass::bearing::Arrangement::FaceToFace;
+    h.state_mut().0.handle(UiAction::ScenarioEdited);
+    h.step();
+    assert!(h.state().0.error().is_none(), "{:?}", h.state().0.error());
+    let a = &h.state().0.scenario().assembly;
+    assert_eq!(
+        a.geometry.arrangement,
+        ballpass::bearing::Arrangement::FaceToFace
+    );
+    let k_df = ballpass::sim::summary::BearingSummary::of(a)
+        .expect("summary")
+        .tilting_stiffness_n_m_per_rad;
+    assert!(
+        k_db > 3.0 * k_df,
+        "k_θ back to back {k_db}, face to face {k_df}"
+    );
     h.get_by_label("free").click();
     h.step();
     h.step();

@@ -316,7 +316,12 @@ fn param_row(ui: &mut egui::Ui, file: &mut ScenarioFile, key: Key) -> bool {
     let p = key.param();
     let Some(e) = p.editor else { return false };
     let (lo, hi) = e.range(file.geometry.ball_diameter_m);
-    let mut v = (p.get)(file).unwrap_or(0.0) * e.scale;
+    // An optional key left out shows the value it defaults to.
+    let shown = (p.get)(file).unwrap_or(match key {
+        Key::RowSpacingM => file.geometry.row_spacing_or_default_m(),
+        _ => 0.0,
+    });
+    let mut v = shown * e.scale;
     ui.label(e.label);
     let changed = ui
         .add(
@@ -413,6 +418,7 @@ fn bearing(ui: &mut egui::Ui, state: &mut UiState, data: &PanelData, actions: &m
         }
         if sc.geometry.arrangement.is_pair() {
             apply |= param_row(ui, sc, Key::PreloadN);
+            apply |= param_row(ui, sc, Key::RowSpacingM);
         }
         // The two switches of the axial model, where the bearing has one (docs/model.md §7).
         let axial_model = sc.geometry.contact_angle_deg > 0.0

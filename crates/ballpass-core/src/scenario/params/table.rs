@@ -218,6 +218,14 @@ const SCENARIO_TABLE: [Param<ScenarioFile>; Key::COUNT] = [
     Param {
         note: "(at least the ball diameter)",
         rule: "optional, default the ring width; only with a pair",
+        editor: Some(Editor {
+            label: "row spacing",
+            lo: 1.0,
+            hi: 200.0,
+            speed: 0.1,
+            scale: 1e3,
+            unit: "mm",
+        }),
         ..p(
             Key::RowSpacingM.name(),
             "m",
