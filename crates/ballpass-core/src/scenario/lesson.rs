@@ -283,8 +283,10 @@ mod tests {
     }
 
     /// "Why preload?" states the model's numbers: each step's loaded balls, natural frequencies
-    /// (x, y linearised; z = √(k_zz/M)/2π) and, where it quotes them, L10 at 3000 rpm and P,
-    /// recomputed here from the step's own scenario and formatted as the text writes them.
+    /// (x, y linearised; z = √(k_zz/M)/2π), tilting stiffness k_θ (about θ_y, written with the
+    /// text's own digits) and, where it quotes them, L10 at 3000 rpm and P, recomputed here from
+    /// the step's own scenario and formatted as the text writes them. Changing one figure of the
+    /// text (k_θ 1.4e4 → 1.5e4 in the last step) fails it.
     #[test]
     fn why_preload_states_the_models_numbers() {
         use crate::physics::{axial, life};
@@ -297,6 +299,7 @@ mod tests {
             fz: f64,
             hours: f64,
             p: f64,
+            k_theta: f64,
         }
         let numbers: Vec<N> = (0..l.steps.len())
             .map(|i| {
@@ -315,6 +318,7 @@ mod tests {
                         / std::f64::consts::TAU,
                     hours: lf.l10_hours,
                     p: lf.equivalent_load_n,
+                    k_theta: st.tilting_stiffness_n_m_per_rad[1][1],
                 }
             })
             .collect();
@@ -330,6 +334,20 @@ mod tests {
             has(i, format!("f_x = {:.0} Hz", n.fx));
             has(i, format!("f_y = {:.0} Hz", n.fy));
             has(i, format!("f_z = {:.0} Hz", n.fz));
+            // "k_θ = 9.3e4 N·m/rad": the figure as written, the model's in as many digits.
+            let t = text(i).replace('\\', "");
+            let after = t.split_once("k_θ = ").map(|(_, r)| r).expect("k_θ stated");
+            let stated = after.split_whitespace().next().unwrap_or("");
+            let digits = stated
+                .split_once('e')
+                .and_then(|(m, _)| m.split_once('.'))
+                .map_or(0, |(_, d)| d.len());
+            assert_eq!(
+                format!("{:.digits$e}", n.k_theta),
+                stated,
+                "step {i}: k_θ = {stated} in the text, {} in the model",
+                n.k_theta
+            );
         }
         has(1, format!("L10 = {:.1e} h", numbers[1].hours));
         has(1, format!("against {:.1e} h", numbers[0].hours));
@@ -339,5 +357,15 @@ mod tests {
         assert!(numbers[0].loaded < numbers[0].balls && numbers[1].loaded == numbers[1].balls);
         assert!(numbers[2].fz > numbers[1].fz && numbers[1].fz > numbers[0].fz);
         assert!(numbers[2].hours < 0.2 * numbers[0].hours);
+        assert!(numbers[2].k_theta > numbers[1].k_theta && numbers[1].k_theta > numbers[0].k_theta);
+        // Face to face (the last step) against back to back at the same preload (the second):
+        // the same radially and axially, about a seventh in tilt.
+        let (db, df) = (&numbers[1], &numbers[3]);
+        assert!((df.fx - db.fx).abs() < 1e-6 * db.fx && (df.fz - db.fz).abs() < 1e-6 * db.fz);
+        let r = db.k_theta / df.k_theta;
+        assert!(
+            (6.0..8.0).contains(&r),
+            "back to back / face to face in tilt: {r}"
+        );
     }
 }

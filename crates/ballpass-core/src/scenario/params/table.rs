@@ -220,7 +220,7 @@ const SCENARIO_TABLE: [Param<ScenarioFile>; Key::COUNT] = [
         rule: "optional, default the ring width; only with a pair",
         editor: Some(Editor {
             label: "row spacing",
-            lo: 1.0,
+            lo: 10.0,
             hi: 200.0,
             speed: 0.1,
             scale: 1e3,
