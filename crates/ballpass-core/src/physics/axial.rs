@@ -444,7 +444,7 @@ pub struct StaticState {
     /// −∂F/∂u at the solution, N/m (rows and columns x, y, z).
     pub stiffness_n_per_m: [[f64; 3]; 3],
     /// −∂M/∂θ at the solution, N·m/rad (rows and columns θ_x, θ_y): the tilting stiffness
-    /// about the mounting's centre, with the shaft's tilt held at 0 ([`Mounting::tilting`]).
+    /// about the mounting's centre, with the shaft's tilt held at 0 ([`Mounting::tilting_stiffness`]).
     pub tilting_stiffness_n_m_per_rad: [[f64; 2]; 2],
     /// The moment of the balls on the shaft at the solution, (M_x, M_y), N·m: what holds the
     /// tilt at 0 (the shaft's other support, or the pair itself) must take it.
@@ -643,18 +643,16 @@ impl Mounting {
     }
 
     /// The tilting stiffness at displacement `u` (tilt 0), −∂M/∂θ, N·m/rad (rows and columns
-    /// θ_x, θ_y), by central differences of [`Self::tilted_force_visit`]; and the moment the
-    /// balls put on the shaft there, (M_x, M_y), N·m.
-    pub fn tilting(&self, u: [f64; 3], cage_rad: f64) -> ([[f64; 2]; 2], [f64; 2]) {
+    /// θ_x, θ_y), by central differences of [`Self::tilted_force_visit`].
+    pub fn tilting_stiffness(&self, u: [f64; 3], cage_rad: f64) -> [[f64; 2]; 2] {
         let h = self.race.ball_diameter_m * 1e-8 / (0.5 * self.race.pitch_diameter_m);
         let at = |tx: f64, ty: f64| {
             self.tilted_force_visit([u[0], u[1], u[2], tx, ty], cage_rad, None, |_, _, _| {})
         };
-        let m0 = at(0.0, 0.0);
         let column = |p: [f64; 5], n: [f64; 5]| [3, 4].map(|r| -(p[r] - n[r]) / (2.0 * h));
         let kx = column(at(h, 0.0), at(-h, 0.0));
         let ky = column(at(0.0, h), at(0.0, -h));
-        ([[kx[0], ky[0]], [kx[1], ky[1]]], [m0[3], m0[4]])
+        [[kx[0], ky[0]], [kx[1], ky[1]]]
     }
 
     /// The static state under the external force `load_n` (x, y, z; gravity included), N.
@@ -730,8 +728,18 @@ impl Mounting {
         for it in 0..200 {
             if g.norm() <= tol {
                 let jac = jacobian(&u);
-                let (_, rows) = self.force_n([u.x, u.y, u.z], cage_rad);
-                let (tilting, moment) = self.tilting([u.x, u.y, u.z], cage_rad);
+                // The balls' states and their moment in one pass.
+                let mut rows: Vec<Vec<BallState>> = (0..self.rows.len())
+                    .map(|_| Vec::with_capacity(self.race.ball_count))
+                    .collect();
+                let f = self.tilted_force_visit(
+                    [u.x, u.y, u.z, 0.0, 0.0],
+                    cage_rad,
+                    None,
+                    |r, _, b| rows[r].push(*b),
+                );
+                let moment = [f[3], f[4]];
+                let tilting = self.tilting_stiffness([u.x, u.y, u.z], cage_rad);
                 let mut kmat = [[0.0; 3]; 3];
                 for (r, row) in kmat.iter_mut().enumerate() {
                     for (c, v) in row.iter_mut().enumerate() {
